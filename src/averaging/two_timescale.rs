@@ -1,0 +1,48 @@
+//! The `T`-periodic steady state of a fast linear system, Theorem 4.4.2:
+//! `ε ∂h/∂t = A h + g(t)`, `h(t + T) = h(t)`, unique when `A` is Hurwitz.
+
+use crate::error::NumericsError;
+use crate::model::from_fn::PeriodicFn;
+use crate::numerics::periodic_orbit::{PeriodicOrbit, ShootingOptions, eigenvalues, find_periodic_orbit};
+use nalgebra::{SMatrix, SVector};
+
+/// Largest real part of the eigenvalues of `a`.
+pub fn spectral_abscissa<const K: usize>(a: &SMatrix<f64, K, K>) -> f64 {
+    eigenvalues(a).iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// `h_T(t)` for `ε z' = A z + g(t)`, `g` of period `period` with switching phases
+/// `breakpoints`. Errors if `A` is not Hurwitz or `ε ≤ 0`. The system is linear, so
+/// one Newton step of the shooting method is exact up to the integrator's error.
+pub fn steady_state<const K: usize>(
+    a: &SMatrix<f64, K, K>,
+    eps: f64,
+    g: impl Fn(f64) -> SVector<f64, K>,
+    period: f64,
+    breakpoints: &[f64],
+    opts: &ShootingOptions,
+) -> Result<PeriodicOrbit<K>, NumericsError> {
+    crate::error::positive_arg("eps", eps)?;
+    let abscissa = spectral_abscissa(a);
+    if !(abscissa < 0.0) {
+        return Err(NumericsError::InvalidArgument {
+            name: "A (spectral abscissa)",
+            value: abscissa,
+            reason: "the fast system matrix must be Hurwitz",
+        });
+    }
+    let a = *a;
+    let f = PeriodicFn::new(period, move |t: f64, z: &SVector<f64, K>| (a * z + g(t)) / eps)
+        .map_err(|_| NumericsError::InvalidArgument {
+            name: "period",
+            value: period,
+            reason: "must be finite and > 0",
+        })?
+        .with_breakpoints(breakpoints)
+        .map_err(|_| NumericsError::InvalidArgument {
+            name: "breakpoints",
+            value: f64::NAN,
+            reason: "phases must be increasing in (0, 1)",
+        })?;
+    find_periodic_orbit(&f, &SVector::zeros(), opts)
+}

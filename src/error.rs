@@ -1,0 +1,131 @@
+//! Typed errors, one enum per domain (numerics, models), joined in [`Error`].
+//!
+//! Nothing in the crate panics or returns a silent NaN on bad input: every
+//! constructor validates, and every numerical routine reports where it failed.
+
+use thiserror::Error;
+
+/// Why an integration stopped early. Mirrors `ode_solvers::dop_shared::IntegrationError`
+/// so callers need not depend on the solver crate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum IntegrationFailure {
+    /// The step-size controller asked for a step below round-off.
+    StepSizeUnderflow,
+    /// More accepted steps than `IntegratorOptions::max_steps` in one segment.
+    TooManySteps,
+    /// The solver's stiffness test fired (only when enabled).
+    Stiff,
+    /// The state or the right-hand side became NaN or infinite.
+    NonFinite,
+}
+
+/// Failures of the numerical core (`numerics`, `averaging`).
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum NumericsError {
+    /// A parameter of a numerical routine is out of range (period, tolerance, sweep value …).
+    #[error("invalid argument `{name}` = {value}: {reason}")]
+    InvalidArgument {
+        name: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
+    /// The integrator failed at time `t`.
+    #[error("integration failed at t = {t}: {kind:?}")]
+    Integration { t: f64, kind: IntegrationFailure },
+    /// Newton shooting for a periodic orbit did not reach its tolerance.
+    #[error("Newton shooting did not converge in {iterations} iterations (last residual {residual:e})")]
+    NewtonDidNotConverge { iterations: usize, residual: f64 },
+    /// A sweep or fit was given too few points.
+    #[error("{what} needs at least {need} points, got {got}")]
+    TooFewPoints {
+        what: &'static str,
+        need: usize,
+        got: usize,
+    },
+    /// A linear system or least-squares problem is singular (rank below `need`).
+    #[error("singular problem in {context}: rank {rank} < {need}")]
+    Singular {
+        context: &'static str,
+        rank: usize,
+        need: usize,
+    },
+    /// An adaptive rule did not meet its tolerance before its limit.
+    #[error("{what} did not converge: last change {change:e} after {evaluations} evaluations")]
+    NotConverged {
+        what: &'static str,
+        change: f64,
+        evaluations: usize,
+    },
+}
+
+/// Invalid model parameters.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ModelError {
+    /// A model parameter is NaN, infinite or out of its range.
+    #[error("invalid model parameter `{name}` = {value}: {reason}")]
+    InvalidParameter {
+        name: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
+}
+
+/// Any error of the crate.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum Error {
+    #[error(transparent)]
+    Numerics(#[from] NumericsError),
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// Reading or writing a file (config, data, report) failed.
+    #[error("file `{path}`: {message}")]
+    File { path: String, message: String },
+}
+
+/// Checks that `value` is finite and strictly positive.
+pub fn positive(name: &'static str, value: f64) -> Result<f64, ModelError> {
+    if !value.is_finite() {
+        return Err(ModelError::InvalidParameter {
+            name,
+            value,
+            reason: "must be finite",
+        });
+    }
+    if value <= 0.0 {
+        return Err(ModelError::InvalidParameter {
+            name,
+            value,
+            reason: "must be > 0",
+        });
+    }
+    Ok(value)
+}
+
+/// Checks that `value` is finite.
+pub fn finite(name: &'static str, value: f64) -> Result<f64, ModelError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ModelError::InvalidParameter {
+            name,
+            value,
+            reason: "must be finite",
+        })
+    }
+}
+
+/// Same as [`positive`], for numerical routines.
+pub fn positive_arg(name: &'static str, value: f64) -> Result<f64, NumericsError> {
+    if !value.is_finite() || value <= 0.0 {
+        return Err(NumericsError::InvalidArgument {
+            name,
+            value,
+            reason: "must be finite and > 0",
+        });
+    }
+    Ok(value)
+}

@@ -1,0 +1,29 @@
+//! # flapping_flight
+//!
+//! A numerical verification harness for Luca Schenato's thesis *Analysis and
+//! Control of Flapping Flight: from Biological to Robotic Insects* (UC Berkeley,
+//! 2003): the averaging theorems of chapter 4 as executable checks, each
+//! producing an [`Evidence`](evidence::Evidence) record.
+//!
+//! ## Module map (layers; each knows only those above it in this list)
+//! | module | layer | thesis |
+//! |---|---|---|
+//! | [`model`] | models: traits, the chapter-4 catalogue, Brockett's systems | §4.1–4.4 |
+//! | [`numerics`] | integration, periodic quadrature, periodic orbits, order fits | — |
+//! | [`averaging`] | averaged fields, trajectories, the two-timescale steady state `h_T` | (4.10), (4.14), Thm 4.4.2 |
+//! | [`theorems`] | one function per theorem bullet → `Evidence` | Thm 4.2.1–4.4.2, Lemma 4.2.1, 4.4.1 |
+//! | [`evidence`], [`report`] | the records and their table/JSON forms | — |
+//!
+//! Conventions: SI units, radians, `t` in seconds; a periodic field states its
+//! period `T` explicitly (a printed forcing `sin(t/T)` has period `2πT`).
+
+pub mod averaging;
+pub mod error;
+pub mod evidence;
+pub mod model;
+pub mod numerics;
+pub mod report;
+pub mod theorems;
+
+pub use error::{Error, ModelError, NumericsError};
+pub use evidence::{Evidence, Verdict};

@@ -1,0 +1,83 @@
+//! `flapping_flight verify`: run every check, print what was measured against
+//! what the theorem bounds, exit non-zero if any check fails.
+
+use clap::{Parser, Subcommand};
+use flapping_flight::evidence::Evidence;
+use flapping_flight::report;
+use flapping_flight::theorems;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(version, about = "Numerical verification of Schenato's flapping-flight thesis")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run every check and print the table of evidence.
+    Verify {
+        /// Also write the records as a JSON list to FILE.
+        #[arg(long, value_name = "FILE")]
+        json: Option<std::path::PathBuf>,
+        /// Run only groups whose name contains this text (e.g. "4.3").
+        #[arg(long)]
+        only: Option<String>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// List the check groups.
+    List,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::List => {
+            for g in theorems::chapter4() {
+                println!("{}", g.name);
+            }
+            ExitCode::SUCCESS
+        }
+        Command::Verify { json, only, quiet } => {
+            let groups: Vec<_> = theorems::chapter4()
+                .into_iter()
+                .filter(|g| only.as_ref().is_none_or(|o| g.name.contains(o.as_str())))
+                .collect();
+            let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(groups.len() as u64) };
+            bar.set_style(
+                ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}")
+                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            );
+            let mut records: Vec<Evidence> = Vec::new();
+            let mut errors = Vec::new();
+            for g in &groups {
+                bar.set_message(g.name);
+                match (g.run)() {
+                    Ok(r) => records.extend(r),
+                    Err(e) => errors.push(format!("{}: {e}", g.name)),
+                }
+                bar.inc(1);
+            }
+            bar.finish_and_clear();
+            print!("{}", report::table(&records));
+            for e in &errors {
+                eprintln!("error: {e}");
+            }
+            if let Some(path) = json {
+                if let Err(e) = std::fs::write(&path, report::json(&records)) {
+                    eprintln!("error: cannot write `{}`: {e}", path.display());
+                    return ExitCode::from(2);
+                }
+            }
+            if errors.is_empty() && records.iter().all(|e| e.passed()) {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::FAILURE
+            }
+        }
+    }
+}

@@ -1,0 +1,665 @@
+//! The systems of chapter 4, each with what is known about it in closed form.
+//!
+//! Readings of ambiguous prints, used everywhere in the crate:
+//! - A forcing printed `sin(t/T)` (Example 4.2.1, Example 4.4.1) has period `2πT`;
+//!   the sweeps vary the printed `T`, so "O(T)" is in the printed parameter.
+//! - In Examples 4.3.1, 4.3.2 and 4.4.1 the system is driven by the stroke
+//!   *rate* `u̇`; with `u = g(v, t/T)` we take `u̇ = ∂g/∂t` at frozen `v`, the
+//!   reading that gives the printed closed loop `2(1 − x)² cos²(2πt/T) − 1`.
+
+use super::{ControlSystem, Feedback, Parametrization, PeriodicField, VectorField};
+use crate::error::{ModelError, positive};
+use nalgebra::{SMatrix, SVector, Vector1, Vector2, Vector3};
+use std::f64::consts::PI;
+
+type V1 = Vector1<f64>;
+
+/// Example 4.1, eq. (4.1): `x' = −x + A sin(2πt/T)`, period `T`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ex41 {
+    pub amplitude: f64,
+    pub period: f64,
+}
+
+impl Ex41 {
+    pub fn new(amplitude: f64, period: f64) -> Result<Self, ModelError> {
+        Ok(Self {
+            amplitude: crate::error::finite("amplitude", amplitude)?,
+            period: positive("period", period)?,
+        })
+    }
+    fn omega(&self) -> f64 {
+        2.0 * PI / self.period
+    }
+    /// The solution as printed below (4.1): `e^{−t}x0 + a·A sin(2πt/T + φ)`,
+    /// `a = T/(2π√(1 + T²/4π²))`, `φ = atan(2π/T)`. Erratum E1: wrong.
+    pub fn printed_solution(&self, t: f64, x0: f64) -> f64 {
+        let w = self.omega();
+        let a = self.period / (2.0 * PI * (1.0 + self.period.powi(2) / (4.0 * PI * PI)).sqrt());
+        (-t).exp() * x0 + a * self.amplitude * (w * t + w.atan()).sin()
+    }
+    /// The `T`-periodic limit cycle `x_T(t) = A/√(1+ω²) sin(ωt − atan ω)`, `ω = 2π/T`.
+    pub fn limit_cycle(&self, t: f64) -> f64 {
+        let w = self.omega();
+        self.amplitude / (1.0 + w * w).sqrt() * (w * t - w.atan()).sin()
+    }
+    /// The exact solution `x(t) = e^{−t}(x0 − x_T(0)) + x_T(t)`.
+    pub fn solution(&self, t: f64, x0: f64) -> f64 {
+        (-t).exp() * (x0 - self.limit_cycle(0.0)) + self.limit_cycle(t)
+    }
+}
+
+impl VectorField<1> for Ex41 {
+    fn eval(&self, t: f64, x: &V1) -> V1 {
+        V1::new(-x[0] + self.amplitude * (self.omega() * t).sin())
+    }
+    fn jacobian(&self, _t: f64, _x: &V1) -> SMatrix<f64, 1, 1> {
+        SMatrix::<f64, 1, 1>::new(-1.0)
+    }
+}
+
+impl PeriodicField<1> for Ex41 {
+    fn period(&self) -> f64 {
+        self.period
+    }
+}
+
+/// Example 4.2.1: `x' = −2x sin²(t/T) + sin(t/T)`; period `2πT`; `f̄(x) = −x`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ex421 {
+    /// The printed `T` (the period is `2πT`).
+    pub t: f64,
+    /// Coefficient of the forcing `sin(t/T)`: 1 in the thesis, 0 for the unforced variant.
+    pub forcing: f64,
+    /// Coefficient of an added `x² sin(t/T)` term (0 in the thesis). With `forcing = 0`
+    /// this gives a nonlinear field with `f(0, t) = 0` and the same `f̄ = −x`, for bullet 4.
+    pub quadratic: f64,
+}
+
+impl Ex421 {
+    pub fn new(t: f64) -> Result<Self, ModelError> {
+        Ok(Self {
+            t: positive("T", t)?,
+            forcing: 1.0,
+            quadratic: 0.0,
+        })
+    }
+    /// `x' = −2x sin²(t/T) + x² sin(t/T)`: `f(0, t) = 0`, `f̄(x) = −x` (not in the thesis).
+    pub fn homogeneous(t: f64) -> Result<Self, ModelError> {
+        Ok(Self {
+            t: positive("T", t)?,
+            forcing: 0.0,
+            quadratic: 1.0,
+        })
+    }
+}
+
+impl VectorField<1> for Ex421 {
+    fn eval(&self, t: f64, x: &V1) -> V1 {
+        let s = (t / self.t).sin();
+        V1::new(-2.0 * x[0] * s * s + self.forcing * s + self.quadratic * x[0] * x[0] * s)
+    }
+    fn jacobian(&self, t: f64, x: &V1) -> SMatrix<f64, 1, 1> {
+        let s = (t / self.t).sin();
+        SMatrix::<f64, 1, 1>::new(-2.0 * s * s + 2.0 * self.quadratic * x[0] * s)
+    }
+}
+
+impl PeriodicField<1> for Ex421 {
+    fn period(&self) -> f64 {
+        2.0 * PI * self.t
+    }
+}
+
+/// `x' = 2w² − 1` with `w = u̇` the stroke rate: eq. (4.16), the vertical dynamics of hover.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StrokeRateSystem;
+
+impl ControlSystem<1, 1> for StrokeRateSystem {
+    fn eval(&self, _x: &V1, w: &V1) -> V1 {
+        V1::new(2.0 * w[0] * w[0] - 1.0)
+    }
+}
+
+/// Example 4.3.1: `u = v sin(2πt/T)`; yields the rate `u̇ = v(2π/T) cos(2πt/T)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SineStroke {
+    pub period: f64,
+}
+
+impl SineStroke {
+    pub fn new(period: f64) -> Result<Self, ModelError> {
+        Ok(Self {
+            period: positive("period", period)?,
+        })
+    }
+    /// The stroke position `u = v sin(2πt/T)` (for plots and input sizes).
+    pub fn position(&self, v: f64, t: f64) -> f64 {
+        v * (2.0 * PI * t / self.period).sin()
+    }
+}
+
+impl Parametrization<1, 1> for SineStroke {
+    fn period(&self) -> f64 {
+        self.period
+    }
+    fn eval(&self, v: &V1, t: f64) -> V1 {
+        let w = 2.0 * PI / self.period;
+        V1::new(v[0] * w * (w * t).cos())
+    }
+}
+
+/// Example 4.3.2: the sawtooth `u = v(4t/T − 1)` then `v(1 − 4(t − T/2)/T)`; rate `±4v/T`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SawtoothStroke {
+    pub period: f64,
+}
+
+impl SawtoothStroke {
+    pub fn new(period: f64) -> Result<Self, ModelError> {
+        Ok(Self {
+            period: positive("period", period)?,
+        })
+    }
+}
+
+impl Parametrization<1, 1> for SawtoothStroke {
+    fn period(&self) -> f64 {
+        self.period
+    }
+    fn eval(&self, v: &V1, t: f64) -> V1 {
+        let s = (t / self.period).rem_euclid(1.0);
+        let sign = if s < 0.5 { 1.0 } else { -1.0 };
+        V1::new(sign * 4.0 * v[0] / self.period)
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        vec![0.5]
+    }
+}
+
+/// `v = c(1 − x)`: the feedbacks of Examples 4.3.1 (`c = T/2π`) and 4.3.2 (`c = T/(4√2)`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AffineFeedback {
+    pub gain: f64,
+}
+
+impl Feedback<1, 1> for AffineFeedback {
+    fn eval(&self, x: &V1) -> V1 {
+        V1::new(self.gain * (1.0 - x[0]))
+    }
+}
+
+/// The closed loop of Example 4.3.1, eq. (4.18).
+pub type Ex431 = super::closed_loop::ClosedLoop<StrokeRateSystem, SineStroke, AffineFeedback, 1, 1>;
+/// The closed loop of Example 4.3.2.
+pub type Ex432 = super::closed_loop::ClosedLoop<StrokeRateSystem, SawtoothStroke, AffineFeedback, 1, 1>;
+
+/// Example 4.3.1 at period `T`: closed loop `x' = 2(1 − x)² cos²(2πt/T) − 1`.
+pub fn ex_4_3_1(period: f64) -> Result<Ex431, ModelError> {
+    Ok(Ex431::new(
+        StrokeRateSystem,
+        SineStroke::new(period)?,
+        AffineFeedback {
+            gain: period / (2.0 * PI),
+        },
+    ))
+}
+
+/// Example 4.3.2 at period `T`: closed loop `x' = (1 − x)² − 1` at every `t`.
+pub fn ex_4_3_2(period: f64) -> Result<Ex432, ModelError> {
+    Ok(Ex432::new(
+        StrokeRateSystem,
+        SawtoothStroke::new(period)?,
+        AffineFeedback {
+            gain: period / (4.0 * 2f64.sqrt()),
+        },
+    ))
+}
+
+/// The averaged closed loop of Examples 4.3.1 and 4.3.2 (and (4.45)): `x' = (1 − x)² − 1`.
+pub fn averaged_stroke_loop(x: f64) -> f64 {
+    (1.0 - x).powi(2) - 1.0
+}
+
+/// Example 4.3.3, eq. (4.19): `x' = u`, `y' = u³`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CubicPair;
+
+impl ControlSystem<2, 1> for CubicPair {
+    fn eval(&self, _x: &Vector2<f64>, u: &V1) -> Vector2<f64> {
+        Vector2::new(u[0], u[0].powi(3))
+    }
+}
+
+/// The PWM input (4.20): `u = v₁` on `[kT, kT + ρT)`, `u = −v₂` on the rest; ρ = 0.75 in the thesis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pwm {
+    pub period: f64,
+    pub duty: f64,
+}
+
+impl Pwm {
+    /// Errors on a non-positive period or a duty outside (0, 1) or equal to 1/2
+    /// (where the map (4.22)–(4.23) degenerates: its cubic loses its leading term).
+    pub fn new(period: f64, duty: f64) -> Result<Self, ModelError> {
+        if !(duty.is_finite() && duty > 0.0 && duty < 1.0 && (duty - 0.5).abs() > 1e-9) {
+            return Err(ModelError::InvalidParameter {
+                name: "duty",
+                value: duty,
+                reason: "must lie in (0, 1) and differ from 1/2",
+            });
+        }
+        Ok(Self {
+            period: positive("period", period)?,
+            duty,
+        })
+    }
+
+    /// The averaged input map φ of (4.22)–(4.23): `V₁ = ρv₁ − (1−ρ)v₂`, `V₂ = ρv₁³ − (1−ρ)v₂³`.
+    pub fn phi(&self, v: &Vector2<f64>) -> Vector2<f64> {
+        let (a, b) = (self.duty, 1.0 - self.duty);
+        Vector2::new(a * v[0] - b * v[1], a * v[0].powi(3) - b * v[1].powi(3))
+    }
+
+    /// All real preimages `(v₁, v₂)` of `(V₁, V₂)` under φ (one to three).
+    ///
+    /// Substituting `v₂ = (ρv₁ − V₁)/(1 − ρ)` into (4.23) gives a cubic in `v₁`
+    /// (for ρ = 3/4: `−6v₁³ + 27V₁v₁² − 36V₁²v₁ + 16V₁³ − V₂ = 0`), solved by
+    /// Cardano/trigonometric formulas and polished by Newton.
+    pub fn preimages(&self, big_v: &Vector2<f64>) -> Vec<Vector2<f64>> {
+        let (a, b) = (self.duty, 1.0 - self.duty);
+        let (v1, v2) = (big_v[0], big_v[1]);
+        let b2 = b * b;
+        let c3 = a - a.powi(3) / b2;
+        let c2 = 3.0 * a * a * v1 / b2;
+        let c1 = -3.0 * a * v1 * v1 / b2;
+        let c0 = v1.powi(3) / b2 - v2;
+        real_cubic_roots(c3, c2, c1, c0)
+            .into_iter()
+            .map(|r| Vector2::new(r, (a * r - v1) / b))
+            .collect()
+    }
+
+    /// φ⁻¹ with the tie-break rule: of the real preimages, the one with the smallest
+    /// input amplitude `max(|v₁|, |v₂|)`; equal amplitudes go to the larger `v₁`.
+    /// (Minimal actuator effort; deterministic.)
+    pub fn inverse(&self, big_v: &Vector2<f64>) -> Vector2<f64> {
+        let mut best: Option<(f64, Vector2<f64>)> = None;
+        for p in self.preimages(big_v) {
+            let amp = p[0].abs().max(p[1].abs());
+            let better = match best {
+                None => true,
+                Some((ba, bp)) => amp < ba - 1e-14 * ba.max(1.0) || ((amp - ba).abs() <= 1e-14 * ba.max(1.0) && p[0] > bp[0]),
+            };
+            if better {
+                best = Some((amp, p));
+            }
+        }
+        best.map(|b| b.1).unwrap_or_else(Vector2::zeros)
+    }
+}
+
+impl Parametrization<2, 1> for Pwm {
+    fn period(&self) -> f64 {
+        self.period
+    }
+    fn eval(&self, v: &Vector2<f64>, t: f64) -> V1 {
+        let s = (t / self.period).rem_euclid(1.0);
+        V1::new(if s < self.duty { v[0] } else { -v[1] })
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        vec![self.duty]
+    }
+}
+
+/// Real roots of `c3 x³ + c2 x² + c1 x + c0` (c3 ≠ 0), ascending, Newton-polished.
+pub fn real_cubic_roots(c3: f64, c2: f64, c1: f64, c0: f64) -> Vec<f64> {
+    let (a, b, c) = (c2 / c3, c1 / c3, c0 / c3);
+    // Depressed cubic t³ + p t + q with x = t − a/3.
+    let p = b - a * a / 3.0;
+    let q = 2.0 * a.powi(3) / 27.0 - a * b / 3.0 + c;
+    let disc = (q / 2.0).powi(2) + (p / 3.0).powi(3);
+    let shift = -a / 3.0;
+    let mut roots = if disc > 0.0 {
+        let s = disc.sqrt();
+        vec![(-q / 2.0 + s).cbrt() + (-q / 2.0 - s).cbrt() + shift]
+    } else if p == 0.0 {
+        vec![shift]
+    } else {
+        let r = 2.0 * (-p / 3.0).sqrt();
+        let arg = (3.0 * q / (p * r)).clamp(-1.0, 1.0);
+        let theta = arg.acos() / 3.0;
+        (0..3)
+            .map(|k| r * (theta - 2.0 * PI * k as f64 / 3.0).cos() + shift)
+            .collect()
+    };
+    for x in roots.iter_mut() {
+        for _ in 0..3 {
+            let f = ((c3 * *x + c2) * *x + c1) * *x + c0;
+            let df = (3.0 * c3 * *x + 2.0 * c2) * *x + c1;
+            if df != 0.0 && (f / df).is_finite() {
+                *x -= f / df;
+            }
+        }
+    }
+    roots.sort_by(f64::total_cmp);
+    roots.dedup_by(|x, y| (*x - *y).abs() <= 1e-12 * (1.0 + y.abs()));
+    roots
+}
+
+/// The feedback of (4.25)–(4.26): `(v₁, v₂) = φ⁻¹(−x, −y)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PwmInverseFeedback {
+    pub pwm: Pwm,
+}
+
+impl Feedback<2, 2> for PwmInverseFeedback {
+    fn eval(&self, x: &Vector2<f64>) -> Vector2<f64> {
+        self.pwm.inverse(&Vector2::new(-x[0], -x[1]))
+    }
+}
+
+/// The closed loop (4.26) of Example 4.3.3.
+pub type Ex433 = super::closed_loop::ClosedLoop<CubicPair, Pwm, PwmInverseFeedback, 1, 2>;
+
+/// Example 4.3.3 at PWM period `T`, duty 0.75.
+pub fn ex_4_3_3(period: f64) -> Result<Ex433, ModelError> {
+    let pwm = Pwm::new(period, 0.75)?;
+    Ok(Ex433::new(CubicPair, pwm, PwmInverseFeedback { pwm }))
+}
+
+/// Figure-eight tracking, (4.26) with (4.27): `V = −(x − sin 2πt, y − sin 4πt)`.
+/// Not periodic in `T` (the reference has period 1 s); integrate with `Schedule::of_pwm`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ex433Tracking {
+    pub pwm: Pwm,
+}
+
+impl Ex433Tracking {
+    pub fn new(period: f64) -> Result<Self, ModelError> {
+        Ok(Self {
+            pwm: Pwm::new(period, 0.75)?,
+        })
+    }
+    /// The reference `(sin 2πt, sin 4πt)`.
+    pub fn reference(t: f64) -> Vector2<f64> {
+        Vector2::new((2.0 * PI * t).sin(), (4.0 * PI * t).sin())
+    }
+}
+
+impl Ex433Tracking {
+    /// The tracking loop with `v` updated at each period start `kT` and held over the
+    /// period (zero-order hold, a wingbeat-by-wingbeat update). Within a period `u`
+    /// is piecewise constant, so the state is piecewise linear and is computed exactly.
+    ///
+    /// Why not continuous-time: φ⁻¹ has no continuous selection where the cubic has
+    /// three real roots, so the continuous loop can slide along the switching curve
+    /// (Filippov chattering) while following the figure eight, and the integrator stalls.
+    /// `times` must be non-decreasing and ≥ 0.
+    pub fn simulate_sampled(&self, x0: &Vector2<f64>, times: &[f64]) -> Vec<Vector2<f64>> {
+        let t_per = self.pwm.period;
+        let mut out = Vec::with_capacity(times.len());
+        let mut x = *x0;
+        let mut k = 0u64;
+        let mut idx = 0;
+        while idx < times.len() {
+            let tk = k as f64 * t_per;
+            let v = self.pwm.inverse(&-(x - Self::reference(tk)));
+            let (u1, u2) = (v[0], -v[1]);
+            let t_switch = tk + self.pwm.duty * t_per;
+            let t_end = tk + t_per;
+            let at = |t: f64, x: &Vector2<f64>| -> Vector2<f64> {
+                let d1 = (t.min(t_switch) - tk).max(0.0);
+                let d2 = (t - t_switch).max(0.0);
+                x + Vector2::new(u1 * d1 + u2 * d2, u1.powi(3) * d1 + u2.powi(3) * d2)
+            };
+            while idx < times.len() && times[idx] <= t_end {
+                out.push(at(times[idx], &x));
+                idx += 1;
+            }
+            x = at(t_end, &x);
+            k += 1;
+        }
+        out
+    }
+}
+
+impl VectorField<2> for Ex433Tracking {
+    fn eval(&self, t: f64, x: &Vector2<f64>) -> Vector2<f64> {
+        let big_v = -(x - Self::reference(t));
+        let v = self.pwm.inverse(&big_v);
+        let u = self.pwm.eval(&v, t)[0];
+        Vector2::new(u, u.powi(3))
+    }
+}
+
+/// The averaged tracking loop `x̄' = −(x̄ − sin 2πt)`, `ȳ' = −(ȳ − sin 4πt)` (4.24), (4.27).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Ex433TrackingAveraged;
+
+impl VectorField<2> for Ex433TrackingAveraged {
+    fn eval(&self, t: f64, x: &Vector2<f64>) -> Vector2<f64> {
+        -(x - Ex433Tracking::reference(t))
+    }
+}
+
+/// Example 4.4.1, eq. (4.42): `x' = 2z² − 1`, `εz' = −z + (√(ε²+T²)/T)(1 − x) sin(t/T)`.
+/// State `(x, z)`; period `2πT`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ex441 {
+    pub eps: f64,
+    pub t: f64,
+}
+
+impl Ex441 {
+    pub fn new(eps: f64, t: f64) -> Result<Self, ModelError> {
+        Ok(Self {
+            eps: positive("eps", eps)?,
+            t: positive("T", t)?,
+        })
+    }
+    /// `φ = atan(ε/T)`.
+    pub fn phase_lag(&self) -> f64 {
+        (self.eps / self.t).atan()
+    }
+    /// The gain `√(ε²+T²)/T` of `l(x) = gain·(1 − x)`.
+    pub fn gain(&self) -> f64 {
+        (self.eps * self.eps + self.t * self.t).sqrt() / self.t
+    }
+    /// `h_T(l(x), t) = (1 − x) sin(t/T − φ)`: the steady state of the fast system (4.43).
+    pub fn slow_manifold(&self, x: f64, t: f64) -> f64 {
+        (1.0 - x) * (t / self.t - self.phase_lag()).sin()
+    }
+}
+
+impl VectorField<2> for Ex441 {
+    fn eval(&self, t: f64, s: &Vector2<f64>) -> Vector2<f64> {
+        let (x, z) = (s[0], s[1]);
+        Vector2::new(
+            2.0 * z * z - 1.0,
+            (-z + self.gain() * (1.0 - x) * (t / self.t).sin()) / self.eps,
+        )
+    }
+    fn jacobian(&self, t: f64, s: &Vector2<f64>) -> SMatrix<f64, 2, 2> {
+        SMatrix::<f64, 2, 2>::new(
+            0.0,
+            4.0 * s[1],
+            -self.gain() * (t / self.t).sin() / self.eps,
+            -1.0 / self.eps,
+        )
+    }
+}
+
+impl PeriodicField<2> for Ex441 {
+    fn period(&self) -> f64 {
+        2.0 * PI * self.t
+    }
+}
+
+/// (4.43): `x' = 2(1 − x)² sin²(t/T − φ) − 1`, the fast system at its steady state (small ε).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ex441SmallEps(pub Ex441);
+
+impl VectorField<1> for Ex441SmallEps {
+    fn eval(&self, t: f64, x: &V1) -> V1 {
+        let z = self.0.slow_manifold(x[0], t);
+        V1::new(2.0 * z * z - 1.0)
+    }
+}
+
+impl PeriodicField<1> for Ex441SmallEps {
+    fn period(&self) -> f64 {
+        2.0 * PI * self.0.t
+    }
+}
+
+/// (4.44): `x' = (1 − x)² + 2y² − 1`, `y' = −y/ε + 2(1 − x)y` with `y = z − h_T(l(x), t)` (small T).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ex441SmallT(pub Ex441);
+
+impl VectorField<2> for Ex441SmallT {
+    fn eval(&self, _t: f64, s: &Vector2<f64>) -> Vector2<f64> {
+        let (x, y) = (s[0], s[1]);
+        Vector2::new(
+            (1.0 - x).powi(2) + 2.0 * y * y - 1.0,
+            -y / self.0.eps + 2.0 * (1.0 - x) * y,
+        )
+    }
+}
+
+/// A perturbed autonomous system for Theorem 4.4.1 (not in the thesis):
+/// `x' = −x + y + x²`, `εy' = −y + ε p(x, y)` with `p = c + x y + y²`.
+/// `A_x = −1`, `A_y = −1`; `p(0, 0) = c`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perturbed441 {
+    pub eps: f64,
+    pub c: f64,
+}
+
+impl VectorField<2> for Perturbed441 {
+    fn eval(&self, _t: f64, s: &Vector2<f64>) -> Vector2<f64> {
+        let (x, y) = (s[0], s[1]);
+        let p = self.c + x * y + y * y;
+        Vector2::new(-x + y + x * x, (-y + self.eps * p) / self.eps)
+    }
+}
+
+/// A two-timescale system for Theorem 4.4.2 whose `p̄(0, 0) ≠ 0` (not in the thesis):
+/// `x' = −x + z`, `εz' = −z + (1 − x) sin(t/T)`; period `2πT`.
+/// Here `h_T(x, t) = (1 − x) a sin(t/T − φ)`, `a = T/√(T²+ε²)`, `f̄_T(x) = −x`
+/// and `p̄(0, 0) = a²/2`, so the orbit's centre moves by `O(ε)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Offset442 {
+    pub eps: f64,
+    pub t: f64,
+}
+
+impl Offset442 {
+    pub fn new(eps: f64, t: f64) -> Result<Self, ModelError> {
+        Ok(Self {
+            eps: positive("eps", eps)?,
+            t: positive("T", t)?,
+        })
+    }
+    /// `a = T/√(T²+ε²)`.
+    pub fn gain(&self) -> f64 {
+        self.t / (self.t * self.t + self.eps * self.eps).sqrt()
+    }
+    /// `h_T(x, t)`.
+    pub fn steady_state(&self, x: f64, t: f64) -> f64 {
+        (1.0 - x) * self.gain() * (t / self.t - (self.eps / self.t).atan()).sin()
+    }
+}
+
+impl VectorField<2> for Offset442 {
+    fn eval(&self, t: f64, s: &Vector2<f64>) -> Vector2<f64> {
+        Vector2::new(-s[0] + s[1], (-s[1] + (1.0 - s[0]) * (t / self.t).sin()) / self.eps)
+    }
+}
+
+impl PeriodicField<2> for Offset442 {
+    fn period(&self) -> f64 {
+        2.0 * PI * self.t
+    }
+}
+
+/// Example 4.4.2: `x' = 2ż² − 1`, `m z'' = −b ż − k z + v`, `v = (1/(ωA))(1 − x) sin ωt`
+/// with `A = |1/(m(jω)² + b jω + k)|`. State `(x, z, ż)`; period `2π/ω`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ex442 {
+    pub m: f64,
+    pub b: f64,
+    pub k: f64,
+    pub omega: f64,
+}
+
+impl Ex442 {
+    /// Driven at resonance, `ω = ω₀ = √(k/m)`.
+    pub fn at_resonance(m: f64, b: f64, k: f64) -> Result<Self, ModelError> {
+        let (m, b, k) = (positive("m", m)?, positive("b", b)?, positive("k", k)?);
+        Ok(Self {
+            m,
+            b,
+            k,
+            omega: (k / m).sqrt(),
+        })
+    }
+    /// From `(Q, ω₀, m)`: `k = mω₀²`, `b = mω₀/Q`.
+    pub fn from_q(q: f64, omega0: f64, m: f64) -> Result<Self, ModelError> {
+        let (q, w, m) = (positive("Q", q)?, positive("omega0", omega0)?, positive("m", m)?);
+        Self::at_resonance(m, m * w / q, m * w * w)
+    }
+    pub fn q(&self) -> f64 {
+        (self.m * self.k).sqrt() / self.b
+    }
+    pub fn omega0(&self) -> f64 {
+        (self.k / self.m).sqrt()
+    }
+    /// `|T(jω)|`.
+    pub fn magnitude(&self) -> f64 {
+        let w = self.omega;
+        1.0 / ((self.k - self.m * w * w).powi(2) + (self.b * w).powi(2)).sqrt()
+    }
+    /// `M = 1/(ωA)`: the input amplitude per unit `(1 − x)`; `= b` at resonance.
+    pub fn input_gain(&self) -> f64 {
+        1.0 / (self.omega * self.magnitude())
+    }
+    /// `τ_c = 2Q/ω₀ = 2m/b`.
+    pub fn tau_c(&self) -> f64 {
+        2.0 * self.m / self.b
+    }
+    /// The input `v(x, t)`.
+    pub fn input(&self, x: f64, t: f64) -> f64 {
+        self.input_gain() * (1.0 - x) * (self.omega * t).sin()
+    }
+}
+
+impl VectorField<3> for Ex442 {
+    fn eval(&self, t: f64, s: &Vector3<f64>) -> Vector3<f64> {
+        let (x, z, zd) = (s[0], s[1], s[2]);
+        Vector3::new(
+            2.0 * zd * zd - 1.0,
+            zd,
+            (-self.b * zd - self.k * z + self.input(x, t)) / self.m,
+        )
+    }
+    fn jacobian(&self, t: f64, s: &Vector3<f64>) -> SMatrix<f64, 3, 3> {
+        let dv = -self.input_gain() * (self.omega * t).sin();
+        SMatrix::<f64, 3, 3>::new(
+            0.0, 0.0, 4.0 * s[2],
+            0.0, 0.0, 1.0,
+            dv / self.m, -self.k / self.m, -self.b / self.m,
+        )
+    }
+}
+
+impl PeriodicField<3> for Ex442 {
+    fn period(&self) -> f64 {
+        2.0 * PI / self.omega
+    }
+}
+
+/// A periodic field given its state dimension, for tests of generic code.
+pub fn as_vector<const N: usize>(x: [f64; N]) -> SVector<f64, N> {
+    SVector::<f64, N>::from(x)
+}

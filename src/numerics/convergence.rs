@@ -1,0 +1,164 @@
+//! Convergence studies: orders by slope over a sweep, not by one point.
+//!
+//! From values `e_i` measured at parameters `T_i` we fit `e ≈ k·T^p` by least
+//! squares on `(ln T, ln e)` and report the RMS residual of that line, so a
+//! check can tell a clean order from noise, and the local slopes between
+//! successive points, so a reader sees where the asymptotic regime begins.
+
+use crate::error::NumericsError;
+use serde::Serialize;
+
+/// A validated sweep of a small positive parameter (a period `T`, a ratio `ε`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sweep {
+    values: Vec<f64>,
+}
+
+impl Sweep {
+    /// At least 3 values, all finite and > 0, strictly decreasing or increasing.
+    pub fn new(values: Vec<f64>) -> Result<Self, NumericsError> {
+        if values.len() < 3 {
+            return Err(NumericsError::TooFewPoints {
+                what: "sweep",
+                need: 3,
+                got: values.len(),
+            });
+        }
+        for &v in &values {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(NumericsError::InvalidArgument {
+                    name: "sweep value",
+                    value: v,
+                    reason: "must be finite and > 0",
+                });
+            }
+        }
+        let inc = values.windows(2).all(|w| w[1] > w[0]);
+        let dec = values.windows(2).all(|w| w[1] < w[0]);
+        if !(inc || dec) {
+            return Err(NumericsError::InvalidArgument {
+                name: "sweep",
+                value: values[1],
+                reason: "values must be strictly monotone",
+            });
+        }
+        Ok(Self { values })
+    }
+
+    /// `start, start·ratio, …` (n values).
+    pub fn geometric(start: f64, ratio: f64, n: usize) -> Result<Self, NumericsError> {
+        if !(ratio.is_finite() && ratio > 0.0 && ratio != 1.0) {
+            return Err(NumericsError::InvalidArgument {
+                name: "ratio",
+                value: ratio,
+                reason: "must be finite, > 0 and ≠ 1",
+            });
+        }
+        Self::new((0..n).map(|k| start * ratio.powi(k as i32)).collect())
+    }
+
+    /// `2^-k` for k in `k_min..=k_max`, largest first.
+    pub fn dyadic(k_min: i32, k_max: i32) -> Result<Self, NumericsError> {
+        Self::new((k_min..=k_max).map(|k| 2f64.powi(-k)).collect())
+    }
+
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// max / min of the sweep.
+    pub fn span(&self) -> f64 {
+        let max = self.values.iter().copied().fold(f64::MIN, f64::max);
+        let min = self.values.iter().copied().fold(f64::MAX, f64::min);
+        max / min
+    }
+}
+
+/// `e ≈ k·T^p` fitted on log–log axes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PowerLawFit {
+    /// The fitted order `p`.
+    pub order: f64,
+    /// The fitted constant `k`.
+    pub constant: f64,
+    /// RMS of the residuals of `ln e` about the line (0 for an exact power law).
+    pub rms_log_residual: f64,
+    /// `ln(e_{i+1}/e_i) / ln(T_{i+1}/T_i)` between successive points.
+    pub local_slopes: Vec<f64>,
+    /// `max_i e_i / T_i^p`: the constant that bounds every point.
+    pub max_constant: f64,
+}
+
+/// Least-squares fit of `ln e = ln k + p ln T`.
+pub fn fit_power_law(params: &[f64], values: &[f64]) -> Result<PowerLawFit, NumericsError> {
+    if params.len() != values.len() {
+        return Err(NumericsError::InvalidArgument {
+            name: "values",
+            value: values.len() as f64,
+            reason: "must have as many entries as the parameters",
+        });
+    }
+    if params.len() < 3 {
+        return Err(NumericsError::TooFewPoints {
+            what: "power-law fit",
+            need: 3,
+            got: params.len(),
+        });
+    }
+    for (&t, &e) in params.iter().zip(values) {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(NumericsError::InvalidArgument {
+                name: "parameter",
+                value: t,
+                reason: "must be finite and > 0 for a log-log fit",
+            });
+        }
+        if !(e.is_finite() && e > 0.0) {
+            return Err(NumericsError::InvalidArgument {
+                name: "value",
+                value: e,
+                reason: "must be finite and > 0 for a log-log fit",
+            });
+        }
+    }
+    let n = params.len() as f64;
+    let lx: Vec<f64> = params.iter().map(|t| t.ln()).collect();
+    let ly: Vec<f64> = values.iter().map(|e| e.ln()).collect();
+    let mx = lx.iter().sum::<f64>() / n;
+    let my = ly.iter().sum::<f64>() / n;
+    let sxx: f64 = lx.iter().map(|x| (x - mx).powi(2)).sum();
+    if sxx <= 0.0 {
+        return Err(NumericsError::Singular {
+            context: "power-law fit (all parameters equal)",
+            rank: 1,
+            need: 2,
+        });
+    }
+    let sxy: f64 = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let p = sxy / sxx;
+    let lnk = my - p * mx;
+    let rms = (lx
+        .iter()
+        .zip(&ly)
+        .map(|(x, y)| (y - lnk - p * x).powi(2))
+        .sum::<f64>()
+        / n)
+        .sqrt();
+    let local_slopes = lx
+        .windows(2)
+        .zip(ly.windows(2))
+        .map(|(x, y)| (y[1] - y[0]) / (x[1] - x[0]))
+        .collect();
+    let max_constant = params
+        .iter()
+        .zip(values)
+        .map(|(t, e)| e / t.powf(p))
+        .fold(0.0, f64::max);
+    Ok(PowerLawFit {
+        order: p,
+        constant: lnk.exp(),
+        rms_log_residual: rms,
+        local_slopes,
+        max_constant,
+    })
+}

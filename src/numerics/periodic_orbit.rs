@@ -1,0 +1,205 @@
+//! Periodic orbits of `T`-periodic systems by Newton shooting on the period map.
+//!
+//! The period map is `P(x0) = φ(t0 + T; t0, x0)`; a `T`-periodic solution is a
+//! fixed point `P(x*) = x*`. Newton's step solves `(M − I) δ = −(P(x) − x)`
+//! with the monodromy `M = ∂P/∂x0` from the variational equations. The
+//! eigenvalues of `M` at the fixed point are the Floquet multipliers: the
+//! orbit is locally exponentially stable iff all lie strictly inside the unit circle.
+
+use super::integrate::{IntegratorOptions, Schedule, flow_with_sensitivity, grid, sample};
+use crate::error::NumericsError;
+use crate::model::PeriodicField;
+use nalgebra::{Complex, DMatrix, SMatrix, SVector};
+
+/// Options of the shooting method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShootingOptions {
+    /// Converged when `‖P(x) − x‖∞ ≤ tol·(1 + ‖x‖∞)`.
+    pub tol: f64,
+    pub max_iterations: usize,
+    pub integrator: IntegratorOptions,
+    /// Samples per period for the orbit's amplitude (sup norm), on top of the switching phases.
+    pub samples_per_period: usize,
+    /// Phase of the section: shooting starts at `t0 = phase·T`.
+    pub phase: f64,
+}
+
+impl Default for ShootingOptions {
+    /// `tol = 1e-10`: ten times above the integrator's `rtol`, so the fixed point is
+    /// resolved as far as the period map itself is.
+    fn default() -> Self {
+        Self {
+            tol: 1e-10,
+            max_iterations: 40,
+            integrator: IntegratorOptions::default(),
+            samples_per_period: 256,
+            phase: 0.0,
+        }
+    }
+}
+
+/// A `T`-periodic solution and what is known about it.
+#[derive(Debug, Clone)]
+pub struct PeriodicOrbit<const N: usize> {
+    /// The orbit's state at the section `t0`.
+    pub x0: SVector<f64, N>,
+    pub t0: f64,
+    pub period: f64,
+    /// `∂P/∂x0` at the fixed point.
+    pub monodromy: SMatrix<f64, N, N>,
+    /// Eigenvalues of the monodromy.
+    pub multipliers: Vec<Complex<f64>>,
+    /// Newton iterations used.
+    pub iterations: usize,
+    /// Final `‖P(x) − x‖∞`.
+    pub residual: f64,
+    /// The orbit sampled at `times` over one period (both ends included).
+    pub times: Vec<f64>,
+    pub samples: Vec<SVector<f64, N>>,
+}
+
+impl<const N: usize> PeriodicOrbit<N> {
+    /// Largest modulus of the Floquet multipliers.
+    pub fn spectral_radius(&self) -> f64 {
+        self.multipliers.iter().map(|z| z.norm()).fold(0.0, f64::max)
+    }
+
+    /// `sup_t ‖x_T(t) − center‖₂` over the sampled period (the orbit's size about `center`).
+    pub fn amplitude_about(&self, center: &SVector<f64, N>) -> f64 {
+        self.samples
+            .iter()
+            .map(|x| (x - center).norm())
+            .fold(0.0, f64::max)
+    }
+
+    /// `sup_t ‖x_T(t)‖₂`: the size of the limit cycle about the origin (Lemma 4.2.1, bullet 3).
+    pub fn amplitude(&self) -> f64 {
+        self.amplitude_about(&SVector::zeros())
+    }
+
+    /// Peak-to-peak size of component `i` over the period (the ripple).
+    pub fn ripple(&self, i: usize) -> f64 {
+        let (lo, hi) = self
+            .samples
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                (lo.min(x[i]), hi.max(x[i]))
+            });
+        hi - lo
+    }
+
+    /// Mean of the orbit over the period (trapezoid over the samples).
+    pub fn mean(&self) -> SVector<f64, N> {
+        let n = self.samples.len();
+        let mut acc = SVector::<f64, N>::zeros();
+        for k in 0..n - 1 {
+            acc += (self.samples[k] + self.samples[k + 1]) * (0.5 * (self.times[k + 1] - self.times[k]));
+        }
+        acc / self.period
+    }
+
+    /// Slowest exponential rate of approach, `−ln ρ(M)/T` (1/s).
+    pub fn decay_rate(&self) -> f64 {
+        -self.spectral_radius().ln() / self.period
+    }
+}
+
+/// Eigenvalues of a small square matrix (Schur decomposition), sorted by decreasing modulus.
+pub fn eigenvalues<const N: usize>(m: &SMatrix<f64, N, N>) -> Vec<Complex<f64>> {
+    let d = DMatrix::from_column_slice(N, N, m.as_slice());
+    let mut ev: Vec<Complex<f64>> = d.complex_eigenvalues().iter().copied().collect();
+    ev.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(b.im.total_cmp(&a.im)));
+    ev
+}
+
+/// Solves `a x = b` for a small square system (LU with partial pivoting);
+/// `None` if `a` is singular to working precision.
+pub fn solve<const N: usize>(a: &SMatrix<f64, N, N>, b: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+    let d = DMatrix::from_column_slice(N, N, a.as_slice());
+    let rhs = nalgebra::DVector::from_column_slice(b.as_slice());
+    let x = d.lu().solve(&rhs)?;
+    if x.iter().all(|v| v.is_finite()) {
+        Some(SVector::<f64, N>::from_column_slice(x.as_slice()))
+    } else {
+        None
+    }
+}
+
+/// Finds the `T`-periodic orbit of `f` near `guess` by Newton shooting.
+///
+/// Steps are damped (halved up to 20 times) when the residual would grow, so
+/// guesses anywhere in the basin of a stable orbit converge.
+pub fn find_periodic_orbit<const N: usize, F: PeriodicField<N>>(
+    f: &F,
+    guess: &SVector<f64, N>,
+    opts: &ShootingOptions,
+) -> Result<PeriodicOrbit<N>, NumericsError> {
+    let schedule = Schedule::of(f)?;
+    let period = schedule.period();
+    let t0 = opts.phase * period;
+    let t1 = t0 + period;
+    let o = &opts.integrator;
+    let mut x = *guess;
+    let (mut px, mut m) = flow_with_sensitivity(f, &schedule, t0, &x, t1, o)?;
+    let mut r = px - x;
+    let mut res = r.amax();
+    let mut it = 0;
+    while res > opts.tol * (1.0 + x.amax()) {
+        if it >= opts.max_iterations {
+            return Err(NumericsError::NewtonDidNotConverge {
+                iterations: it,
+                residual: res,
+            });
+        }
+        it += 1;
+        let a = m - SMatrix::<f64, N, N>::identity();
+        let delta = solve(&a, &(-r)).ok_or(NumericsError::Singular {
+            context: "Newton shooting (M − I is singular: a multiplier equals 1)",
+            rank: N.saturating_sub(1),
+            need: N,
+        })?;
+        let mut lambda = 1.0;
+        let mut accepted = false;
+        for _ in 0..20 {
+            let xt = x + delta * lambda;
+            if let Ok((pxt, mt)) = flow_with_sensitivity(f, &schedule, t0, &xt, t1, o) {
+                let rt = pxt - xt;
+                if rt.amax() < res || lambda < 1e-5 {
+                    x = xt;
+                    px = pxt;
+                    m = mt;
+                    r = rt;
+                    res = rt.amax();
+                    accepted = true;
+                    break;
+                }
+            }
+            lambda *= 0.5;
+        }
+        if !accepted {
+            return Err(NumericsError::NewtonDidNotConverge {
+                iterations: it,
+                residual: res,
+            });
+        }
+    }
+    let _ = px;
+    let mut times = grid(t0, t1, opts.samples_per_period.max(8));
+    for &s in schedule.phases() {
+        times.push(t0 + s * period);
+    }
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    let samples = sample(f, &schedule, t0, &x, &times, o)?;
+    Ok(PeriodicOrbit {
+        x0: x,
+        t0,
+        period,
+        monodromy: m,
+        multipliers: eigenvalues(&m),
+        iterations: it,
+        residual: res,
+        times,
+        samples,
+    })
+}

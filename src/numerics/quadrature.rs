@@ -1,0 +1,184 @@
+//! The mean of a `T`-periodic function over one period.
+//!
+//! For a smooth periodic integrand the trapezoid rule on `n` equally spaced
+//! nodes is spectrally accurate (its error decays like the Fourier
+//! coefficients of order `n`). When the integrand switches inside the period
+//! (PWM, sawtooth, a wing flip) the period is cut at the switching phases and
+//! each smooth piece gets Gauss–Legendre, which is exact for polynomial pieces
+//! of degree < 2m and spectrally accurate for analytic ones.
+
+use crate::error::{NumericsError, positive_arg};
+use nalgebra::SVector;
+
+/// Gauss–Legendre nodes and weights on `[0, 1]`.
+#[derive(Debug, Clone)]
+pub struct GaussLegendre {
+    pub nodes: Vec<f64>,
+    pub weights: Vec<f64>,
+}
+
+impl GaussLegendre {
+    /// `m`-point rule (m ≥ 1), nodes by Newton's method on `P_m` from the
+    /// Chebyshev-like guess `cos(π(i − 1/4)/(m + 1/2))`; accurate to round-off for m ≤ 500.
+    pub fn new(m: usize) -> Self {
+        let m = m.max(1);
+        let mut nodes = vec![0.0; m];
+        let mut weights = vec![0.0; m];
+        for i in 0..m.div_ceil(2) {
+            let mut z = (std::f64::consts::PI * (i as f64 + 0.75) / (m as f64 + 0.5)).cos();
+            let mut dp = 1.0;
+            for _ in 0..100 {
+                let (mut p0, mut p1) = (1.0, z);
+                for k in 2..=m {
+                    let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
+                    p0 = p1;
+                    p1 = p2;
+                }
+                let (p, pm1) = if m == 1 { (z, 1.0) } else { (p1, p0) };
+                dp = m as f64 * (z * p - pm1) / (z * z - 1.0);
+                let dz = p / dp;
+                z -= dz;
+                if dz.abs() < 1e-16 {
+                    break;
+                }
+            }
+            if m == 1 {
+                z = 0.0;
+                dp = 1.0;
+            }
+            let w = 2.0 / ((1.0 - z * z) * dp * dp);
+            // Map [-1, 1] → [0, 1].
+            nodes[i] = 0.5 * (1.0 - z);
+            nodes[m - 1 - i] = 0.5 * (1.0 + z);
+            weights[i] = 0.5 * w;
+            weights[m - 1 - i] = 0.5 * w;
+        }
+        if m == 1 {
+            nodes[0] = 0.5;
+            weights[0] = 1.0;
+        }
+        Self { nodes, weights }
+    }
+}
+
+/// A fixed rule for the mean over one period: phases `s_i ∈ [0, 1)` and weights summing to 1.
+#[derive(Debug, Clone)]
+pub struct PeriodicRule {
+    phases: Vec<f64>,
+    weights: Vec<f64>,
+}
+
+impl PeriodicRule {
+    /// About `n` nodes. Without breakpoints: the `n`-point trapezoid rule.
+    /// With breakpoints (increasing phases in (0, 1)): Gauss–Legendre with
+    /// `max(4, n / pieces)` points on each smooth piece.
+    pub fn new(breakpoints: &[f64], n: usize) -> Result<Self, NumericsError> {
+        let n = n.max(1);
+        let mut cuts = vec![0.0];
+        for &s in breakpoints {
+            if !(s.is_finite() && s > *cuts.last().unwrap_or(&0.0) && s < 1.0) {
+                return Err(NumericsError::InvalidArgument {
+                    name: "breakpoint",
+                    value: s,
+                    reason: "phases must be increasing in (0, 1)",
+                });
+            }
+            cuts.push(s);
+        }
+        cuts.push(1.0);
+        if cuts.len() == 2 {
+            let phases = (0..n).map(|k| k as f64 / n as f64).collect();
+            let weights = vec![1.0 / n as f64; n];
+            return Ok(Self { phases, weights });
+        }
+        let pieces = cuts.len() - 1;
+        let gl = GaussLegendre::new((n / pieces).max(4));
+        let mut phases = Vec::with_capacity(pieces * gl.nodes.len());
+        let mut weights = Vec::with_capacity(phases.capacity());
+        for w in cuts.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            for (x, wt) in gl.nodes.iter().zip(&gl.weights) {
+                phases.push(a + (b - a) * x);
+                weights.push((b - a) * wt);
+            }
+        }
+        Ok(Self { phases, weights })
+    }
+
+    pub fn len(&self) -> usize {
+        self.phases.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.phases.is_empty()
+    }
+
+    /// `(1/T) ∫_{t0}^{t0+T} f(t) dt` by this rule (no allocation).
+    pub fn mean<const N: usize>(
+        &self,
+        period: f64,
+        t0: f64,
+        mut f: impl FnMut(f64) -> SVector<f64, N>,
+    ) -> SVector<f64, N> {
+        let mut acc = SVector::<f64, N>::zeros();
+        for (s, w) in self.phases.iter().zip(&self.weights) {
+            acc += f(t0 + s * period) * *w;
+        }
+        acc
+    }
+}
+
+/// What an adaptive mean cost and how far it converged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QuadratureInfo {
+    /// Nodes of the final rule.
+    pub nodes: usize,
+    /// Max-norm change between the last two rules (the error estimate).
+    pub last_change: f64,
+}
+
+/// The mean over one period `[t0, t0 + T]`, doubling the rule from 16 nodes until
+/// two successive rules agree to `tol·(1 + ‖mean‖∞)` (at most 2^16 nodes).
+pub fn periodic_mean<const N: usize>(
+    mut f: impl FnMut(f64) -> SVector<f64, N>,
+    period: f64,
+    t0: f64,
+    breakpoints: &[f64],
+    tol: f64,
+) -> Result<(SVector<f64, N>, QuadratureInfo), NumericsError> {
+    positive_arg("period", period)?;
+    positive_arg("tol", tol)?;
+    let mut n = 16;
+    let mut prev = PeriodicRule::new(breakpoints, n)?.mean(period, t0, &mut f);
+    let mut evals = n;
+    let mut change = f64::INFINITY;
+    while n < 1 << 16 {
+        n *= 2;
+        let rule = PeriodicRule::new(breakpoints, n)?;
+        evals += rule.len();
+        let next = rule.mean(period, t0, &mut f);
+        if !next.iter().all(|v| v.is_finite()) {
+            return Err(NumericsError::InvalidArgument {
+                name: "integrand",
+                value: f64::NAN,
+                reason: "not finite at a quadrature node",
+            });
+        }
+        change = (next - prev).amax();
+        if change <= tol * (1.0 + next.amax()) {
+            return Ok((
+                next,
+                QuadratureInfo {
+                    nodes: rule.len(),
+                    last_change: change,
+                },
+            ));
+        }
+        prev = next;
+    }
+    Err(NumericsError::NotConverged {
+        what: "periodic mean",
+        change,
+        evaluations: evals,
+    })
+}

@@ -1,0 +1,191 @@
+//! Theorem 4.3.1: averaging for non-affine control systems.
+//!
+//! **Theorem 4.3.1.** For `x' = f(x, u)` (4.11) with `f ∈ C²`, the periodic input
+//! `u = g(v, t/T)` (4.12) (`g` 1-periodic in `τ`, `C²`) and the feedback `v = h(x)`
+//! (4.15), if the origin is exponentially stable for the averaged closed loop
+//! `x̄' = f̄_gh(x̄) = ∫₀¹ f(x̄, g(h(x̄), τ)) dτ` (4.14), then for `T < T*`:
+//! `x(t, T) − x̄(t) = O(T)` on `[0, ∞)`, and the closed loop has a unique, locally
+//! exponentially stable `T`-periodic orbit with `‖x_T‖ ≤ kT`.
+//!
+//! Examples: 4.3.1 (sine stroke, `O(T)` orbit), 4.3.2 (sawtooth stroke, orbit
+//! identically zero), 4.3.3 (PWM on `x' = u, y' = u³`, stabilization and tracking).
+
+use super::generic::{AveragingStudy, require_order, run_study, with_sweep_figures};
+use crate::averaging::{Averaged, Trajectory};
+use crate::error::Error;
+use crate::evidence::Evidence;
+use crate::model::catalogue::{
+    Ex433Tracking, Ex433TrackingAveraged, averaged_stroke_loop, ex_4_3_1, ex_4_3_2, ex_4_3_3,
+};
+use crate::model::from_fn::FnField;
+use crate::model::{PeriodicField, VectorField};
+use crate::numerics::compare::{sample_times, sup_distance};
+use crate::numerics::convergence::{Sweep, fit_power_law};
+use crate::numerics::integrate::{IntegratorOptions, Schedule, sample};
+use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
+use nalgebra::{Vector1, Vector2};
+
+type V1 = Vector1<f64>;
+
+fn stroke_average() -> FnField<fn(f64, &V1) -> V1> {
+    FnField::new(|_t, x| V1::new(averaged_stroke_loop(x[0])))
+}
+
+/// Example 4.3.1: the averaged field, the `O(T)` bullets, and the input size `∝ T`.
+pub fn ex_4_3_1_checks() -> Result<Vec<Evidence>, Error> {
+    let mut out = Vec::new();
+    // The averaged closed loop by quadrature equals (1 − x)² − 1 (4.17 with h).
+    let avg = Averaged::new(ex_4_3_1(0.05)?)?;
+    let mut worst = 0.0f64;
+    for x in [-1.0, 0.0, 0.5, 1.5] {
+        worst = worst.max((avg.eval(0.0, &V1::new(x))[0] - averaged_stroke_loop(x)).abs());
+    }
+    out.push(
+        Evidence::new("thm-4.3.1/averaged-field/ex-4.3.1", "the averaged closed loop of (4.16) with (4.18) is (1 − x)² − 1")
+            .figure_with_floor("max |f̄_quadrature − ((1−x)² − 1)|", worst, 1e-13)
+            .require("agreement to 1e-12", "64-node trapezoid exact for cos²; round-off", worst <= 1e-12)
+            .reading("u̇ = ∂g/∂t at frozen v"),
+    );
+    let mut s = AveragingStudy::new("ex-4.3.1", Sweep::dyadic(2, 8)?, V1::new(0.5));
+    s.guesses = vec![V1::zeros(), V1::new(-0.2), V1::new(0.2)];
+    let r = run_study(&s, |t| Ok(ex_4_3_1(t)?), |_| Ok(stroke_average()))?;
+    out.push(r.long_horizon("thm-4.3.1/long-horizon/ex-4.3.1")?.reading("u̇ = ∂g/∂t at frozen v"));
+    out.push(r.orbit("thm-4.3.1/orbit/ex-4.3.1")?);
+    // Input size: sup |u| = (T/2π)·sup|1 − x| along the orbit.
+    let params: Vec<f64> = s.sweep.values().to_vec();
+    let mut sizes = Vec::new();
+    for &t in &params {
+        let f = ex_4_3_1(t)?;
+        let orbit = find_periodic_orbit(&f, &V1::zeros(), &s.shooting)?;
+        let sup = orbit
+            .times
+            .iter()
+            .zip(&orbit.samples)
+            .map(|(tt, x)| f.input.position(f.feedback.gain * (1.0 - x[0]), *tt).abs())
+            .fold(0.0, f64::max);
+        sizes.push(sup);
+    }
+    let fit = fit_power_law(&params, &sizes)?;
+    let e = with_sweep_figures(
+        Evidence::new("ex-4.3.1/input-size", "the stroke amplitude on the limit cycle shrinks like T (u̇, not u, drives x)"),
+        "T",
+        "sup|u|",
+        &params,
+        &sizes,
+        &fit,
+    );
+    out.push(require_order(e, &fit, 1.0, s.sweep.span(), "Example 4.3.1: v = (T/2π)(1 − x)"));
+    Ok(out)
+}
+
+/// Example 4.3.2: the sawtooth makes the closed loop autonomous; its limit cycle is zero.
+pub fn ex_4_3_2_checks() -> Result<Vec<Evidence>, Error> {
+    let sweep = Sweep::dyadic(2, 8)?;
+    let opts = ShootingOptions::default();
+    let (mut worst_amp, mut worst_rho, mut worst_t) = (0.0f64, 0.0f64, 0.0f64);
+    for &t in sweep.values() {
+        let f = ex_4_3_2(t)?;
+        // The field is independent of t: compare with (1 − x)² − 1 at switching-side phases.
+        for ph in [0.1, 0.49, 0.51, 0.9] {
+            for x in [-0.5, 0.0, 0.8] {
+                let d = (f.eval(ph * t, &V1::new(x))[0] - averaged_stroke_loop(x)).abs();
+                worst_t = worst_t.max(d);
+            }
+        }
+        let orbit = find_periodic_orbit(&f, &V1::new(0.3), &opts)?;
+        worst_amp = worst_amp.max(orbit.amplitude());
+        worst_rho = worst_rho.max(orbit.spectral_radius());
+    }
+    Ok(vec![
+        Evidence::new(
+            "ex-4.3.2/zero-limit-cycle",
+            "with the sawtooth stroke the exact closed loop is x' = (1 − x)² − 1 at every t, so its limit cycle is x_T ≡ 0",
+        )
+        .figure_with_floor("max |f_gh(x, t) − ((1−x)² − 1)|", worst_t, 1e-12)
+        .figure_with_floor("max sup|x_T| (orbit from x0 = 0.3)", worst_amp, 1e-10)
+        .figure("max Floquet multiplier modulus", worst_rho)
+        .require("the field is t-independent to 1e-12", "round-off in 32v²/T²", worst_t <= 1e-12)
+        .require("sup|x_T| ≤ 1e-10", "integrator atol 1e-12, shooting tol 1e-10", worst_amp <= 1e-10)
+        .require("|μ| < 1", "Theorem 4.3.1: exponentially stable", worst_rho < 1.0)
+        .reading("u̇ = ±4v/T on the two half-periods"),
+    ])
+}
+
+/// Example 4.3.3: PWM stabilization of `x' = u`, `y' = u³` and figure-eight tracking.
+pub fn ex_4_3_3_checks() -> Result<Vec<Evidence>, Error> {
+    let mut out = Vec::new();
+    // The averaged field of the PWM closed loop is (−x, −y) (4.24)–(4.25).
+    let avg = Averaged::new(ex_4_3_3(0.05)?)?;
+    let mut worst = 0.0f64;
+    for p in [(0.3, -0.2), (-1.0, 0.5), (0.01, 0.02), (0.5, 0.1)] {
+        let x = Vector2::new(p.0, p.1);
+        worst = worst.max((avg.eval(0.0, &x) + x).amax());
+    }
+    out.push(
+        Evidence::new("ex-4.3.3/averaged-field", "with (v₁, v₂) = φ⁻¹(−x, −y) the averaged PWM loop is x̄' = −x̄, ȳ' = −ȳ (4.24)–(4.25)")
+            .figure_with_floor("max |f̄_quadrature + x|", worst, 1e-12)
+            .require("agreement to 1e-10", "Gauss–Legendre exact on the constant pieces; Newton-polished cubic roots", worst <= 1e-10)
+            .reading("φ⁻¹ picks, of up to three real roots, the one with the smallest max(|v₁|, |v₂|)"),
+    );
+    // Stabilization: exact vs averaged from (0.5, 0.5) over [0, 8].
+    let sweep = Sweep::dyadic(3, 9)?;
+    let o = IntegratorOptions::default();
+    let x0 = Vector2::new(0.5, 0.5);
+    let (mut errs, mut finals) = (Vec::new(), Vec::new());
+    for &t in sweep.values() {
+        let f = ex_4_3_3(t)?;
+        let times = sample_times(8.0, t, 32, 2000);
+        let xs = sample(&f, &Schedule::of(&f)?, 0.0, &x0, &times, &o)?;
+        let (sup, _) = sup_distance(&times, &xs, &times, |a, s| (a - x0 * (-s).exp()).norm());
+        errs.push(sup);
+        finals.push(xs.last().map(|x| x.norm()).unwrap_or(f64::NAN));
+    }
+    let params = sweep.values().to_vec();
+    let fit = fit_power_law(&params, &errs)?;
+    let last_norm = finals.iter().copied().fold(0.0, f64::max);
+    let e = with_sweep_figures(
+        Evidence::new("ex-4.3.3/stabilization", "the PWM feedback (4.26) stabilizes x' = u, y' = u³; exact and averaged solutions differ by O(T)"),
+        "T",
+        "sup|x−x̄| on [0,8]",
+        &params,
+        &errs,
+        &fit,
+    )
+    .figure("max ‖x(8)‖", last_norm)
+    .require("‖x(8)‖ ≤ 2e-3 (x̄(8) = 0.5√2 e⁻⁸ = 2.4e-4)", "exponential decay of the averaged loop plus the O(T) error", last_norm <= 2e-3);
+    out.push(require_order(e, &fit, 1.0, sweep.span(), "Theorem 4.3.1, long-horizon bullet"));
+    // Tracking the figure eight (4.27).
+    let mut terrs = Vec::new();
+    for &t in sweep.values() {
+        let f = Ex433Tracking::new(t)?;
+        let times = sample_times(3.0, t, 32, 2000);
+        let z0 = Vector2::zeros();
+        let xs = f.simulate_sampled(&z0, &times);
+        let avg = Trajectory::smooth(&Ex433TrackingAveraged, 0.0, &z0, 3.0, 6000, &o)?;
+        let ys: Vec<_> = times.iter().map(|&s| avg.at(s)).collect();
+        let (sup, _) = sup_distance(&times, &xs, &ys, |a, b| (a - b).norm());
+        terrs.push(sup);
+    }
+    let fit = fit_power_law(&params, &terrs)?;
+    let e = with_sweep_figures(
+        Evidence::new("ex-4.3.3/figure-eight", "tracking (sin 2πt, sin 4πt) with (4.27): the exact loop follows the averaged one within O(T)")
+            .reading("v = φ⁻¹(V) updated at each period start and held (zero-order hold); see Ex433Tracking::simulate_sampled"),
+        "T",
+        "sup|x−x̄| on [0,3]",
+        &params,
+        &terrs,
+        &fit,
+    );
+    out.push(require_order(e, &fit, 1.0, sweep.span(), "Theorem 4.3.1 with a slowly varying reference"));
+    Ok(out)
+}
+
+pub fn checks() -> Result<Vec<Evidence>, Error> {
+    let mut out = ex_4_3_1_checks()?;
+    out.extend(ex_4_3_2_checks()?);
+    out.extend(ex_4_3_3_checks()?);
+    Ok(out)
+}
+
+#[allow(dead_code)]
+fn _assert_periodic<F: PeriodicField<2>>(_: &F) {}
