@@ -35,6 +35,8 @@ fn limit_cycle_shrinks_linearly_with_period() {
     let r = lemma_4_2_1::study_ex_4_2_1().expect("study runs");
     let amps: Vec<f64> = r.points.iter().map(|p| p.amplitude / p.parameter).collect();
     // amplitude/T is a bounded constant that settles (the orbit is O(T), not o(T) or O(√T)).
-    let (lo, hi) = amps.iter().fold((f64::MAX, 0.0f64), |(l, h), &a| (l.min(a), h.max(a)));
+    let (lo, hi) = amps
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(l, h), &a| (l.min(a), h.max(a)));
     assert!(hi / lo < 1.1, "amplitude/T varies from {lo} to {hi}");
 }

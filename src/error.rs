@@ -35,7 +35,9 @@ pub enum NumericsError {
     #[error("integration failed at t = {t}: {kind:?}")]
     Integration { t: f64, kind: IntegrationFailure },
     /// Newton shooting for a periodic orbit did not reach its tolerance.
-    #[error("Newton shooting did not converge in {iterations} iterations (last residual {residual:e})")]
+    #[error(
+        "Newton shooting did not converge in {iterations} iterations (last residual {residual:e})"
+    )]
     NewtonDidNotConverge { iterations: usize, residual: f64 },
     /// A sweep or fit was given too few points.
     #[error("{what} needs at least {need} points, got {got}")]

@@ -5,8 +5,8 @@
 //! they are held to, and a verdict. `proofs/` asserts verdicts and snapshots
 //! the rounded records; `verify` prints and writes them as JSON.
 
-use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
+use serde::ser::{SerializeMap, Serializer};
 
 /// Pass or fail.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -84,7 +84,12 @@ impl Evidence {
     }
 
     /// Adds a requirement; a NaN anywhere in `holds`' computation should make it `false`.
-    pub fn require(mut self, bound: impl Into<String>, source: impl Into<String>, holds: bool) -> Self {
+    pub fn require(
+        mut self,
+        bound: impl Into<String>,
+        source: impl Into<String>,
+        holds: bool,
+    ) -> Self {
         self.requirements.push(Requirement {
             bound: bound.into(),
             source: source.into(),
@@ -118,7 +123,10 @@ impl Evidence {
 
     /// Value of a figure by name.
     pub fn get(&self, name: &str) -> Option<f64> {
-        self.figures.iter().find(|f| f.name == name).map(|f| f.value)
+        self.figures
+            .iter()
+            .find(|f| f.name == name)
+            .map(|f| f.value)
     }
 
     /// All requirement bounds joined, for tables.
@@ -143,7 +151,11 @@ pub fn round_sig(value: f64, digits: usize, floor: f64) -> String {
         return "NaN".into();
     }
     if value.is_infinite() {
-        return if value > 0.0 { "inf".into() } else { "-inf".into() };
+        return if value > 0.0 {
+            "inf".into()
+        } else {
+            "-inf".into()
+        };
     }
     if value.abs() < floor {
         return format!("< {floor:e}");
@@ -216,7 +228,14 @@ impl Serialize for RoundedEvidence<'_> {
         let req: Vec<String> = e
             .requirements
             .iter()
-            .map(|r| format!("[{}] {} ({})", if r.holds { "ok" } else { "FAILS" }, r.bound, r.source))
+            .map(|r| {
+                format!(
+                    "[{}] {} ({})",
+                    if r.holds { "ok" } else { "FAILS" },
+                    r.bound,
+                    r.source
+                )
+            })
             .collect();
         m.serialize_entry("requirements", &req)?;
         if let Some(x) = &e.erratum {

@@ -9,7 +9,10 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(version, about = "Numerical verification of Schenato's flapping-flight thesis")]
+#[command(
+    version,
+    about = "Numerical verification of Schenato's flapping-flight thesis"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -47,7 +50,11 @@ fn main() -> ExitCode {
                 .into_iter()
                 .filter(|g| only.as_ref().is_none_or(|o| g.name.contains(o.as_str())))
                 .collect();
-            let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(groups.len() as u64) };
+            let bar = if quiet {
+                ProgressBar::hidden()
+            } else {
+                ProgressBar::new(groups.len() as u64)
+            };
             bar.set_style(
                 ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}")
                     .unwrap_or_else(|_| ProgressStyle::default_bar()),

@@ -14,7 +14,11 @@ pub fn assert_and_snapshot(name: &str, records: &[Evidence]) {
         .filter(|e| !e.passed())
         .map(|e| flapping_flight::report::table(std::slice::from_ref(e)))
         .collect();
-    assert!(failing.is_empty(), "{name}: failing checks:\n{}", failing.join("\n"));
+    assert!(
+        failing.is_empty(),
+        "{name}: failing checks:\n{}",
+        failing.join("\n")
+    );
     let rounded: Vec<_> = records.iter().map(|e| e.rounded(GOLDEN_DIGITS)).collect();
     insta::with_settings!({
         snapshot_path => "../../golden",

@@ -38,7 +38,11 @@ impl<F> Averaged<F> {
     {
         let period = crate::error::positive_arg("period", field.period())?;
         let rule = PeriodicRule::new(&field.breakpoints(), nodes)?;
-        Ok(Self { field, rule, period })
+        Ok(Self {
+            field,
+            rule,
+            period,
+        })
     }
 
     pub fn inner(&self) -> &F {
@@ -73,7 +77,11 @@ impl<const N: usize> Trajectory<N> {
     ) -> Result<Self, NumericsError> {
         let times = grid(t0, t1, n);
         let states = sample(f, &Schedule::none(), t0, x0, &times, o)?;
-        let rates = times.iter().zip(&states).map(|(t, x)| f.eval(*t, x)).collect();
+        let rates = times
+            .iter()
+            .zip(&states)
+            .map(|(t, x)| f.eval(*t, x))
+            .collect();
         Ok(Self {
             times,
             states,

@@ -3,12 +3,17 @@
 
 use crate::error::NumericsError;
 use crate::model::from_fn::PeriodicFn;
-use crate::numerics::periodic_orbit::{PeriodicOrbit, ShootingOptions, eigenvalues, find_periodic_orbit};
+use crate::numerics::periodic_orbit::{
+    PeriodicOrbit, ShootingOptions, eigenvalues, find_periodic_orbit,
+};
 use nalgebra::{SMatrix, SVector};
 
 /// Largest real part of the eigenvalues of `a`.
 pub fn spectral_abscissa<const K: usize>(a: &SMatrix<f64, K, K>) -> f64 {
-    eigenvalues(a).iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max)
+    eigenvalues(a)
+        .iter()
+        .map(|z| z.re)
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// `h_T(t)` for `ε z' = A z + g(t)`, `g` of period `period` with switching phases
@@ -32,17 +37,19 @@ pub fn steady_state<const K: usize>(
         });
     }
     let a = *a;
-    let f = PeriodicFn::new(period, move |t: f64, z: &SVector<f64, K>| (a * z + g(t)) / eps)
-        .map_err(|_| NumericsError::InvalidArgument {
-            name: "period",
-            value: period,
-            reason: "must be finite and > 0",
-        })?
-        .with_breakpoints(breakpoints)
-        .map_err(|_| NumericsError::InvalidArgument {
-            name: "breakpoints",
-            value: f64::NAN,
-            reason: "phases must be increasing in (0, 1)",
-        })?;
+    let f = PeriodicFn::new(period, move |t: f64, z: &SVector<f64, K>| {
+        (a * z + g(t)) / eps
+    })
+    .map_err(|_| NumericsError::InvalidArgument {
+        name: "period",
+        value: period,
+        reason: "must be finite and > 0",
+    })?
+    .with_breakpoints(breakpoints)
+    .map_err(|_| NumericsError::InvalidArgument {
+        name: "breakpoints",
+        value: f64::NAN,
+        reason: "phases must be increasing in (0, 1)",
+    })?;
     find_periodic_orbit(&f, &SVector::zeros(), opts)
 }

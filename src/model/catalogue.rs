@@ -192,7 +192,8 @@ impl Feedback<1, 1> for AffineFeedback {
 /// The closed loop of Example 4.3.1, eq. (4.18).
 pub type Ex431 = super::closed_loop::ClosedLoop<StrokeRateSystem, SineStroke, AffineFeedback, 1, 1>;
 /// The closed loop of Example 4.3.2.
-pub type Ex432 = super::closed_loop::ClosedLoop<StrokeRateSystem, SawtoothStroke, AffineFeedback, 1, 1>;
+pub type Ex432 =
+    super::closed_loop::ClosedLoop<StrokeRateSystem, SawtoothStroke, AffineFeedback, 1, 1>;
 
 /// Example 4.3.1 at period `T`: closed loop `x' = 2(1 − x)² cos²(2πt/T) − 1`.
 pub fn ex_4_3_1(period: f64) -> Result<Ex431, ModelError> {
@@ -289,7 +290,10 @@ impl Pwm {
             let amp = p[0].abs().max(p[1].abs());
             let better = match best {
                 None => true,
-                Some((ba, bp)) => amp < ba - 1e-14 * ba.max(1.0) || ((amp - ba).abs() <= 1e-14 * ba.max(1.0) && p[0] > bp[0]),
+                Some((ba, bp)) => {
+                    amp < ba - 1e-14 * ba.max(1.0)
+                        || ((amp - ba).abs() <= 1e-14 * ba.max(1.0) && p[0] > bp[0])
+                }
             };
             if better {
                 best = Some((amp, p));
@@ -573,7 +577,10 @@ impl Offset442 {
 
 impl VectorField<2> for Offset442 {
     fn eval(&self, t: f64, s: &Vector2<f64>) -> Vector2<f64> {
-        Vector2::new(-s[0] + s[1], (-s[1] + (1.0 - s[0]) * (t / self.t).sin()) / self.eps)
+        Vector2::new(
+            -s[0] + s[1],
+            (-s[1] + (1.0 - s[0]) * (t / self.t).sin()) / self.eps,
+        )
     }
 }
 
@@ -606,7 +613,11 @@ impl Ex442 {
     }
     /// From `(Q, ω₀, m)`: `k = mω₀²`, `b = mω₀/Q`.
     pub fn from_q(q: f64, omega0: f64, m: f64) -> Result<Self, ModelError> {
-        let (q, w, m) = (positive("Q", q)?, positive("omega0", omega0)?, positive("m", m)?);
+        let (q, w, m) = (
+            positive("Q", q)?,
+            positive("omega0", omega0)?,
+            positive("m", m)?,
+        );
         Self::at_resonance(m, m * w / q, m * w * w)
     }
     pub fn q(&self) -> f64 {
@@ -646,9 +657,15 @@ impl VectorField<3> for Ex442 {
     fn jacobian(&self, t: f64, s: &Vector3<f64>) -> SMatrix<f64, 3, 3> {
         let dv = -self.input_gain() * (self.omega * t).sin();
         SMatrix::<f64, 3, 3>::new(
-            0.0, 0.0, 4.0 * s[2],
-            0.0, 0.0, 1.0,
-            dv / self.m, -self.k / self.m, -self.b / self.m,
+            0.0,
+            0.0,
+            4.0 * s[2],
+            0.0,
+            0.0,
+            1.0,
+            dv / self.m,
+            -self.k / self.m,
+            -self.b / self.m,
         )
     }
 }
@@ -662,4 +679,13 @@ impl PeriodicField<3> for Ex442 {
 /// A periodic field given its state dimension, for tests of generic code.
 pub fn as_vector<const N: usize>(x: [f64; N]) -> SVector<f64, N> {
     SVector::<f64, N>::from(x)
+}
+
+impl Perturbed441 {
+    pub fn new(eps: f64, c: f64) -> Result<Self, ModelError> {
+        Ok(Self {
+            eps: positive("eps", eps)?,
+            c: crate::error::finite("c", c)?,
+        })
+    }
 }

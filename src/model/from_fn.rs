@@ -39,7 +39,9 @@ impl<F> FnField<F> {
     }
 }
 
-impl<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>> VectorField<N> for FnField<F> {
+impl<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>> VectorField<N>
+    for FnField<F>
+{
     fn eval(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N> {
         (self.f)(t, x)
     }

@@ -9,7 +9,9 @@
 
 use crate::error::{IntegrationFailure, NumericsError, positive_arg};
 use crate::model::{PeriodicField, VectorField};
-use nalgebra::{DVector, DefaultAllocator, Dim, Dyn, OVector, SMatrix, SVector, allocator::Allocator};
+use nalgebra::{
+    DVector, DefaultAllocator, Dim, Dyn, OVector, SMatrix, SVector, allocator::Allocator,
+};
 use ode_solvers::dop_shared::IntegrationError;
 use ode_solvers::{Dop853, Dopri5, OutputType, System};
 use std::cell::Cell;
@@ -125,7 +127,10 @@ impl Schedule {
             }
             all.push(s);
         }
-        Ok(Self { period, phases: all })
+        Ok(Self {
+            period,
+            phases: all,
+        })
     }
 
     /// The schedule of a periodic field: its period and breakpoints.
@@ -214,16 +219,44 @@ where
     let end = match o.method {
         Method::Dop853 => {
             let mut s = Dop853::from_param(
-                sys, t0, t1, h_max, y0, o.rtol, o.atol, 0.9, 0.0, 0.333, 6.0, h_max, 0.0,
-                o.max_steps, n_stiff, OutputType::Sparse,
+                sys,
+                t0,
+                t1,
+                h_max,
+                y0,
+                o.rtol,
+                o.atol,
+                0.9,
+                0.0,
+                0.333,
+                6.0,
+                h_max,
+                0.0,
+                o.max_steps,
+                n_stiff,
+                OutputType::Sparse,
             );
             s.integrate().map_err(map_err)?;
             s.y_out().last().cloned()
         }
         Method::Dopri5 => {
             let mut s = Dopri5::from_param(
-                sys, t0, t1, h_max, y0, o.rtol, o.atol, 0.9, 0.04, 0.2, 10.0, h_max, 0.0,
-                o.max_steps, n_stiff, OutputType::Sparse,
+                sys,
+                t0,
+                t1,
+                h_max,
+                y0,
+                o.rtol,
+                o.atol,
+                0.9,
+                0.04,
+                0.2,
+                10.0,
+                h_max,
+                0.0,
+                o.max_steps,
+                n_stiff,
+                OutputType::Sparse,
             );
             s.integrate().map_err(map_err)?;
             s.y_out().last().cloned()
@@ -338,7 +371,9 @@ pub fn sample<const N: usize, F: VectorField<N>>(
 /// `n + 1` equally spaced times from `t0` to `t1` inclusive.
 pub fn grid(t0: f64, t1: f64, n: usize) -> Vec<f64> {
     let n = n.max(1);
-    (0..=n).map(|k| t0 + (t1 - t0) * k as f64 / n as f64).collect()
+    (0..=n)
+        .map(|k| t0 + (t1 - t0) * k as f64 / n as f64)
+        .collect()
 }
 
 /// State and variational equations `Φ' = ∂f/∂x Φ`, packed as `[x; vec(Φ)]`.

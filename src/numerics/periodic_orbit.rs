@@ -61,7 +61,10 @@ pub struct PeriodicOrbit<const N: usize> {
 impl<const N: usize> PeriodicOrbit<N> {
     /// Largest modulus of the Floquet multipliers.
     pub fn spectral_radius(&self) -> f64 {
-        self.multipliers.iter().map(|z| z.norm()).fold(0.0, f64::max)
+        self.multipliers
+            .iter()
+            .map(|z| z.norm())
+            .fold(0.0, f64::max)
     }
 
     /// `sup_t ‖x_T(t) − center‖₂` over the sampled period (the orbit's size about `center`).
@@ -93,7 +96,8 @@ impl<const N: usize> PeriodicOrbit<N> {
         let n = self.samples.len();
         let mut acc = SVector::<f64, N>::zeros();
         for k in 0..n - 1 {
-            acc += (self.samples[k] + self.samples[k + 1]) * (0.5 * (self.times[k + 1] - self.times[k]));
+            acc += (self.samples[k] + self.samples[k + 1])
+                * (0.5 * (self.times[k + 1] - self.times[k]));
         }
         acc / self.period
     }
@@ -114,7 +118,10 @@ pub fn eigenvalues<const N: usize>(m: &SMatrix<f64, N, N>) -> Vec<Complex<f64>> 
 
 /// Solves `a x = b` for a small square system (LU with partial pivoting);
 /// `None` if `a` is singular to working precision.
-pub fn solve<const N: usize>(a: &SMatrix<f64, N, N>, b: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+pub fn solve<const N: usize>(
+    a: &SMatrix<f64, N, N>,
+    b: &SVector<f64, N>,
+) -> Option<SVector<f64, N>> {
     let d = DMatrix::from_column_slice(N, N, a.as_slice());
     let rhs = nalgebra::DVector::from_column_slice(b.as_slice());
     let x = d.lu().solve(&rhs)?;

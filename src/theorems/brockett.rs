@@ -1,7 +1,240 @@
-//! (in progress)
+//! Brockett's necessary condition for continuous static feedback stabilization [12].
+//!
+//! **Condition.** If `x' = f(x, u)`, `f ∈ C¹`, `f(0, 0) = 0`, has a continuous
+//! feedback `u = k(x)` making the origin asymptotically stable, then for every
+//! neighbourhood `N` of `(0, 0)` the image `f(N)` contains a neighbourhood of `0`.
+//!
+//! **Certificate of failure.** A point `w` with `‖w‖ = δ` and a proven lower
+//! bound `dist(w, f(N)) ≥ d > 0`, for `N` the box `|x_i| ≤ r_x`, `|u_j| ≤ r_u`,
+//! at several `δ → 0` (the image of this `N` then contains no ball about `0`;
+//! any smaller neighbourhood has a smaller image, so it fails too).
+//!
+//! **Argument.** Branch and bound over `N`: on a sub-box with centre `c` and
+//! edges `h_j`, `‖f(p) − w‖ ≥ ‖f(c) − w‖ − Σ_j L_j h_j/2` where `L_j` bounds
+//! the `j`-th Jacobian column's norm on the sub-box ([`ColumnBounds`], analytic
+//! and rigorous for the catalogue's systems). Boxes are split best-first until
+//! the smallest such bound (a lower bound over all of `N`) is at least half the
+//! smallest distance seen, or the budget is spent. Floating-point rounding in
+//! these sums is ~1e-16 relative, far below the margins certified.
+//!
+//! Example 4.3.3's `x' = u, y' = u³` and the nonholonomic integrator fail the
+//! condition; a fully actuated system passes (every sampled `w` is reached), so
+//! the check is seen both to pass and to fail. Theorem 4.3.1's periodic PWM
+//! feedback stabilizes Example 4.3.3 regardless (`ex-4.3.3/stabilization`).
+
 use crate::error::Error;
 use crate::evidence::Evidence;
+use crate::model::brockett::{ColumnBounds, FullyActuated, NonholonomicIntegrator, eval_joint};
+use crate::model::catalogue::CubicPair;
+use nalgebra::SVector;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
 
+/// Result of bounding `dist(w, f(N))`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DistanceBounds {
+    /// Proven: `dist(w, f(N)) ≥ lower` (may be ≤ 0: nothing proven).
+    pub lower: f64,
+    /// Attained: some `p ∈ N` has `‖f(p) − w‖ = upper`.
+    pub upper: f64,
+    pub boxes: usize,
+}
+
+struct Cell {
+    lb: f64,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+impl PartialEq for Cell {
+    fn eq(&self, o: &Self) -> bool {
+        self.lb == o.lb
+    }
+}
+impl Eq for Cell {}
+impl PartialOrd for Cell {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Cell {
+    // Min-heap on the lower bound.
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.lb.total_cmp(&self.lb)
+    }
+}
+
+/// Bounds `dist(w, f(N))` over the box `N = [−r_x, r_x]^N × [−r_u, r_u]^M`.
+/// Stops when `lower ≥ upper/2` (a certificate), when `upper ≤ reach_tol` (reached),
+/// or after `budget` boxes.
+pub fn distance_bounds<const N: usize, const M: usize, S: ColumnBounds<N, M>>(
+    s: &S,
+    w: &SVector<f64, N>,
+    r_x: f64,
+    r_u: f64,
+    reach_tol: f64,
+    budget: usize,
+) -> DistanceBounds {
+    let d = N + M;
+    let mut cols = vec![0.0; d];
+    let mut make = |lo: Vec<f64>, hi: Vec<f64>, upper: &mut f64| -> Cell {
+        let c: Vec<f64> = lo.iter().zip(&hi).map(|(a, b)| 0.5 * (a + b)).collect();
+        let dist = (eval_joint(s, &c) - w).norm();
+        *upper = upper.min(dist);
+        s.column_bounds(&lo, &hi, &mut cols);
+        let spread: f64 = (0..d).map(|j| cols[j] * (hi[j] - lo[j]) * 0.5).sum();
+        Cell {
+            lb: dist - spread,
+            lo,
+            hi,
+        }
+    };
+    let mut upper = f64::INFINITY;
+    let lo: Vec<f64> = (0..d).map(|j| if j < N { -r_x } else { -r_u }).collect();
+    let hi: Vec<f64> = lo.iter().map(|v| -v).collect();
+    let mut heap = BinaryHeap::new();
+    heap.push(make(lo, hi, &mut upper));
+    let mut boxes = 1;
+    let mut cols2 = vec![0.0; d];
+    while let Some(cell) = heap.pop() {
+        if cell.lb >= 0.5 * upper || upper <= reach_tol || boxes >= budget {
+            return DistanceBounds {
+                lower: cell.lb,
+                upper,
+                boxes,
+            };
+        }
+        s.column_bounds(&cell.lo, &cell.hi, &mut cols2);
+        let j = (0..d)
+            .max_by(|&a, &b| {
+                (cols2[a] * (cell.hi[a] - cell.lo[a]))
+                    .total_cmp(&(cols2[b] * (cell.hi[b] - cell.lo[b])))
+            })
+            .unwrap_or(0);
+        let mid = 0.5 * (cell.lo[j] + cell.hi[j]);
+        let (mut hi1, mut lo2) = (cell.hi.clone(), cell.lo.clone());
+        hi1[j] = mid;
+        lo2[j] = mid;
+        heap.push(make(cell.lo.clone(), hi1, &mut upper));
+        heap.push(make(lo2, cell.hi, &mut upper));
+        boxes += 2;
+    }
+    DistanceBounds {
+        lower: f64::NEG_INFINITY,
+        upper,
+        boxes,
+    }
+}
+
+/// Directions on the unit sphere of `R^N` to try as missed points: the `3^N − 1`
+/// normalized non-zero vectors of `{−1, 0, 1}^N`.
+pub fn directions<const N: usize>() -> Vec<SVector<f64, N>> {
+    let mut out = Vec::new();
+    let total = 3usize.pow(N as u32);
+    for k in 0..total {
+        let mut v = SVector::<f64, N>::zeros();
+        let mut r = k;
+        for i in 0..N {
+            v[i] = (r % 3) as f64 - 1.0;
+            r /= 3;
+        }
+        if v.norm() > 0.0 {
+            out.push(v.normalize());
+        }
+    }
+    out
+}
+
+/// The best certificate over all directions at radius `δ`: `(w, bounds)`.
+pub fn search<const N: usize, const M: usize, S: ColumnBounds<N, M>>(
+    s: &S,
+    delta: f64,
+    r_x: f64,
+    r_u: f64,
+    budget: usize,
+) -> Vec<(SVector<f64, N>, DistanceBounds)> {
+    directions::<N>()
+        .into_iter()
+        .map(|dir| {
+            let w = dir * delta;
+            let b = distance_bounds(s, &w, r_x, r_u, 1e-3 * delta, budget);
+            (w, b)
+        })
+        .collect()
+}
+
+const RADIUS: f64 = 0.1;
+const DELTAS: [f64; 3] = [0.05, 0.025, 0.0125];
+const BUDGET: usize = 20_000;
+
+fn failing_system<const N: usize, const M: usize, S: ColumnBounds<N, M>>(
+    s: &S,
+    id: &str,
+    claim: &str,
+) -> Evidence {
+    let mut e = Evidence::new(id, claim);
+    let f00 = eval_joint(s, &vec![0.0; N + M]).norm();
+    let mut worst_ratio = f64::INFINITY;
+    for &delta in &DELTAS {
+        let res = search(s, delta, RADIUS, RADIUS, BUDGET);
+        let (w, best) = res
+            .into_iter()
+            .max_by(|a, b| a.1.lower.total_cmp(&b.1.lower))
+            .expect("at least one direction");
+        let tag = crate::evidence::round_sig(delta, 3, 0.0);
+        e = e.figure(
+            format!("certified dist(w, f(N))/δ at δ={tag}"),
+            best.lower / delta,
+        );
+        for i in 0..N {
+            e = e.figure(format!("missed point w[{i}] at δ={tag}"), w[i]);
+        }
+        worst_ratio = worst_ratio.min(best.lower / delta);
+    }
+    e.figure_with_floor("|f(0,0)|", f00, 1e-15)
+        .figure("neighbourhood radius r (state and input)", RADIUS)
+        .require("f(0, 0) = 0", "hypothesis of the condition", f00 == 0.0)
+        .require(
+            "at every δ a point w, |w| = δ, with proven dist(w, f(N)) ≥ δ/4",
+            "Brockett's condition fails: f(N) contains no ball about 0 (branch-and-bound certificate)",
+            worst_ratio >= 0.25,
+        )
+}
+
+/// The three systems.
 pub fn checks() -> Result<Vec<Evidence>, Error> {
-    Ok(Vec::new())
+    let mut out = vec![
+        failing_system(
+            &CubicPair,
+            "brockett/ex-4.3.3",
+            "x' = u, y' = u³ (4.19) fails Brockett's condition: its image is the curve y = x³, so no continuous static feedback stabilizes it",
+        ),
+        failing_system(
+            &NonholonomicIntegrator,
+            "brockett/nonholonomic-integrator",
+            "x' = u₁, y' = u₂, z' = x u₂ − y u₁ fails Brockett's condition: points (0, 0, δ) are not in the image of a neighbourhood",
+        ),
+    ];
+    // The control: a system that satisfies the condition, so the search finds nothing.
+    let mut worst_reach = 0.0f64;
+    let mut best_lower = f64::NEG_INFINITY;
+    for &delta in &DELTAS {
+        for (_, b) in search(&FullyActuated, delta, RADIUS, RADIUS, BUDGET) {
+            worst_reach = worst_reach.max(b.upper / delta);
+            best_lower = best_lower.max(b.lower);
+        }
+    }
+    out.push(
+        Evidence::new(
+            "brockett/fully-actuated",
+            "x' = −x + u₁, y' = u₂ satisfies Brockett's condition: every sampled point near 0 is in the image (no certificate exists)",
+        )
+        .figure_with_floor("max over w of dist(w, f(N))/δ attained", worst_reach, 1e-6)
+        .figure("best lower bound found", best_lower)
+        .require(
+            "no miss is certified (lower bound ≤ 0) and every w is reached to 2e-2·δ",
+            "the image contains the ball; 2e-2·δ is the box resolution a 20 000-box budget reaches in 4-D",
+            worst_reach <= 2e-2 && best_lower <= 0.0,
+        ),
+    );
+    Ok(out)
 }

@@ -81,19 +81,36 @@ pub fn distance_bound() -> Result<Evidence, Error> {
         let printed = f.amplitude * t / (2.0 * PI);
         max_ratio = max_ratio.max(sup / printed);
         worst_corrected = worst_corrected.max(sup / (2.0 * printed));
-        e = e.figure(format!("sup|x−x̄| / (AT/2π) at T={}", crate::evidence::round_sig(t, 3, 0.0)), sup / printed);
+        e = e.figure(
+            format!(
+                "sup|x−x̄| / (AT/2π) at T={}",
+                crate::evidence::round_sig(t, 3, 0.0)
+            ),
+            sup / printed,
+        );
     }
     Ok(e.figure("max sup|x−x̄| / (AT/π)", worst_corrected)
         .figure("max sup|x−x̄| / (AT/2π)", max_ratio)
-        .require("sup|x − x̄| ≤ AT/π at every T", "corrected bound: |x_T| + |x_T(0)|e^{−t} ≤ 2A/ω", worst_corrected <= 1.0)
-        .require("the printed AT/2π is exceeded", "an erratum must be seen, not assumed", max_ratio > 1.0))
+        .require(
+            "sup|x − x̄| ≤ AT/π at every T",
+            "corrected bound: |x_T| + |x_T(0)|e^{−t} ≤ 2A/ω",
+            worst_corrected <= 1.0,
+        )
+        .require(
+            "the printed AT/2π is exceeded",
+            "an erratum must be seen, not assumed",
+            max_ratio > 1.0,
+        ))
 }
 
 /// The limit cycle: found by shooting, equal to the closed form, and `≤ AT/2π`.
 pub fn limit_cycle() -> Result<Evidence, Error> {
     let sweep = Sweep::dyadic(2, 8)?;
     let opts = ShootingOptions::default();
-    let e = Evidence::new("ex-4.1/limit-cycle", "the T-periodic limit cycle is x_T(t) = A/√(1+ω²) sin(ωt − atan ω) and |x_T| ≤ AT/2π");
+    let e = Evidence::new(
+        "ex-4.1/limit-cycle",
+        "the T-periodic limit cycle is x_T(t) = A/√(1+ω²) sin(ωt − atan ω) and |x_T| ≤ AT/2π",
+    );
     let (mut worst_form, mut worst_ratio) = (0.0f64, 0.0f64);
     for &t in sweep.values() {
         let f = Ex41::new(1.0, t)?;
@@ -105,10 +122,20 @@ pub fn limit_cycle() -> Result<Evidence, Error> {
         // global error (1e-9 absolute, see CLOSED_FORM_TOL) on top of the printed bound.
         worst_ratio = worst_ratio.max((orbit.amplitude() - 1e-9) / (t / (2.0 * PI)));
     }
-    Ok(e.figure_with_floor("max |x_T − closed form|", worst_form, 1e-10)
-        .figure("max (sup|x_T| − 1e-9) / (AT/2π)", worst_ratio)
-        .require("orbit matches the closed form to 1e-9", "shooting tol 1e-10, integrator rtol 1e-10", worst_form <= 1e-9)
-        .require("sup|x_T| − 1e-9 ≤ AT/2π", "Example 4.1, as printed; 1e-9 integrator error", worst_ratio <= 1.0))
+    Ok(
+        e.figure_with_floor("max |x_T − closed form|", worst_form, 1e-10)
+            .figure("max (sup|x_T| − 1e-9) / (AT/2π)", worst_ratio)
+            .require(
+                "orbit matches the closed form to 1e-9",
+                "shooting tol 1e-10, integrator rtol 1e-10",
+                worst_form <= 1e-9,
+            )
+            .require(
+                "sup|x_T| − 1e-9 ≤ AT/2π",
+                "Example 4.1, as printed; 1e-9 integrator error",
+                worst_ratio <= 1.0,
+            ),
+    )
 }
 
 /// The averaged field by quadrature equals the printed `−x`.
@@ -119,11 +146,23 @@ pub fn averaged_field() -> Result<Evidence, Error> {
     for x in [-2.0, -0.5, 0.0, 0.7, 3.0] {
         worst = worst.max((avg.eval(0.0, &V1::new(x))[0] + x).abs());
     }
-    Ok(Evidence::new("ex-4.1/averaged-field", "the mean of −x + A sin(2πt/T) over a period is −x (4.2)")
-        .figure_with_floor("max |f̄_quadrature(x) + x|", worst, 1e-13)
-        .require("agreement to 1e-12", "64-node trapezoid is exact for sin; round-off", worst <= 1e-12))
+    Ok(Evidence::new(
+        "ex-4.1/averaged-field",
+        "the mean of −x + A sin(2πt/T) over a period is −x (4.2)",
+    )
+    .figure_with_floor("max |f̄_quadrature(x) + x|", worst, 1e-13)
+    .require(
+        "agreement to 1e-12",
+        "64-node trapezoid is exact for sin; round-off",
+        worst <= 1e-12,
+    ))
 }
 
 pub fn checks() -> Result<Vec<Evidence>, Error> {
-    Ok(vec![solution()?, distance_bound()?, limit_cycle()?, averaged_field()?])
+    Ok(vec![
+        solution()?,
+        distance_bound()?,
+        limit_cycle()?,
+        averaged_field()?,
+    ])
 }

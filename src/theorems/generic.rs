@@ -124,7 +124,8 @@ where
         let avg = Trajectory::smooth(&g, 0.0, &s.x0, s.long_horizon, 4000, &o)?;
         let ys: Vec<SVector<f64, N>> = times.iter().map(|&t| avg.at(t)).collect();
         let nb = times.partition_point(|&t| t <= s.finite_horizon);
-        let (finite_error, _) = sup_distance(&times[..nb], &xs[..nb], &ys[..nb], |a, b| (a - b).norm());
+        let (finite_error, _) =
+            sup_distance(&times[..nb], &xs[..nb], &ys[..nb], |a, b| (a - b).norm());
         let (sup_l, _) = sup_distance(&times, &xs, &ys, |a, b| (a - b).norm());
         let mut orbits = Vec::new();
         for g0 in &s.guesses {
@@ -136,7 +137,10 @@ where
             .map(|o| (o.x0 - first.x0).norm())
             .fold(0.0, f64::max);
         let amplitude = first.amplitude_about(&s.equilibrium);
-        let rho = orbits.iter().map(|o| o.spectral_radius()).fold(0.0, f64::max);
+        let rho = orbits
+            .iter()
+            .map(|o| o.spectral_radius())
+            .fold(0.0, f64::max);
         points.push(StudyPoint {
             parameter: p,
             period,
@@ -169,11 +173,26 @@ pub fn with_sweep_figures(
         .figure("fitted constant k", fit.constant)
         .figure(format!("max {what}/{parameter}^p"), fit.max_constant)
         .figure("rms log residual", fit.rms_log_residual)
-        .figure(format!("sweep span (max/min {parameter})"), params_span(params));
+        .figure(
+            format!("sweep span (max/min {parameter})"),
+            params_span(params),
+        );
     for (i, (p, v)) in params.iter().zip(values).enumerate() {
-        e = e.figure(format!("{what} at {parameter}={}", crate::evidence::round_sig(*p, 3, 0.0)), *v);
+        e = e.figure(
+            format!(
+                "{what} at {parameter}={}",
+                crate::evidence::round_sig(*p, 3, 0.0)
+            ),
+            *v,
+        );
         if i > 0 {
-            e = e.figure(format!("local slope to {parameter}={}", crate::evidence::round_sig(*p, 3, 0.0)), fit.local_slopes[i - 1]);
+            e = e.figure(
+                format!(
+                    "local slope to {parameter}={}",
+                    crate::evidence::round_sig(*p, 3, 0.0)
+                ),
+                fit.local_slopes[i - 1],
+            );
         }
     }
     e
@@ -187,7 +206,13 @@ fn params_span(p: &[f64]) -> f64 {
 
 /// The order requirement shared by every O(T) claim: fitted order within
 /// `±ORDER_TOLERANCE` of `expected`, a clean fit, a span of at least `MIN_SPAN`.
-pub fn require_order(e: Evidence, fit: &PowerLawFit, expected: f64, span: f64, source: &str) -> Evidence {
+pub fn require_order(
+    e: Evidence,
+    fit: &PowerLawFit,
+    expected: f64,
+    span: f64,
+    source: &str,
+) -> Evidence {
     e.require(
         format!("|fitted order − {expected}| ≤ {ORDER_TOLERANCE}"),
         source.to_string(),
@@ -210,10 +235,24 @@ impl StudyResult {
         self.points.iter().map(|p| p.parameter).collect()
     }
 
-    fn order_evidence(&self, id: String, claim: String, what: &str, values: Vec<f64>, source: &str) -> Result<Evidence, Error> {
+    fn order_evidence(
+        &self,
+        id: String,
+        claim: String,
+        what: &str,
+        values: Vec<f64>,
+        source: &str,
+    ) -> Result<Evidence, Error> {
         let params = self.params();
         let fit = fit_power_law(&params, &values)?;
-        let e = with_sweep_figures(Evidence::new(id, claim), &self.parameter, what, &params, &values, &fit);
+        let e = with_sweep_figures(
+            Evidence::new(id, claim),
+            &self.parameter,
+            what,
+            &params,
+            &values,
+            &fit,
+        );
         Ok(require_order(e, &fit, 1.0, self.span, source))
     }
 
@@ -223,7 +262,10 @@ impl StudyResult {
         Ok(self
             .order_evidence(
                 id.into(),
-                format!("{}: sup over [0, b] of |x − x̄| is O({}) (the Lemma prints O(1))", self.system, self.parameter),
+                format!(
+                    "{}: sup over [0, b] of |x − x̄| is O({}) (the Lemma prints O(1))",
+                    self.system, self.parameter
+                ),
                 "sup|x−x̄| on [0,b]",
                 v,
                 "Theorem 4.2.1, bullet 1, after t = Tτ",
@@ -236,7 +278,10 @@ impl StudyResult {
         let v = self.points.iter().map(|p| p.long_error).collect();
         self.order_evidence(
             id.into(),
-            format!("{}: sup over [0, ∞) of |x − x̄| is O({})", self.system, self.parameter),
+            format!(
+                "{}: sup over [0, ∞) of |x − x̄| is O({})",
+                self.system, self.parameter
+            ),
             "sup|x−x̄| on [0,∞)",
             v,
             "Lemma 4.2.1, bullet 2",
@@ -256,12 +301,28 @@ impl StudyResult {
             v,
             "Lemma 4.2.1, bullet 3",
         )?;
-        let rho = self.points.iter().map(|p| p.spectral_radius).fold(0.0, f64::max);
-        let spread = self.points.iter().map(|p| p.uniqueness_spread).fold(0.0, f64::max);
+        let rho = self
+            .points
+            .iter()
+            .map(|p| p.spectral_radius)
+            .fold(0.0, f64::max);
+        let spread = self
+            .points
+            .iter()
+            .map(|p| p.uniqueness_spread)
+            .fold(0.0, f64::max);
         e = e
             .figure("max Floquet multiplier modulus", rho)
-            .figure_with_floor("max distance between orbits from different guesses", spread, 1e-8)
-            .require("every Floquet multiplier |μ| < 1", "Lemma 4.2.1, bullet 3: locally exponentially stable", rho < 1.0)
+            .figure_with_floor(
+                "max distance between orbits from different guesses",
+                spread,
+                1e-8,
+            )
+            .require(
+                "every Floquet multiplier |μ| < 1",
+                "Lemma 4.2.1, bullet 3: locally exponentially stable",
+                rho < 1.0,
+            )
             .require(
                 "orbits from all guesses agree to 1e-8",
                 "uniqueness; shooting tolerance 1e-10 times the conditioning of M − I",

@@ -54,7 +54,8 @@ pub fn preserved_equilibrium() -> Result<Evidence, Error> {
         "x' = −2x sin²(t/T) + x² sin(t/T): f(0,t) = 0, so the origin is an exponentially stable equilibrium of the exact system",
     )
     .reading("system constructed for this bullet (not in the thesis); same f̄ = −x as Example 4.2.1");
-    let (mut worst_f0, mut worst_x, mut worst_rho, mut worst_rate) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut worst_f0, mut worst_x, mut worst_rho, mut worst_rate) =
+        (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for &t in sweep.values() {
         let f = Ex421::homogeneous(t)?;
         for k in 0..64 {
@@ -71,8 +72,16 @@ pub fn preserved_equilibrium() -> Result<Evidence, Error> {
         .figure_with_floor("max sup|x_T| (orbit found from x0 = 0.3)", worst_x, 1e-9)
         .figure("max Floquet multiplier modulus", worst_rho)
         .figure_with_floor("max |Floquet decay rate − 1|", worst_rate, 1e-7)
-        .require("f(0, t) = 0 at 64 phases", "hypothesis of bullet 4", worst_f0 == 0.0)
-        .require("the orbit found is the origin: sup|x_T| ≤ 1e-9", "shooting tolerance 1e-10", worst_x <= 1e-9)
+        .require(
+            "f(0, t) = 0 at 64 phases",
+            "hypothesis of bullet 4",
+            worst_f0 == 0.0,
+        )
+        .require(
+            "the orbit found is the origin: sup|x_T| ≤ 1e-9",
+            "shooting tolerance 1e-10",
+            worst_x <= 1e-9,
+        )
         .require("|μ| < 1", "bullet 4: exponentially stable", worst_rho < 1.0)
         .require(
             "decay rate −ln μ/(2πT) = 1 ± 1e-6",

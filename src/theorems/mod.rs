@@ -32,12 +32,33 @@ pub struct Group {
 /// Every chapter-4 group, in thesis order.
 pub fn chapter4() -> Vec<Group> {
     vec![
-        Group { name: "Example 4.1", run: ex_4_1::checks },
-        Group { name: "Theorem 4.2.1 / Lemma 4.2.1", run: lemma_4_2_1::checks },
-        Group { name: "Theorem 4.3.1 (Examples 4.3.1-4.3.3)", run: thm_4_3_1::checks },
-        Group { name: "Brockett's condition", run: brockett::checks },
-        Group { name: "Theorem 4.4.1", run: thm_4_4_1::checks },
-        Group { name: "Theorem 4.4.2 / Lemma 4.4.1 (Example 4.4.1)", run: thm_4_4_2::checks },
-        Group { name: "Example 4.4.2 / Table 4.1", run: ex_4_4_2::checks },
+        Group {
+            name: "Example 4.1",
+            run: ex_4_1::checks,
+        },
+        Group {
+            name: "Theorem 4.2.1 / Lemma 4.2.1",
+            run: lemma_4_2_1::checks,
+        },
+        Group {
+            name: "Theorem 4.3.1 (Examples 4.3.1-4.3.3)",
+            run: thm_4_3_1::checks,
+        },
+        Group {
+            name: "Brockett's condition",
+            run: brockett::checks,
+        },
+        Group {
+            name: "Theorem 4.4.1",
+            run: thm_4_4_1::checks,
+        },
+        Group {
+            name: "Theorem 4.4.2 / Lemma 4.4.1 (Example 4.4.1)",
+            run: thm_4_4_2::checks,
+        },
+        Group {
+            name: "Example 4.4.2 / Table 4.1",
+            run: ex_4_4_2::checks,
+        },
     ]
 }

@@ -41,15 +41,25 @@ pub fn ex_4_3_1_checks() -> Result<Vec<Evidence>, Error> {
         worst = worst.max((avg.eval(0.0, &V1::new(x))[0] - averaged_stroke_loop(x)).abs());
     }
     out.push(
-        Evidence::new("thm-4.3.1/averaged-field/ex-4.3.1", "the averaged closed loop of (4.16) with (4.18) is (1 − x)² − 1")
-            .figure_with_floor("max |f̄_quadrature − ((1−x)² − 1)|", worst, 1e-13)
-            .require("agreement to 1e-12", "64-node trapezoid exact for cos²; round-off", worst <= 1e-12)
-            .reading("u̇ = ∂g/∂t at frozen v"),
+        Evidence::new(
+            "thm-4.3.1/averaged-field/ex-4.3.1",
+            "the averaged closed loop of (4.16) with (4.18) is (1 − x)² − 1",
+        )
+        .figure_with_floor("max |f̄_quadrature − ((1−x)² − 1)|", worst, 1e-13)
+        .require(
+            "agreement to 1e-12",
+            "64-node trapezoid exact for cos²; round-off",
+            worst <= 1e-12,
+        )
+        .reading("u̇ = ∂g/∂t at frozen v"),
     );
     let mut s = AveragingStudy::new("ex-4.3.1", Sweep::dyadic(2, 8)?, V1::new(0.5));
     s.guesses = vec![V1::zeros(), V1::new(-0.2), V1::new(0.2)];
     let r = run_study(&s, |t| Ok(ex_4_3_1(t)?), |_| Ok(stroke_average()))?;
-    out.push(r.long_horizon("thm-4.3.1/long-horizon/ex-4.3.1")?.reading("u̇ = ∂g/∂t at frozen v"));
+    out.push(
+        r.long_horizon("thm-4.3.1/long-horizon/ex-4.3.1")?
+            .reading("u̇ = ∂g/∂t at frozen v"),
+    );
     out.push(r.orbit("thm-4.3.1/orbit/ex-4.3.1")?);
     // Input size: sup |u| = (T/2π)·sup|1 − x| along the orbit.
     let params: Vec<f64> = s.sweep.values().to_vec();
@@ -67,14 +77,23 @@ pub fn ex_4_3_1_checks() -> Result<Vec<Evidence>, Error> {
     }
     let fit = fit_power_law(&params, &sizes)?;
     let e = with_sweep_figures(
-        Evidence::new("ex-4.3.1/input-size", "the stroke amplitude on the limit cycle shrinks like T (u̇, not u, drives x)"),
+        Evidence::new(
+            "ex-4.3.1/input-size",
+            "the stroke amplitude on the limit cycle shrinks like T (u̇, not u, drives x)",
+        ),
         "T",
         "sup|u|",
         &params,
         &sizes,
         &fit,
     );
-    out.push(require_order(e, &fit, 1.0, s.sweep.span(), "Example 4.3.1: v = (T/2π)(1 − x)"));
+    out.push(require_order(
+        e,
+        &fit,
+        1.0,
+        s.sweep.span(),
+        "Example 4.3.1: v = (T/2π)(1 − x)",
+    ));
     Ok(out)
 }
 
@@ -122,10 +141,17 @@ pub fn ex_4_3_3_checks() -> Result<Vec<Evidence>, Error> {
         worst = worst.max((avg.eval(0.0, &x) + x).amax());
     }
     out.push(
-        Evidence::new("ex-4.3.3/averaged-field", "with (v₁, v₂) = φ⁻¹(−x, −y) the averaged PWM loop is x̄' = −x̄, ȳ' = −ȳ (4.24)–(4.25)")
-            .figure_with_floor("max |f̄_quadrature + x|", worst, 1e-12)
-            .require("agreement to 1e-10", "Gauss–Legendre exact on the constant pieces; Newton-polished cubic roots", worst <= 1e-10)
-            .reading("φ⁻¹ picks, of up to three real roots, the one with the smallest max(|v₁|, |v₂|)"),
+        Evidence::new(
+            "ex-4.3.3/averaged-field",
+            "with (v₁, v₂) = φ⁻¹(−x, −y) the averaged PWM loop is x̄' = −x̄, ȳ' = −ȳ (4.24)–(4.25)",
+        )
+        .figure_with_floor("max |f̄_quadrature + x|", worst, 1e-12)
+        .require(
+            "agreement to 1e-10",
+            "Gauss–Legendre exact on the constant pieces; Newton-polished cubic roots",
+            worst <= 1e-10,
+        )
+        .reading("φ⁻¹ picks, of up to three real roots, the one with the smallest max(|v₁|, |v₂|)"),
     );
     // Stabilization: exact vs averaged from (0.5, 0.5) over [0, 8].
     let sweep = Sweep::dyadic(3, 9)?;
@@ -153,7 +179,13 @@ pub fn ex_4_3_3_checks() -> Result<Vec<Evidence>, Error> {
     )
     .figure("max ‖x(8)‖", last_norm)
     .require("‖x(8)‖ ≤ 2e-3 (x̄(8) = 0.5√2 e⁻⁸ = 2.4e-4)", "exponential decay of the averaged loop plus the O(T) error", last_norm <= 2e-3);
-    out.push(require_order(e, &fit, 1.0, sweep.span(), "Theorem 4.3.1, long-horizon bullet"));
+    out.push(require_order(
+        e,
+        &fit,
+        1.0,
+        sweep.span(),
+        "Theorem 4.3.1, long-horizon bullet",
+    ));
     // Tracking the figure eight (4.27).
     let mut terrs = Vec::new();
     for &t in sweep.values() {
@@ -176,7 +208,13 @@ pub fn ex_4_3_3_checks() -> Result<Vec<Evidence>, Error> {
         &terrs,
         &fit,
     );
-    out.push(require_order(e, &fit, 1.0, sweep.span(), "Theorem 4.3.1 with a slowly varying reference"));
+    out.push(require_order(
+        e,
+        &fit,
+        1.0,
+        sweep.span(),
+        "Theorem 4.3.1 with a slowly varying reference",
+    ));
     Ok(out)
 }
 
