@@ -1,7 +1,177 @@
-//! (in progress)
+//! Example 4.4.2 and Table 4.1: a second-order actuator driven at resonance.
+//!
+//! `x' = 2ż² − 1`, `m z'' = −b ż − k z + v`, `v = (1/(ω₀A))(1 − x) sin(ω₀t)` with
+//! `A = |T(jω₀)|`, `T(s) = 1/(ms² + bs + k)`. The thesis tabulates how the ripple
+//! of `x`, its responsiveness, the input amplification `M = 1/(ω₀A)` and the
+//! forcing period scale with `Q`, `ω₀`, `k`, `m` (Table 4.1).
+//!
+//! Measured on the periodic orbit (Newton shooting on the 3-state system):
+//! ripple = peak-to-peak of `x_T`; responsiveness = slowest Floquet decay rate
+//! `−ln ρ/T` (1/s); input amplification = `sup|v| / sup|1 − x|` on the orbit;
+//! period = `2π/ω₀`. Exponents are log–log slopes over a factor-8 sweep about
+//! `m = 1`, `ω₀ = 50 rad/s`, `Q = 25` (`b = 2`, `k = 2500`), where `τ_c = 2Q/ω₀ = 1 s`
+//! is long against the period (0.126 s) and `Q > 2`, the regime of the table.
+//!
+//! The measurement decides the input column (erratum E5): `1/(ω₀A) = mω₀/Q = b`,
+//! not `Q/ω₀ = m/b`, so it scales as `1/Q`, `ω₀`, const, const — as the text's own
+//! sentences on `Q` and `ω₀` say, and unlike its sentence on `m`.
+
 use crate::error::Error;
 use crate::evidence::Evidence;
+use crate::model::PeriodicField;
+use crate::model::catalogue::Ex442;
+use crate::numerics::convergence::fit_power_law;
+use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
+use nalgebra::Vector3;
+
+/// The four measured quantities at one parameter set, and the largest multiplier.
+pub fn measure(f: &Ex442) -> Result<([f64; 4], f64), Error> {
+    // Start on the actuator's steady state for x = 0 (z = −cos(ω₀t)/ω₀ at resonance).
+    let guess = Vector3::new(0.0, -1.0 / f.omega, 0.0);
+    let orb = find_periodic_orbit(f, &guess, &ShootingOptions::default())?;
+    let (mut vmax, mut umax) = (0.0f64, 0.0f64);
+    for (t, s) in orb.times.iter().zip(&orb.samples) {
+        vmax = vmax.max(f.input(s[0], *t).abs());
+        umax = umax.max((1.0 - s[0]).abs());
+    }
+    Ok((
+        [orb.ripple(0), orb.decay_rate(), vmax / umax, f.period()],
+        orb.spectral_radius(),
+    ))
+}
+
+const COLUMNS: [&str; 4] = ["ripple", "responsiveness", "input amplification", "period"];
+
+/// Tolerance on a fitted exponent: the power laws hold up to `O(1/Q²)` and
+/// `O(T/τ_c)` corrections, measured below 0.01 in this range.
+pub const EXPONENT_TOLERANCE: f64 = 0.05;
+
+struct Row {
+    name: &'static str,
+    values: [f64; 4],
+    printed: [f64; 4],
+    corrected: [f64; 4],
+    make: fn(f64) -> Result<Ex442, crate::error::ModelError>,
+}
+
+fn row(r: &Row) -> Result<Evidence, Error> {
+    let mut cols: [Vec<f64>; 4] = Default::default();
+    let mut rho = 0.0f64;
+    for &p in &r.values {
+        let (m, mu) = measure(&(r.make)(p)?)?;
+        rho = rho.max(mu);
+        for i in 0..4 {
+            cols[i].push(m[i]);
+        }
+    }
+    let mut e = Evidence::new(
+        format!("table-4.1/{}", r.name),
+        format!(
+            "Table 4.1, row {}: exponents of ripple, responsiveness, input amplification and period",
+            r.name
+        ),
+    );
+    let mut all_ok = true;
+    let mut wrong_seen = true;
+    let mut errata = Vec::new();
+    for i in 0..4 {
+        let fit = fit_power_law(&r.values, &cols[i])?;
+        e = e
+            .figure(format!("{} exponent (measured)", COLUMNS[i]), fit.order)
+            .figure_with_floor(
+                format!("{} exponent (printed)", COLUMNS[i]),
+                r.printed[i],
+                0.0,
+            );
+        all_ok &= (fit.order - r.corrected[i]).abs() <= EXPONENT_TOLERANCE;
+        if r.printed[i] != r.corrected[i] {
+            wrong_seen &= (fit.order - r.printed[i]).abs() >= 0.5;
+            errata.push(COLUMNS[i]);
+        }
+    }
+    e = e
+        .figure("max Floquet multiplier modulus", rho)
+        .require(
+            format!("every exponent within {EXPONENT_TOLERANCE} of the table (as corrected)"),
+            "Table 4.1; tolerance from the O(1/Q²), O(T/τ_c) corrections",
+            all_ok,
+        )
+        .require(
+            "|μ| < 1 at every point",
+            "the closed loop converges to its orbit",
+            rho < 1.0,
+        );
+    if !errata.is_empty() {
+        e = e
+            .require(
+                format!(
+                    "the printed {} entry is off by ≥ 0.5 in the exponent",
+                    errata.join(", ")
+                ),
+                "an erratum must be seen, not assumed",
+                wrong_seen,
+            )
+            .erratum("E5");
+    }
+    Ok(e)
+}
 
 pub fn checks() -> Result<Vec<Evidence>, Error> {
-    Ok(Vec::new())
+    let rows = [
+        Row {
+            name: "Q",
+            values: [12.5, 25.0, 50.0, 100.0],
+            printed: [0.0, -1.0, 1.0, 0.0],
+            corrected: [0.0, -1.0, -1.0, 0.0],
+            make: |q| Ex442::from_q(q, 50.0, 1.0),
+        },
+        Row {
+            name: "omega0",
+            values: [25.0, 50.0, 100.0, 200.0],
+            printed: [-1.0, 1.0, -1.0, -1.0],
+            corrected: [-1.0, 1.0, 1.0, -1.0],
+            make: |w| Ex442::from_q(25.0, w, 1.0),
+        },
+        Row {
+            name: "k",
+            values: [625.0, 2500.0, 10000.0, 40000.0],
+            printed: [-0.5, 0.0, 0.0, -0.5],
+            corrected: [-0.5, 0.0, 0.0, -0.5],
+            make: |k| Ex442::at_resonance(1.0, 2.0, k),
+        },
+        Row {
+            name: "m",
+            values: [0.25, 1.0, 4.0, 16.0],
+            printed: [0.5, -1.0, 1.0, 0.5],
+            corrected: [0.5, -1.0, 0.0, 0.5],
+            make: |m| Ex442::at_resonance(m, 2.0, 2500.0),
+        },
+    ];
+    let mut out = Vec::new();
+    for r in &rows {
+        out.push(row(r)?);
+    }
+    // M = 1/(ω₀A) in closed form against the printed Q/ω₀.
+    let f = Ex442::from_q(25.0, 50.0, 1.0)?;
+    out.push(
+        Evidence::new(
+            "ex-4.4.2/input-gain",
+            "at resonance M = 1/(ω₀A) = mω₀/Q = b (the thesis prints Q/ω₀ = m/b)",
+        )
+        .figure("M = 1/(ω₀|T(jω₀)|)", f.input_gain())
+        .figure("b", f.b)
+        .figure("printed Q/ω₀", f.q() / f.omega0())
+        .require(
+            "M = b to 1e-12",
+            "|T(jω₀)| = 1/(bω₀) exactly",
+            (f.input_gain() - f.b).abs() <= 1e-12 * f.b,
+        )
+        .require(
+            "M ≠ Q/ω₀",
+            "an erratum must be seen",
+            (f.input_gain() - f.q() / f.omega0()).abs() > 0.1,
+        )
+        .erratum("E5"),
+    );
+    Ok(out)
 }

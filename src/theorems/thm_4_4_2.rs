@@ -1,7 +1,338 @@
-//! (in progress)
+//! Theorem 4.4.2 and Lemma 4.4.1 (averaging with a fast linear actuator), Example 4.4.1.
+//!
+//! **Theorem 4.4.2.** For `x' = f(x, z)` (4.33), `εz' = A_z z + g(x, t)` (4.34),
+//! `g` `T`-periodic, `A_z` Hurwitz: the fast system has a unique `T`-periodic
+//! steady state `h_T(x, t)`; if the origin of `x' = f̄_T(x) = (1/T)∫ f(x, h_T(x,t)) dt`
+//! is exponentially stable, then for small `ε` and `T` there is a unique, locally
+//! exponentially stable `T`-periodic orbit with `‖x_{T,ε}‖ ≤ k(ε + T)` and
+//! `‖z_{T,ε} − h_T(0, t)‖ ≤ k(ε + T)`; if `p̄(0, 0) = 0` both bounds are `kT`.
+//!
+//! **Lemma 4.4.1** is the same with `g = g(v, t)` and a feedback `v = l(x)`.
+//!
+//! **Example 4.4.1** (4.42): `x' = 2z² − 1`, `εz' = −z + (√(ε²+T²)/T)(1 − x) sin(t/T)`,
+//! `h_T(l(x), t) = (1 − x) sin(t/T − φ)`, `φ = atan(ε/T)`, and the reduced systems
+//! (4.43) (small ε), (4.44) (small T), (4.45) (both). Here `p̄(0, 0) = 0`.
+//!
+//! Readings: the forcing `sin(t/T)` has period `2πT`; the `z` of (4.45) is printed
+//! `(1 − x) sin²(t/T − φ)` but must equal (4.43)'s `(1 − x) sin(t/T − φ)` (erratum E4).
+//! The proof's sign of `p` (4.36) is `p = −(∂h_T/∂x) f`; with it `p̄ = 2(1 − x)y` as printed in (4.44).
+
+use super::generic::{require_order, with_sweep_figures};
+use crate::averaging::Trajectory;
+use crate::averaging::two_timescale::steady_state;
 use crate::error::Error;
 use crate::evidence::Evidence;
+use crate::model::catalogue::{Ex441, Ex441SmallEps, Ex441SmallT, Offset442, averaged_stroke_loop};
+use crate::numerics::compare::{sample_times, sup_distance};
+use crate::numerics::convergence::{Sweep, fit_power_law};
+use crate::numerics::integrate::{IntegratorOptions, Schedule, sample};
+use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
+use crate::numerics::quadrature::PeriodicRule;
+use nalgebra::{SMatrix, Vector1, Vector2};
+use std::f64::consts::PI;
+
+/// `h_T` by shooting on the fast system equals the closed form of Example 4.4.1.
+pub fn steady_state_check() -> Result<Evidence, Error> {
+    let (eps, t, x) = (0.05, 0.02, 0.3);
+    let f = Ex441::new(eps, t)?;
+    let a = SMatrix::<f64, 1, 1>::new(-1.0);
+    let g = move |s: f64| Vector1::new(f.gain() * (1.0 - x) * (s / t).sin());
+    let orbit = steady_state(&a, eps, g, 2.0 * PI * t, &[], &ShootingOptions::default())?;
+    let dev = orbit
+        .times
+        .iter()
+        .zip(&orbit.samples)
+        .map(|(s, z)| (z[0] - f.slow_manifold(x, *s)).abs())
+        .fold(0.0, f64::max);
+    Ok(Evidence::new(
+        "thm-4.4.2/steady-state/ex-4.4.1",
+        "the T-periodic steady state of εz' = −z + l(x) sin(t/T) is h_T = (1 − x) sin(t/T − atan(ε/T))",
+    )
+    .figure_with_floor("max |h_T(shooting) − closed form|", dev, 1e-10)
+    .figure("Floquet multiplier of the fast system", orbit.spectral_radius())
+    .require("agreement to 1e-8", "integrator rtol 1e-10 over 256 samples", dev <= 1e-8)
+    .require("unique and stable: |μ| < 1", "A_z = −1 Hurwitz", orbit.spectral_radius() < 1.0))
+}
+
+/// The averaged field and `p̄` of (4.44), by quadrature of the definitions in Theorem 4.4.2.
+pub fn averaged_field_check() -> Result<Evidence, Error> {
+    let f = Ex441::new(0.05, 0.02)?;
+    let rule = PeriodicRule::new(&[], 64)?;
+    let period = 2.0 * PI * f.t;
+    let mut worst = 0.0f64;
+    for (x, y) in [(0.0, 0.0), (0.3, 0.1), (-0.5, 0.4), (1.2, -0.3)] {
+        let m = rule.mean::<2>(period, 0.0, |s| {
+            let h = f.slow_manifold(x, s);
+            let dh_dx = -(s / f.t - f.phase_lag()).sin();
+            let fx = 2.0 * (h + y) * (h + y) - 1.0;
+            Vector2::new(fx, -dh_dx * fx)
+        });
+        let printed = Vector2::new(
+            (1.0 - x) * (1.0 - x) + 2.0 * y * y - 1.0,
+            2.0 * (1.0 - x) * y,
+        );
+        worst = worst.max((m - printed).amax());
+    }
+    Ok(Evidence::new(
+        "eq-4.44/averaged-field",
+        "f̄(x, y) = (1 − x)² + 2y² − 1 and p̄(x, y) = 2(1 − x)y, with p = −(∂h_T/∂x) f (the sign of (4.36))",
+    )
+    .figure_with_floor("max |quadrature − printed (4.44)|", worst, 1e-13)
+    .require("agreement to 1e-12", "64-node trapezoid exact for trigonometric polynomials of degree 3", worst <= 1e-12))
+}
+
+/// Lemma 4.4.1 on (4.42): `p̄(0, 0) = 0`, so `‖x_T‖ ≤ kT` and `‖z_T − h_T(l(0), t)‖ ≤ kT`
+/// with `k` independent of `ε`.
+pub fn orbit_check() -> Result<Evidence, Error> {
+    let sweep = Sweep::dyadic(3, 9)?;
+    let params = sweep.values().to_vec();
+    let sh = ShootingOptions::default();
+    let mut e = Evidence::new(
+        "lemma-4.4.1/orbit/ex-4.4.1",
+        "(4.42) has a unique, exponentially stable periodic orbit with sup|x_T| ≤ kT and sup|z_T − h_T(l(0),t)| ≤ kT, k uniform in ε (p̄(0,0) = 0)",
+    );
+    let (mut rho, mut kmin, mut kmax, mut zk) = (0.0f64, f64::MAX, 0.0f64, 0.0f64);
+    let mut fits_ok = true;
+    for eps in [0.01, 0.05, 0.2] {
+        let mut amps = Vec::new();
+        for &t in &params {
+            let f = Ex441::new(eps, t)?;
+            let orb = find_periodic_orbit(&f, &Vector2::new(0.0, f.slow_manifold(0.0, 0.0)), &sh)?;
+            let sup_x = orb.samples.iter().map(|s| s[0].abs()).fold(0.0, f64::max);
+            let sup_z = orb
+                .times
+                .iter()
+                .zip(&orb.samples)
+                .map(|(s, x)| (x[1] - f.slow_manifold(0.0, *s)).abs())
+                .fold(0.0, f64::max);
+            amps.push(sup_x);
+            rho = rho.max(orb.spectral_radius());
+            kmin = kmin.min(sup_x / t);
+            kmax = kmax.max(sup_x / t);
+            zk = zk.max(sup_z / t);
+        }
+        let fit = fit_power_law(&params, &amps)?;
+        fits_ok &= (fit.order - 1.0).abs() <= super::generic::ORDER_TOLERANCE;
+        e = e
+            .figure(format!("fitted order of sup|x_T| at ε={eps}"), fit.order)
+            .figure(format!("fitted k at ε={eps}"), fit.constant);
+    }
+    Ok(e.figure("min sup|x_T|/T", kmin)
+        .figure("max sup|x_T|/T", kmax)
+        .figure("max sup|z_T − h_T(l(0),t)|/T", zk)
+        .figure("max Floquet multiplier modulus", rho)
+        .figure("sweep span (max/min T)", sweep.span())
+        .require(
+            "order of sup|x_T| in T is 1 ± 0.1 at each ε",
+            "Lemma 4.4.1 with p̄(0,0) = 0",
+            fits_ok,
+        )
+        .require(
+            "sup|x_T|/T varies by less than 2× over ε ∈ {0.01, 0.05, 0.2}",
+            "k independent of ε",
+            kmax / kmin < 2.0,
+        )
+        .require(
+            "sup|z_T − h_T|/T ≤ 1",
+            "Lemma 4.4.1, second bound (measured constant ≈ 1/3)",
+            zk <= 1.0,
+        )
+        .require("|μ| < 1", "locally exponentially stable", rho < 1.0)
+        .reading("period 2πT"))
+}
+
+fn reduced_errors(eps: f64, t: f64, o: &IntegratorOptions) -> Result<[f64; 3], Error> {
+    let f = Ex441::new(eps, t)?;
+    let x0 = 0.5;
+    let horizon = 4.0;
+    let times = sample_times(horizon, 2.0 * PI * t, 32, 2000);
+    let xs = sample(
+        &f,
+        &Schedule::of(&f)?,
+        0.0,
+        &Vector2::new(x0, 0.0),
+        &times,
+        o,
+    )?;
+    let x43 = sample(
+        &Ex441SmallEps(f),
+        &Schedule::none(),
+        0.0,
+        &Vector1::new(x0),
+        &times,
+        o,
+    )?;
+    // (4.44) starts off the slow manifold like the exact system: y(0) = z(0) − h_T(l(x0), 0).
+    let y0 = -f.slow_manifold(x0, 0.0);
+    let h44 = Trajectory::smooth(
+        &Ex441SmallT(f),
+        0.0,
+        &Vector2::new(x0, y0),
+        horizon,
+        20_000,
+        o,
+    )?;
+    let e43 = sup_distance(&times, &xs, &x43, |a, b| (a[0] - b[0]).abs()).0;
+    let e44 = times
+        .iter()
+        .zip(&xs)
+        .map(|(s, a)| (a[0] - h44.at(*s)[0]).abs())
+        .fold(0.0, f64::max);
+    // (4.45): x' = x² − 2x, x(t) = 2x0 e^{−2t} / (2 − x0 + x0 e^{−2t}).
+    let e45 = times
+        .iter()
+        .zip(&xs)
+        .map(|(s, a)| {
+            let q = (-2.0 * s).exp();
+            (a[0] - 2.0 * x0 * q / (2.0 - x0 + x0 * q)).abs()
+        })
+        .fold(0.0, f64::max);
+    debug_assert!(averaged_stroke_loop(0.0) == 0.0);
+    Ok([e43, e44, e45])
+}
+
+/// The exact system (4.42) against (4.43), (4.44), (4.45) over a grid of (ε, T).
+pub fn reduced_systems_check() -> Result<Vec<Evidence>, Error> {
+    let o = IntegratorOptions::default();
+    let mut out = Vec::new();
+    // (4.43): error O(ε) at small fixed T.
+    let eps_sweep = Sweep::geometric(0.0025, 2.0, 7)?;
+    let t_fixed = 0.0005;
+    let e43: Vec<f64> = eps_sweep
+        .values()
+        .iter()
+        .map(|&e| reduced_errors(e, t_fixed, &o).map(|r| r[0]))
+        .collect::<Result<_, _>>()?;
+    let fit = fit_power_law(eps_sweep.values(), &e43)?;
+    let ev = with_sweep_figures(
+        Evidence::new("ex-4.4.1/small-eps", "x of (4.42) follows (4.43) (z replaced by h_T) within O(ε), T = 0.0005 fixed, on [0, 4]")
+            .reading("x(0) = 0.5, z(0) = 0: the fast state starts off its steady state"),
+        "ε",
+        "sup|x − x₄₃|",
+        eps_sweep.values(),
+        &e43,
+        &fit,
+    );
+    out.push(require_order(
+        ev,
+        &fit,
+        1.0,
+        eps_sweep.span(),
+        "Theorem 4.4.2 (singular perturbation part)",
+    ));
+    // (4.44): error O(T) at fixed ε.
+    let t_sweep = Sweep::geometric(0.0005, 2.0, 7)?;
+    let eps_fixed = 0.16;
+    let e44: Vec<f64> = t_sweep
+        .values()
+        .iter()
+        .map(|&t| reduced_errors(eps_fixed, t, &o).map(|r| r[1]))
+        .collect::<Result<_, _>>()?;
+    let fit = fit_power_law(t_sweep.values(), &e44)?;
+    let ev = with_sweep_figures(
+        Evidence::new(
+            "ex-4.4.1/small-T",
+            "x of (4.42) follows the averaged (4.44) within O(T), ε = 0.16 fixed, on [0, 4]",
+        ),
+        "T",
+        "sup|x − x₄₄|",
+        t_sweep.values(),
+        &e44,
+        &fit,
+    );
+    out.push(require_order(
+        ev,
+        &fit,
+        1.0,
+        t_sweep.span(),
+        "Theorem 4.4.2 (averaging part)",
+    ));
+    // (4.45): error O(ε + T) along ε = T.
+    let diag = Sweep::geometric(0.0025, 2.0, 7)?;
+    let e45: Vec<f64> = diag
+        .values()
+        .iter()
+        .map(|&s| reduced_errors(s, s, &o).map(|r| r[2]))
+        .collect::<Result<_, _>>()?;
+    let fit = fit_power_law(diag.values(), &e45)?;
+    let ev = with_sweep_figures(
+        Evidence::new(
+            "ex-4.4.1/both-small",
+            "x of (4.42) follows (4.45) x' = (1 − x)² − 1 within O(ε + T), along ε = T",
+        )
+        .erratum("E4"),
+        "ε=T",
+        "sup|x − x₄₅|",
+        diag.values(),
+        &e45,
+        &fit,
+    );
+    out.push(require_order(
+        ev,
+        &fit,
+        1.0,
+        diag.span(),
+        "Theorem 4.4.2: k(ε + T)",
+    ));
+    Ok(out)
+}
+
+/// Theorem 4.4.2 with `p̄(0, 0) ≠ 0`: the orbit's centre moves by `O(ε)`.
+pub fn offset_check() -> Result<Evidence, Error> {
+    let sh = ShootingOptions::default();
+    let e = Evidence::new(
+        "thm-4.4.2/offset/pbar-nonzero",
+        "x' = −x + z, εz' = −z + (1 − x) sin(t/T): p̄(0,0) = a²/2 ≠ 0, so the orbit's mean sits at the averaged equilibrium x* = εa²/(2 + εa²) = O(ε), and sup|x_T| ≤ k(ε + T)",
+    )
+    .reading("constructed for this bullet (not in the thesis); a = T/√(T²+ε²)");
+    let (mut worst_mean, mut worst_k, mut min_shift) = (0.0f64, 0.0f64, f64::MAX);
+    for t in [0.01, 0.04] {
+        // ε ≤ T/2 keeps a² ≥ 0.8; for ε ≫ T the fast system filters the forcing
+        // (a → 0) and the shift εa²/2 vanishes faster than ε.
+        for eps in [t / 32.0, t / 8.0, t / 2.0] {
+            let f = Offset442::new(eps, t)?;
+            let orb = find_periodic_orbit(&f, &Vector2::zeros(), &sh)?;
+            let a2 = f.gain().powi(2);
+            let xstar = eps * a2 / (2.0 + eps * a2);
+            let mean = orb.mean()[0];
+            let sup_x = orb.samples.iter().map(|s| s[0].abs()).fold(0.0, f64::max);
+            worst_mean = worst_mean.max((mean - xstar).abs() / (t * t));
+            worst_k = worst_k.max(sup_x / (eps + t));
+            min_shift = min_shift.min(xstar / eps);
+            let _ = steady_state_sign(&f);
+        }
+    }
+    Ok(e.figure("max |mean x_T − x*| / T²", worst_mean)
+        .figure("max sup|x_T| / (ε + T)", worst_k)
+        .figure("min x*/ε", min_shift)
+        .require(
+            "|mean x_T − x*| ≤ T² on the grid",
+            "second-order averaging term (measured ≈ T²/2)",
+            worst_mean <= 1.0,
+        )
+        .require(
+            "sup|x_T| ≤ 2(ε + T)",
+            "Theorem 4.4.2: k(ε + T) (measured k ≈ 1)",
+            worst_k <= 2.0,
+        )
+        .require(
+            "x*/ε ≥ 0.25 for ε ≤ T/2: the shift is of order ε, not smaller",
+            "p̄(0,0) = a²/2 ≠ 0",
+            min_shift >= 0.25,
+        ))
+}
+
+fn steady_state_sign(f: &Offset442) -> f64 {
+    f.steady_state(0.0, 0.0)
+}
 
 pub fn checks() -> Result<Vec<Evidence>, Error> {
-    Ok(Vec::new())
+    let mut out = vec![
+        steady_state_check()?,
+        averaged_field_check()?,
+        orbit_check()?,
+    ];
+    out.extend(reduced_systems_check()?);
+    out.push(offset_check()?);
+    Ok(out)
 }
