@@ -30,6 +30,7 @@ pub fn assert_and_snapshot(name: &str, records: &[Evidence]) {
 }
 
 /// The record with this id (panics with the known ids if absent).
+#[allow(dead_code)] // used by some proof targets, not all
 pub fn find<'a>(records: &'a [Evidence], id: &str) -> &'a Evidence {
     records.iter().find(|e| e.id == id).unwrap_or_else(|| {
         let ids: Vec<_> = records.iter().map(|e| e.id.as_str()).collect();

@@ -29,7 +29,7 @@ pub fn steady_state<const K: usize>(
 ) -> Result<PeriodicOrbit<K>, NumericsError> {
     crate::error::positive_arg("eps", eps)?;
     let abscissa = spectral_abscissa(a);
-    if !(abscissa < 0.0) {
+    if abscissa.is_nan() || abscissa >= 0.0 {
         return Err(NumericsError::InvalidArgument {
             name: "A (spectral abscissa)",
             value: abscissa,

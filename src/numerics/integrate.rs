@@ -171,11 +171,38 @@ impl Schedule {
 struct Adapter<'a, F> {
     f: &'a F,
     bad: &'a Cell<Option<f64>>,
+    window: Window,
+}
+
+/// The open interval a segment's stages are evaluated in.
+///
+/// The solver evaluates stages at both ends of a step (nodes c = 0 and c = 1);
+/// at a switching time the field's piece is then decided by round-off (the
+/// phase `t/T mod 1` lands on either side), which costs O(h) accuracy. Stage
+/// times are therefore pulled 64 ulps inside the segment, a round-off-sized
+/// shift that puts every end-point evaluation on the segment's own piece.
+#[derive(Clone, Copy)]
+struct Window {
+    lo: f64,
+    hi: f64,
+}
+
+impl Window {
+    fn new(lo: f64, hi: f64) -> Self {
+        let eta = (64.0 * f64::EPSILON * lo.abs().max(hi.abs())).min(0.25 * (hi - lo));
+        Self {
+            lo: lo + eta,
+            hi: hi - eta,
+        }
+    }
+    fn clamp(&self, t: f64) -> f64 {
+        t.clamp(self.lo, self.hi)
+    }
 }
 
 impl<const N: usize, F: VectorField<N>> System<f64, SVector<f64, N>> for Adapter<'_, F> {
     fn system(&self, t: f64, y: &SVector<f64, N>, dy: &mut SVector<f64, N>) {
-        *dy = self.f.eval(t, y);
+        *dy = self.f.eval(self.window.clamp(t), y);
         if !dy.iter().all(|v| v.is_finite()) {
             if self.bad.get().is_none() {
                 self.bad.set(Some(t));
@@ -312,7 +339,18 @@ fn smooth_stretch<const N: usize, F: VectorField<N>>(
         return Ok(x0);
     }
     let bad = Cell::new(None);
-    let x = run_segment(Adapter { f, bad: &bad }, t0, t1, x0, o);
+    let window = Window::new(t0, t1);
+    let x = run_segment(
+        Adapter {
+            f,
+            bad: &bad,
+            window,
+        },
+        t0,
+        t1,
+        x0,
+        o,
+    );
     if let Some(t) = bad.get() {
         return Err(NumericsError::Integration {
             t,
@@ -379,11 +417,13 @@ pub fn grid(t0: f64, t1: f64, n: usize) -> Vec<f64> {
 /// State and variational equations `Φ' = ∂f/∂x Φ`, packed as `[x; vec(Φ)]`.
 struct Variational<'a, F, const N: usize> {
     f: &'a F,
+    window: Window,
 }
 
 impl<const N: usize, F: VectorField<N>> System<f64, DVector<f64>> for Variational<'_, F, N> {
     fn system(&self, t: f64, y: &DVector<f64>, dy: &mut DVector<f64>) {
         let x = SVector::<f64, N>::from_iterator(y.iter().take(N).copied());
+        let t = self.window.clamp(t);
         let fx = self.f.eval(t, &x);
         let j = self.f.jacobian(t, &x);
         let phi = SMatrix::<f64, N, N>::from_column_slice(&y.as_slice()[N..N + N * N]);
@@ -418,8 +458,11 @@ pub fn flow_with_sensitivity<const N: usize, F: VectorField<N>>(
     let mut t = t0;
     while t < t1 {
         let next = schedule.next_after(t).min(t1);
-        if next > t {
-            let sys = Variational::<F, N> { f };
+        if next - t > 1e3 * f64::EPSILON * t.abs().max(next.abs()) {
+            let sys = Variational::<F, N> {
+                f,
+                window: Window::new(t, next),
+            };
             y = run_segment::<Dyn, _>(sys, t, next, y, o)?;
             if !y.iter().all(|v| v.is_finite()) {
                 return Err(NumericsError::Integration {

@@ -1,0 +1,73 @@
+//! The `verify` command as a user runs it: table, JSON, exit code.
+
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_flapping_flight"))
+}
+
+#[test]
+fn verify_writes_json_with_stable_fields_and_exits_zero() {
+    let dir = std::env::temp_dir().join(format!("ff-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("out.json");
+    let out = bin()
+        .args(["verify", "--quiet", "--only", "Example 4.1", "--json"])
+        .arg(&path)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        table.contains("PASS  ex-4.1/solution") && table.contains("4 passed, 0 failed"),
+        "{table}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let list = v.as_array().expect("a JSON list");
+    assert_eq!(list.len(), 4);
+    for e in list {
+        assert!(e["id"].is_string() && e["claim"].is_string());
+        assert_eq!(e["verdict"], "pass");
+        assert!(e["figures"].as_object().is_some_and(|m| !m.is_empty()));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn verify_reports_an_unwritable_json_path() {
+    let out = bin()
+        .args([
+            "verify",
+            "--quiet",
+            "--only",
+            "Example 4.1",
+            "--json",
+            "/nonexistent-dir/x.json",
+        ])
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write"));
+}
+
+#[test]
+fn list_names_every_group() {
+    let out = bin().arg("list").output().expect("runs");
+    let s = String::from_utf8_lossy(&out.stdout);
+    for g in [
+        "Example 4.1",
+        "Lemma 4.2.1",
+        "Theorem 4.3.1",
+        "Brockett",
+        "Theorem 4.4.1",
+        "Lemma 4.4.1",
+        "Table 4.1",
+    ] {
+        assert!(s.contains(g), "missing {g} in {s}");
+    }
+}
