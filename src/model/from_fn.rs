@@ -14,17 +14,17 @@ use crate::error::{ModelError, positive};
 use nalgebra::SVector;
 
 fn validate_phases(phases: &[f64]) -> Result<Vec<f64>, ModelError> {
-    let mut last = 0.0;
-    for &s in phases {
-        if !(s.is_finite() && s > last && s < 1.0) {
-            return Err(ModelError::InvalidParameter {
-                name: "breakpoints",
-                value: s,
-                reason: "phases must be finite, increasing, in (0, 1)",
-            });
+    crate::numerics::validate_phases(phases).map_err(|e| {
+        let value = match e {
+            crate::error::NumericsError::InvalidArgument { value, .. } => value,
+            _ => f64::NAN,
+        };
+        ModelError::InvalidParameter {
+            name: "breakpoints",
+            value,
+            reason: "phases must be finite, increasing, in (0, 1)",
         }
-        last = s;
-    }
+    })?;
     Ok(phases.to_vec())
 }
 

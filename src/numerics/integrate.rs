@@ -116,17 +116,9 @@ impl Schedule {
     /// Switches at `(k + s)·period` for `s ∈ {0} ∪ phases`. Phases must lie in (0, 1), increasing.
     pub fn periodic(period: f64, phases: &[f64]) -> Result<Self, NumericsError> {
         positive_arg("period", period)?;
+        super::validate_phases(phases)?;
         let mut all = vec![0.0];
-        for &s in phases {
-            if !(s.is_finite() && s > *all.last().unwrap_or(&0.0) && s < 1.0) {
-                return Err(NumericsError::InvalidArgument {
-                    name: "phase",
-                    value: s,
-                    reason: "phases must be increasing in (0, 1)",
-                });
-            }
-            all.push(s);
-        }
+        all.extend_from_slice(phases);
         Ok(Self {
             period,
             phases: all,

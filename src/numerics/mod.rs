@@ -19,3 +19,19 @@ pub use convergence::{PowerLawFit, Sweep, fit_power_law};
 pub use integrate::{IntegratorOptions, Method, Schedule, flow, flow_with_sensitivity, sample};
 pub use periodic_orbit::{PeriodicOrbit, ShootingOptions, find_periodic_orbit};
 pub use quadrature::{PeriodicRule, periodic_mean};
+
+/// Checks switching phases: finite, strictly increasing, inside (0, 1).
+pub fn validate_phases(phases: &[f64]) -> Result<(), crate::error::NumericsError> {
+    let mut last = 0.0;
+    for &s in phases {
+        if !(s.is_finite() && s > last && s < 1.0) {
+            return Err(crate::error::NumericsError::InvalidArgument {
+                name: "phase",
+                value: s,
+                reason: "phases must be finite, increasing, in (0, 1)",
+            });
+        }
+        last = s;
+    }
+    Ok(())
+}

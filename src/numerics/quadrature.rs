@@ -74,17 +74,9 @@ impl PeriodicRule {
     /// `max(4, n / pieces)` points on each smooth piece.
     pub fn new(breakpoints: &[f64], n: usize) -> Result<Self, NumericsError> {
         let n = n.max(1);
+        super::validate_phases(breakpoints)?;
         let mut cuts = vec![0.0];
-        for &s in breakpoints {
-            if !(s.is_finite() && s > *cuts.last().unwrap_or(&0.0) && s < 1.0) {
-                return Err(NumericsError::InvalidArgument {
-                    name: "breakpoint",
-                    value: s,
-                    reason: "phases must be increasing in (0, 1)",
-                });
-            }
-            cuts.push(s);
-        }
+        cuts.extend_from_slice(breakpoints);
         cuts.push(1.0);
         if cuts.len() == 2 {
             let phases = (0..n).map(|k| k as f64 / n as f64).collect();

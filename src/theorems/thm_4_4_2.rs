@@ -274,7 +274,48 @@ pub fn reduced_systems_check() -> Result<Vec<Evidence>, Error> {
         diag.span(),
         "Theorem 4.4.2: k(ε + T)",
     ));
+    out.push(grid_check(&o)?);
     Ok(out)
+}
+
+/// The grid: which reduced system is close where.
+fn grid_check(o: &IntegratorOptions) -> Result<Evidence, Error> {
+    let mut g = Evidence::new(
+        "ex-4.4.1/grid",
+        "over a grid of (ε, T): (4.43) is within O(ε), (4.44) within O(T), (4.45) within k(ε + T)",
+    );
+    let (mut k43, mut k44, mut k45) = (0.0f64, 0.0f64, 0.0f64);
+    for eps in [0.005, 0.02, 0.08] {
+        for t in [0.0025, 0.01, 0.04] {
+            let [a, b, c] = reduced_errors(eps, t, o)?;
+            let tag = format!("ε={eps}, T={t}");
+            g = g
+                .figure(format!("sup|x − x₄₃| at {tag}"), a)
+                .figure(format!("sup|x − x₄₄| at {tag}"), b)
+                .figure(format!("sup|x − x₄₅| at {tag}"), c);
+            k43 = k43.max(a / eps);
+            k44 = k44.max(b / t);
+            k45 = k45.max(c / (eps + t));
+        }
+    }
+    Ok(g.figure("max sup|x − x₄₃|/ε", k43)
+        .figure("max sup|x − x₄₄|/T", k44)
+        .figure("max sup|x − x₄₅|/(ε + T)", k45)
+        .require(
+            "sup|x − x₄₅| ≤ ε + T on the grid",
+            "Theorem 4.4.2, k(ε + T); the theorem gives no k: one k = 1 must serve all 9 points",
+            k45 <= 1.0,
+        )
+        .require(
+            "sup|x − x₄₃| ≤ ε on the grid",
+            "singular-perturbation error O(ε), k = 1",
+            k43 <= 1.0,
+        )
+        .require(
+            "sup|x − x₄₄| ≤ 2T on the grid",
+            "averaging error O(T), k = 2",
+            k44 <= 2.0,
+        ))
 }
 
 /// Theorem 4.4.2 with `p̄(0, 0) ≠ 0`: the orbit's centre moves by `O(ε)`.
