@@ -83,6 +83,9 @@ pub enum Error {
     Numerics(#[from] NumericsError),
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// A configuration text could not be parsed (bad TOML, unknown field, wrong type).
+    #[error("configuration: {message}")]
+    Config { message: String },
     /// Reading or writing a file (config, data, report) failed.
     #[error("file `{path}`: {message}")]
     File { path: String, message: String },

@@ -103,8 +103,13 @@ impl Evidence {
         self
     }
 
+    /// Records how the print was read; repeated calls append (`; `-separated).
     pub fn reading(mut self, text: impl Into<String>) -> Self {
-        self.reading = Some(text.into());
+        let text = text.into();
+        self.reading = Some(match self.reading.take() {
+            Some(prev) => format!("{prev}; {text}"),
+            None => text,
+        });
         self
     }
 

@@ -20,6 +20,7 @@
 pub mod averaging;
 pub mod error;
 pub mod evidence;
+pub mod mfi;
 pub mod model;
 pub mod numerics;
 pub mod report;

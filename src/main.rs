@@ -40,13 +40,13 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::List => {
-            for g in theorems::chapter4() {
+            for g in theorems::all() {
                 println!("{}", g.name);
             }
             ExitCode::SUCCESS
         }
         Command::Verify { json, only, quiet } => {
-            let groups: Vec<_> = theorems::chapter4()
+            let groups: Vec<_> = theorems::all()
                 .into_iter()
                 .filter(|g| only.as_ref().is_none_or(|o| g.name.contains(o.as_str())))
                 .collect();

@@ -9,6 +9,7 @@
 //! | [`thm_4_4_1`] | Theorem 4.4.1 |
 //! | [`thm_4_4_2`] | Theorem 4.4.2, Lemma 4.4.1, Example 4.4.1 |
 //! | [`ex_4_4_2`] | Example 4.4.2 and Table 4.1 |
+//! | [`mfi_model`] | chapter 3 and §5.1: the flight model, (5.16)–(5.18), §1.2 |
 //! | [`generic`] | the study any user's periodic system goes through |
 
 pub mod brockett;
@@ -16,6 +17,7 @@ pub mod ex_4_1;
 pub mod ex_4_4_2;
 pub mod generic;
 pub mod lemma_4_2_1;
+pub mod mfi_model;
 pub mod thm_4_3_1;
 pub mod thm_4_4_1;
 pub mod thm_4_4_2;
@@ -61,4 +63,19 @@ pub fn chapter4() -> Vec<Group> {
             run: ex_4_4_2::checks,
         },
     ]
+}
+
+/// The flight-model groups (chapter 3, §5.1).
+pub fn chapter5() -> Vec<Group> {
+    vec![Group {
+        name: "MFI model (chapter 3, section 5.1)",
+        run: mfi_model::checks,
+    }]
+}
+
+/// Every group `verify` runs.
+pub fn all() -> Vec<Group> {
+    let mut g = chapter4();
+    g.extend(chapter5());
+    g
 }

@@ -1,0 +1,47 @@
+//! **Chapter 3 and §5.1**: the quasi-steady aerodynamics (3.1)–(3.12), the
+//! stroke-plane wrench (3.15)–(3.17), ZYX Euler kinematics (5.2), the mean wrench
+//! (5.7), its affine map (5.16) against the printed (5.17), the five controllable
+//! degrees of freedom (5.18), and the accelerations of §1.2.
+
+mod common;
+use flapping_flight::mfi::{Morphology, map};
+use flapping_flight::theorems::mfi_model;
+
+#[test]
+fn flight_model_claims_hold_or_are_errata() {
+    let records = mfi_model::checks().expect("checks run");
+    common::assert_and_snapshot("mfi_model", &records);
+}
+
+#[test]
+fn fitted_w_golden_to_three_digits() {
+    // W in units of f₀, τ₀, the figure a reviewer compares with (5.17).
+    let m = Morphology::blowfly();
+    let fit = map::fit_map(&m, 200, map::SEED).unwrap();
+    let w = map::normalized(&m, &fit.w);
+    let rows: Vec<Vec<String>> = (0..6)
+        .map(|i| {
+            (0..6)
+                .map(|j| flapping_flight::evidence::round_sig(w[(i, j)], 3, 1e-4))
+                .collect()
+        })
+        .collect();
+    insta::with_settings!({snapshot_path => "../golden", prepend_module_to_snapshot => false, omit_expression => true}, {
+        insta::assert_yaml_snapshot!("eq_5_17_fitted_w", rows);
+    });
+}
+
+#[test]
+fn the_fit_rejects_a_rank_deficient_design() {
+    // Every sample with γ_r = γ_l: the design cannot separate the two columns.
+    let m = Morphology::blowfly();
+    let vs: Vec<_> = map::unit_box_samples(40, 1)
+        .into_iter()
+        .map(|mut v| {
+            v[1] = v[0];
+            v
+        })
+        .collect();
+    let err = map::fit_map_on(&m, &vs).unwrap_err();
+    assert!(err.to_string().contains("singular"), "{err}");
+}

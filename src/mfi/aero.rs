@@ -1,0 +1,156 @@
+//! Quasi-steady aerodynamics of one wing, eqs. (3.1)–(3.12).
+//!
+//! Frame: the stroke plane, `x̄` toward the head, `ȳ` toward the left wing, `z̄` up.
+//! For a wing on side `σ` (+1 left, −1 right) at stroke angle `φ`:
+//! span `e_r = (sin φ, σ cos φ, 0)`, stroke direction `e_φ = ∂e_r/∂φ`, chord
+//! (trailing → leading edge) `c = −sin ϕ e_φ + cos ϕ z̄`.
+//!
+//! **The angle convention, settled.** The angle of attack `α ∈ [0, π]` is the
+//! geometric angle between the chord and the direction of motion `d` of the
+//! centre of pressure relative to the air: `cos α = c·d`. Without body motion
+//! `α = π/2 + s ϕ` with `s = sign(φ̇)`, so `α = 90° − |ϕ|` on both half-strokes
+//! of the nominal motion (the wing flips at each reversal and keeps its leading
+//! edge leading) and `α̇ = s ϕ̇`. An advanced or delayed flip gives `α > 90°`
+//! for part of the stroke.
+//!
+//! Forces are built as vectors, so no sign is left to a formula:
+//! - normal force (3.6)+(3.8): `F_N = ½ρA_w(C_N(α) U² + C_rot ĉ c_max α̇ U)` along
+//!   the wing normal, opposing the normal component of the motion;
+//! - tangential force (3.7): `F_T = ½ρA_w C_T(α) U²` along the chord, opposing the
+//!   chordwise component of the motion; `C_T` is printed for `α ≤ 45°` only, and
+//!   is applied to `min(α, π − α)` when the trailing edge leads;
+//! - lift = vertical component, drag = component opposing `d`. For the nominal
+//!   motion this is `L = F_N cos α − F_T sin α = F_N sin ϕ − F_T cos ϕ`,
+//!   `D = F_N sin α + F_T cos α`, as (3.3) states for the coefficients; (3.11)–(3.12)
+//!   as printed use `ϕ` for `α` and flip the sign of the `F_T` terms (erratum E9).
+
+use super::kinematics::WingState;
+use super::morphology::Morphology;
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+
+/// Which wing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    Right,
+    Left,
+}
+
+impl Side {
+    /// `σ`: +1 for the left wing (at +ȳ), −1 for the right.
+    pub fn sign(self) -> f64 {
+        match self {
+            Side::Left => 1.0,
+            Side::Right => -1.0,
+        }
+    }
+}
+
+/// `C_N(α) = 3.4 sin α` (3.2).
+pub fn c_n(alpha: f64) -> f64 {
+    3.4 * alpha.sin()
+}
+
+/// `C_T(α) = 0.4 cos²(2α)` for `α ≤ 45°`, else 0 (3.2); applied to `min(α, π − α)`.
+pub fn c_t(alpha: f64) -> f64 {
+    let a = alpha.min(PI - alpha);
+    if a <= PI / 4.0 {
+        0.4 * (2.0 * a).cos().powi(2)
+    } else {
+        0.0
+    }
+}
+
+/// `C_L = C_N cos α − C_T sin α`, `C_D = C_N sin α + C_T cos α` (3.3).
+pub fn lift_drag_coefficients(alpha: f64) -> (f64, f64) {
+    let (cn, ct) = (c_n(alpha), c_t(alpha));
+    (
+        cn * alpha.cos() - ct * alpha.sin(),
+        cn * alpha.sin() + ct * alpha.cos(),
+    )
+}
+
+/// The aerodynamic force on one wing, in the stroke-plane frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WingForce {
+    /// Total force, N.
+    pub force: Vector3<f64>,
+    /// Centre of pressure relative to the hinge, m.
+    pub cop: Vector3<f64>,
+    /// Vertical component of `force`, N.
+    pub lift: f64,
+    /// Component of `force` opposing the motion of the centre of pressure, N.
+    pub drag: f64,
+    /// Angle of attack, rad.
+    pub alpha: f64,
+    /// Speed of the centre of pressure relative to the air, m/s.
+    pub speed: f64,
+}
+
+/// Span, stroke direction and chord of a wing.
+/// `stroke_sign` = +1 measures `φ` toward the head, −1 toward the tail.
+pub fn wing_axes(
+    side: Side,
+    w: &WingState,
+    stroke_sign: f64,
+) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    let s = side.sign();
+    let (sp, cp) = w.stroke.sin_cos();
+    let e_r = Vector3::new(stroke_sign * sp, s * cp, 0.0);
+    let e_phi = Vector3::new(stroke_sign * cp, -s * sp, 0.0);
+    let (sr, cr) = w.rotation.sin_cos();
+    let chord = e_phi * (-sr) + Vector3::new(0.0, 0.0, cr);
+    (e_r, e_phi, chord)
+}
+
+/// Quasi-steady force on one wing, (3.5)–(3.12), with the body's velocity
+/// `air_velocity` (stroke-plane frame) added to the wing's own, (3.10).
+pub fn wing_force(
+    m: &Morphology,
+    side: Side,
+    w: &WingState,
+    body_velocity: &Vector3<f64>,
+) -> WingForce {
+    let (e_r, e_phi, chord) = wing_axes(side, w, m.stroke_sign);
+    let r_cp = m.r2_hat * m.wing_length;
+    let cop = e_r * r_cp;
+    let v = e_phi * (r_cp * w.stroke_rate) + body_velocity;
+    // Only the motion in the chord plane loads the blade (span-wise flow ignored).
+    let u = v - e_r * v.dot(&e_r);
+    let speed = u.norm();
+    if speed <= 1e-14 * (1.0 + r_cp * w.stroke_rate.abs()) {
+        return WingForce {
+            force: Vector3::zeros(),
+            cop,
+            lift: 0.0,
+            drag: 0.0,
+            alpha: PI / 2.0,
+            speed,
+        };
+    }
+    let d = u / speed;
+    let cos_a = chord.dot(&d).clamp(-1.0, 1.0);
+    let alpha = cos_a.acos();
+    let normal = chord.cross(&e_r);
+    let s = if d.dot(&e_phi) >= 0.0 { 1.0 } else { -1.0 };
+    let alpha_rate = s * w.rotation_rate;
+    let q = 0.5 * m.air_density * m.wing_area;
+    let f_n =
+        q * (c_n(alpha) * speed * speed + m.c_rot() * m.c_hat * m.max_chord() * alpha_rate * speed);
+    let f_t = q * c_t(alpha) * speed * speed;
+    let n_dir = if d.dot(&normal) >= 0.0 {
+        -normal
+    } else {
+        normal
+    };
+    let c_dir = if d.dot(&chord) >= 0.0 { -chord } else { chord };
+    let force = n_dir * f_n + c_dir * f_t;
+    WingForce {
+        force,
+        cop,
+        lift: force[2],
+        drag: -force.dot(&d),
+        alpha,
+        speed,
+    }
+}

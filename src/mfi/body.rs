@@ -1,0 +1,141 @@
+//! Rigid-body dynamics with ZYX Euler angles: (3.13), (3.14), (3.18), (5.1)–(5.2).
+//!
+//! `R(Θ) = e^{ẑψ} e^{ŷθ} e^{x̂φ}` with `Θ = (φ roll, θ pitch, ψ yaw)`; the body
+//! angular velocity is `ω^b = W(Θ) Θ̇` with
+//! `W = [[1, 0, −s_θ], [0, c_φ, s_φ c_θ], [0, −s_φ, c_φ c_θ]]`.
+//! The thesis prints `W` with `ψ` in place of `φ` (erratum E6); the check
+//! `eq-5.2/W` compares both with `ω̂ = RᵀṘ` by finite differences.
+//!
+//! State `x = (p, ṗ, Θ, Θ̇) ∈ R¹²` (world position and velocity, Euler angles and rates).
+//! `p̈ = −(b/m) ṗ + g + (1/m) R f_a^b` with `g = (0, 0, −g)` (gravity points down:
+//! the thesis's `f_g^b = Rᵀ(0, 0, mg)` has the sign of an upward force, erratum E8);
+//! `Θ̈ = (IW)⁻¹[τ_a^b − WΘ̇ × IWΘ̇ − IẆΘ̇]`.
+
+use super::morphology::Morphology;
+use super::wrench::wrench_at;
+use crate::model::{PeriodicField, VectorField};
+use nalgebra::{Matrix3, SVector, Vector3};
+
+/// `R(Θ) = R_z(ψ) R_y(θ) R_x(φ)`, as printed in (5.2).
+pub fn rotation(euler: &Vector3<f64>) -> Matrix3<f64> {
+    let (sf, cf) = euler[0].sin_cos();
+    let (st, ct) = euler[1].sin_cos();
+    let (sp, cp) = euler[2].sin_cos();
+    Matrix3::new(
+        ct * cp,
+        sf * st * cp - cf * sp,
+        cf * st * cp + sf * sp,
+        ct * sp,
+        sf * st * sp + cf * cp,
+        cf * st * sp - sf * cp,
+        -st,
+        sf * ct,
+        cf * ct,
+    )
+}
+
+/// `W(Θ)` with `ω^b = W Θ̇` (corrected).
+pub fn euler_to_body_rate(euler: &Vector3<f64>) -> Matrix3<f64> {
+    let (sf, cf) = euler[0].sin_cos();
+    let (st, ct) = euler[1].sin_cos();
+    Matrix3::new(1.0, 0.0, -st, 0.0, cf, sf * ct, 0.0, -sf, cf * ct)
+}
+
+/// `W(Θ)` exactly as printed in (5.2) (with `ψ` where `φ` belongs).
+pub fn euler_to_body_rate_printed(euler: &Vector3<f64>) -> Matrix3<f64> {
+    let (st, ct) = euler[1].sin_cos();
+    let (sp, cp) = euler[2].sin_cos();
+    Matrix3::new(1.0, 0.0, -st, 0.0, cp, sp * ct, 0.0, -sp, cp * ct)
+}
+
+/// `Ẇ(Θ, Θ̇)`.
+pub fn euler_to_body_rate_dot(euler: &Vector3<f64>, rate: &Vector3<f64>) -> Matrix3<f64> {
+    let (sf, cf) = euler[0].sin_cos();
+    let (st, ct) = euler[1].sin_cos();
+    let (fd, td) = (rate[0], rate[1]);
+    Matrix3::new(
+        0.0,
+        0.0,
+        -ct * td,
+        0.0,
+        -sf * fd,
+        cf * ct * fd - sf * st * td,
+        0.0,
+        -cf * fd,
+        -sf * ct * fd - cf * st * td,
+    )
+}
+
+/// `ω̂ → ω` (the vee map).
+pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
+    Vector3::new(m[(2, 1)], m[(0, 2)], m[(1, 0)])
+}
+
+/// The 12-state rigid body driven by a body-frame wrench, (5.1).
+pub fn rigid_body_rhs(
+    m: &Morphology,
+    x: &SVector<f64, 12>,
+    wrench: &SVector<f64, 6>,
+) -> SVector<f64, 12> {
+    let vel = Vector3::new(x[3], x[4], x[5]);
+    let euler = Vector3::new(x[6], x[7], x[8]);
+    let rate = Vector3::new(x[9], x[10], x[11]);
+    let r = rotation(&euler);
+    let f = Vector3::new(wrench[0], wrench[1], wrench[2]);
+    let tau = Vector3::new(wrench[3], wrench[4], wrench[5]);
+    let acc =
+        -vel * (m.body_damping / m.mass) + Vector3::new(0.0, 0.0, -m.gravity) + r * f / m.mass;
+    let inertia = Matrix3::from_diagonal(&Vector3::from(m.inertia));
+    let w = euler_to_body_rate(&euler);
+    let wd = euler_to_body_rate_dot(&euler, &rate);
+    let omega = w * rate;
+    let rhs = tau - omega.cross(&(inertia * omega)) - inertia * wd * rate;
+    let iw = inertia * w;
+    // IW is invertible away from θ = ±π/2 (the ZYX singularity); NaN there is reported by the integrator.
+    let ddot = iw
+        .lu()
+        .solve(&rhs)
+        .unwrap_or_else(|| Vector3::repeat(f64::NAN));
+    let mut out = SVector::<f64, 12>::zeros();
+    out.fixed_rows_mut::<3>(0).copy_from(&vel);
+    out.fixed_rows_mut::<3>(3).copy_from(&acc);
+    out.fixed_rows_mut::<3>(6).copy_from(&rate);
+    out.fixed_rows_mut::<3>(9).copy_from(&ddot);
+    out
+}
+
+/// The open-loop flapping insect: instantaneous wing forces (with the body's velocity,
+/// (3.10)) at fixed kinematic parameters `v`. Periodic with the wingbeat period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlappingBody {
+    pub morphology: Morphology,
+    pub v: SVector<f64, 6>,
+}
+
+impl VectorField<12> for FlappingBody {
+    fn eval(&self, t: f64, x: &SVector<f64, 12>) -> SVector<f64, 12> {
+        let euler = Vector3::new(x[6], x[7], x[8]);
+        let v_body = rotation(&euler).transpose() * Vector3::new(x[3], x[4], x[5]);
+        let w = wrench_at(&self.morphology, &self.v, t, &v_body);
+        rigid_body_rhs(&self.morphology, x, &w)
+    }
+}
+
+impl PeriodicField<12> for FlappingBody {
+    fn period(&self) -> f64 {
+        self.morphology.period()
+    }
+}
+
+/// The averaged body: the same rigid body driven by the mean wrench `w̄(v)` (5.6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AveragedBody {
+    pub morphology: Morphology,
+    pub mean_wrench: SVector<f64, 6>,
+}
+
+impl VectorField<12> for AveragedBody {
+    fn eval(&self, _t: f64, x: &SVector<f64, 12>) -> SVector<f64, 12> {
+        rigid_body_rhs(&self.morphology, x, &self.mean_wrench)
+    }
+}

@@ -1,0 +1,79 @@
+//! Biomimetic wing kinematics, eqs. (5.8)–(5.14).
+//!
+//! `φ(t; v) = g_φ(t) + γ g_γ(t) + ρ g_ρ(t)` (stroke angle, (5.8)) and
+//! `ϕ(t; v) = g_ϕ(t) + β g_β(t)` (rotation angle, `ϕ = 90° − α`, (5.9)), with
+//! `g_φ = (π/3) cos(2πt/T)`, `g_ϕ = (π/4) sin(2πt/T)`,
+//! `g_γ = g_β = (π/15) sin³(πt/T)` on `[0, T)` extended periodically, `g_ρ = π/15`.
+//! `v = (γ_r, γ_l, β_r, β_l, ρ_r, ρ_l)` (5.14).
+//!
+//! Conventions: the stroke angle is measured in the stroke plane from the
+//! lateral axis, positive toward the head, for both wings (mirror symmetry:
+//! the centre of pressure is at `r̂₂R(sin φ, ±cos φ, 0)`, (3.16)–(3.17)).
+//! The rotation angle is the angle of the chord from the vertical; `ϕ > 0`
+//! tilts the leading edge backward (toward −x), the attitude of the backstroke.
+
+use nalgebra::SVector;
+use std::f64::consts::PI;
+
+/// Angles and rates of one wing at one instant, rad and rad/s.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WingState {
+    /// Stroke angle `φ`.
+    pub stroke: f64,
+    pub stroke_rate: f64,
+    /// Rotation angle `ϕ = 90° − α` (nominal).
+    pub rotation: f64,
+    pub rotation_rate: f64,
+}
+
+/// Kinematic parameters of one wing: amplitude `γ`, rotation timing `β`, offset `ρ`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WingParams {
+    pub gamma: f64,
+    pub beta: f64,
+    pub rho: f64,
+}
+
+/// Splits `v = (γ_r, γ_l, β_r, β_l, ρ_r, ρ_l)` into (right, left).
+pub fn split(v: &SVector<f64, 6>) -> (WingParams, WingParams) {
+    (
+        WingParams {
+            gamma: v[0],
+            beta: v[2],
+            rho: v[4],
+        },
+        WingParams {
+            gamma: v[1],
+            beta: v[3],
+            rho: v[5],
+        },
+    )
+}
+
+/// `(g(t), ġ(t))` for `g = (π/15) sin³(π·frac(t/T))`.
+fn g_cubed(t: f64, period: f64) -> (f64, f64) {
+    let s = (t / period).rem_euclid(1.0);
+    let (sn, cs) = (PI * s).sin_cos();
+    let a = PI / 15.0;
+    (a * sn.powi(3), a * 3.0 * sn * sn * cs * PI / period)
+}
+
+/// The wing's angles at time `t` for parameters `p`, wingbeat period `T` (5.8)–(5.13).
+pub fn wing_state(t: f64, period: f64, p: &WingParams) -> WingState {
+    let w = 2.0 * PI / period;
+    let (sn, cs) = (w * t).sin_cos();
+    let (g, gd) = g_cubed(t, period);
+    WingState {
+        stroke: PI / 3.0 * cs + p.gamma * g + p.rho * PI / 15.0,
+        stroke_rate: -PI / 3.0 * w * sn + p.gamma * gd,
+        rotation: PI / 4.0 * sn + p.beta * g,
+        rotation_rate: PI / 4.0 * w * cs + p.beta * gd,
+    }
+}
+
+/// `u = g₀(t) + G(t) v` as `(φ_r, φ_l, ϕ_r, ϕ_l)`, eq. (5.14).
+pub fn inputs(t: f64, period: f64, v: &SVector<f64, 6>) -> SVector<f64, 4> {
+    let (r, l) = split(v);
+    let (wr, wl) = (wing_state(t, period, &r), wing_state(t, period, &l));
+    SVector::<f64, 4>::new(wr.stroke, wl.stroke, wr.rotation, wl.rotation)
+}

@@ -1,0 +1,19 @@
+//! The Micromechanical Flying Insect model (chapter 3, §5.1).
+//!
+//! | module | thesis |
+//! |---|---|
+//! | [`morphology`] | body and wing parameters, TOML loader |
+//! | [`kinematics`] | the wing parametrization (5.8)–(5.14) |
+//! | [`aero`] | quasi-steady aerodynamics (3.1)–(3.12) |
+//! | [`wrench`] | body-frame wrench (3.15)–(3.17), mean wrench (5.7) |
+//! | [`body`] | rigid-body dynamics (3.13), (3.18), (5.1)–(5.2) |
+//! | [`map`] | the affine mean-wrench map (5.16), its fit and the 5-DOF claim (5.18) |
+
+pub mod aero;
+pub mod body;
+pub mod kinematics;
+pub mod map;
+pub mod morphology;
+pub mod wrench;
+
+pub use morphology::Morphology;

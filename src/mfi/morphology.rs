@@ -1,0 +1,289 @@
+//! Insect morphology: every physical parameter of the flight model, SI units.
+//!
+//! The thesis says only "a typical blowfly" (§3.3.2). From its line of work
+//! (Deng, Schenato, Wu, Sastry, IEEE T-RO 2006, Part I): m = 100 mg, R = 11 mm,
+//! wingbeat 150 Hz. Everything else is an assumption, documented here and
+//! configurable (TOML):
+//! - `r̂₂ = 0.65`, `ĉ = 0.6` (mid-range of the thesis's 0.6–0.7 and 0.5–0.75, §3.3.1);
+//! - rotation axis `x̂₀ = 1/4` (§3.3.1), so `C_rot = 2π(3/4 − x̂₀) = π`;
+//! - air density 1.2 kg/m³, g = 9.81 m/s²;
+//! - `c_max = 1.25·A_w/R` (maximum chord 1.25 × mean chord);
+//! - wing area `A_w` chosen so that the symmetric stroke (v = 0) balances the
+//!   weight, the thesis's normalization `f₀ = mg` ([`Morphology::balanced`]);
+//! - body inertia diag(3.3, 3.3, 1.0)·1e-9 kg·m² and damping b = 2e-4 N·s/m
+//!   (values used for 100 mg robotic insects);
+//! - stroke plane horizontal through the centre of mass (`R_cb = I`, `p_cb = 0`),
+//!   with an optional origin offset and tilt about the body y axis;
+//! - the stroke angle `φ` is measured toward the **tail** (`stroke_sign = −1`):
+//!   then `t ∈ (0, T/2)` of (5.10) is the downstroke (back to front), a positive
+//!   `β` delays the rotation at the end of the downstroke and gives forward
+//!   thrust, as §5.1 says, and the fitted `W` has the printed signs of (5.17) in
+//!   its `f_x`, `τ_x`, `τ_y` (ρ) and `τ_z` entries. The other reading (φ toward
+//!   the head, as the positions printed under (3.17) suggest) flips exactly
+//!   those signs; `stroke_sign = +1` selects it (`eq-5.17/W` reports both).
+
+use crate::error::{Error, ModelError};
+use serde::{Deserialize, Serialize};
+
+/// All parameters of one insect (or MFI). Build with [`Morphology::blowfly`],
+/// [`Morphology::fruit_fly`], [`Morphology::from_toml_str`], then `validate`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Morphology {
+    /// Body mass `m`, kg.
+    pub mass: f64,
+    /// Wing length `R`, m.
+    pub wing_length: f64,
+    /// Wingbeat frequency `1/T`, Hz.
+    pub wingbeat_frequency: f64,
+    /// Normalized radius of the centre of pressure `r̂₂`, in (0, 1).
+    pub r2_hat: f64,
+    /// Normalized rotational chord `ĉ`, in (0, 1).
+    pub c_hat: f64,
+    /// Rotation axis from the leading edge, fraction of chord `x̂₀`, in [0, 1).
+    pub x0_hat: f64,
+    /// Air density `ρ`, kg/m³.
+    pub air_density: f64,
+    /// Area of one wing `A_w`, m².
+    pub wing_area: f64,
+    /// Maximum chord over mean chord (`c_max = ratio·A_w/R`), ≥ 1.
+    pub max_chord_ratio: f64,
+    /// Body inertia about the centre of mass, diagonal in the body frame, kg·m².
+    pub inertia: [f64; 3],
+    /// Linear body damping `b` (`f_d = −b v`), N·s/m, ≥ 0.
+    pub body_damping: f64,
+    /// Gravitational acceleration, m/s².
+    pub gravity: f64,
+    /// Origin of the stroke plane (wing hinges) in the body frame, m (`p_cb`).
+    pub stroke_plane_origin: [f64; 3],
+    /// Tilt of the stroke plane about the body y axis, rad (positive: nose-down tilt of the plane's x axis).
+    pub stroke_plane_tilt: f64,
+    /// Sign of the stroke angle: `+1` measures `φ` toward the head (the reading of
+    /// (3.16)–(3.17), `p = r̂₂R(sin φ, ±cos φ, 0)`), `−1` toward the tail.
+    #[serde(default = "one")]
+    pub stroke_sign: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl Morphology {
+    /// The blowfly of the thesis's line of work, with the wing area balanced (v = 0 lift = mg).
+    pub fn blowfly() -> Self {
+        let m = Self {
+            mass: 1e-4,
+            wing_length: 11e-3,
+            wingbeat_frequency: 150.0,
+            r2_hat: 0.65,
+            c_hat: 0.6,
+            x0_hat: 0.25,
+            air_density: 1.2,
+            wing_area: 3.0e-5,
+            max_chord_ratio: 1.25,
+            inertia: [3.3e-9, 3.3e-9, 1.0e-9],
+            body_damping: 2e-4,
+            gravity: 9.81,
+            stroke_plane_origin: [0.0; 3],
+            stroke_plane_tilt: 0.0,
+            stroke_sign: -1.0,
+        };
+        m.balanced().unwrap_or(m)
+    }
+
+    /// A fruit fly (Drosophila-sized): m = 1 mg, R = 2.5 mm, 220 Hz; inertia and
+    /// damping scaled as m·L² and ρ-free L-scaling from the blowfly (assumptions).
+    pub fn fruit_fly() -> Self {
+        let m = Self {
+            mass: 1e-6,
+            wing_length: 2.5e-3,
+            wingbeat_frequency: 220.0,
+            r2_hat: 0.6,
+            c_hat: 0.65,
+            x0_hat: 0.25,
+            air_density: 1.2,
+            wing_area: 2.0e-6,
+            max_chord_ratio: 1.2,
+            inertia: [4.0e-13, 4.0e-13, 1.3e-13],
+            body_damping: 1.0e-6,
+            gravity: 9.81,
+            stroke_plane_origin: [0.0; 3],
+            stroke_plane_tilt: 0.0,
+            stroke_sign: -1.0,
+        };
+        m.balanced().unwrap_or(m)
+    }
+
+    /// Checks every field; the error names the field.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        use crate::error::{finite, positive};
+        positive("mass", self.mass)?;
+        positive("wing_length", self.wing_length)?;
+        positive("wingbeat_frequency", self.wingbeat_frequency)?;
+        positive("air_density", self.air_density)?;
+        positive("wing_area", self.wing_area)?;
+        positive("gravity", self.gravity)?;
+        for (i, name) in ["inertia[0]", "inertia[1]", "inertia[2]"]
+            .into_iter()
+            .enumerate()
+        {
+            positive(name, self.inertia[i])?;
+        }
+        let unit = |name: &'static str, v: f64, closed_low: bool| -> Result<(), ModelError> {
+            let ok = v.is_finite() && (if closed_low { v >= 0.0 } else { v > 0.0 }) && v < 1.0;
+            if ok {
+                Ok(())
+            } else {
+                Err(ModelError::InvalidParameter {
+                    name,
+                    value: v,
+                    reason: if closed_low {
+                        "must lie in [0, 1)"
+                    } else {
+                        "must lie in (0, 1)"
+                    },
+                })
+            }
+        };
+        unit("r2_hat", self.r2_hat, false)?;
+        unit("c_hat", self.c_hat, false)?;
+        unit("x0_hat", self.x0_hat, true)?;
+        if !(self.max_chord_ratio.is_finite() && self.max_chord_ratio >= 1.0) {
+            return Err(ModelError::InvalidParameter {
+                name: "max_chord_ratio",
+                value: self.max_chord_ratio,
+                reason: "must be finite and ≥ 1",
+            });
+        }
+        if !(self.body_damping.is_finite() && self.body_damping >= 0.0) {
+            return Err(ModelError::InvalidParameter {
+                name: "body_damping",
+                value: self.body_damping,
+                reason: "must be finite and ≥ 0",
+            });
+        }
+        for (i, name) in [
+            "stroke_plane_origin[0]",
+            "stroke_plane_origin[1]",
+            "stroke_plane_origin[2]",
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            finite(name, self.stroke_plane_origin[i])?;
+        }
+        finite("stroke_plane_tilt", self.stroke_plane_tilt)?;
+        if self.stroke_sign != 1.0 && self.stroke_sign != -1.0 {
+            return Err(ModelError::InvalidParameter {
+                name: "stroke_sign",
+                value: self.stroke_sign,
+                reason: "must be +1 (toward the head) or -1 (toward the tail)",
+            });
+        }
+        Ok(())
+    }
+
+    /// Wingbeat period `T`, s.
+    pub fn period(&self) -> f64 {
+        1.0 / self.wingbeat_frequency
+    }
+    /// `f₀ = mg`, N.
+    pub fn f0(&self) -> f64 {
+        self.mass * self.gravity
+    }
+    /// `τ₀ = mgR`, N·m (the unit of (5.17)).
+    pub fn tau0(&self) -> f64 {
+        self.mass * self.gravity * self.wing_length
+    }
+    /// `c_max`, m.
+    pub fn max_chord(&self) -> f64 {
+        self.max_chord_ratio * self.wing_area / self.wing_length
+    }
+    /// `C_rot = 2π(3/4 − x̂₀)` (3.4).
+    pub fn c_rot(&self) -> f64 {
+        2.0 * std::f64::consts::PI * (0.75 - self.x0_hat)
+    }
+
+    /// The same insect with `A_w` scaled so that the mean vertical force at v = 0 is `mg`.
+    ///
+    /// Lift is `a·A_w + b·A_w²` (translational ∝ A_w; rotational ∝ A_w·c_max ∝ A_w²),
+    /// so two evaluations fix `a`, `b` and the positive root is exact.
+    pub fn balanced(&self) -> Result<Self, Error> {
+        self.validate()?;
+        let lift = |area: f64| -> Result<f64, Error> {
+            let m = Self {
+                wing_area: area,
+                ..*self
+            };
+            Ok(super::wrench::mean_wrench(&m, &nalgebra::SVector::<f64, 6>::zeros())?.wrench[2])
+        };
+        let (a1, a2) = (self.wing_area, 2.0 * self.wing_area);
+        let (l1, l2) = (lift(a1)?, lift(a2)?);
+        // l = a·A + b·A²: from l1 = a a1 + b a1², l2 = 2 a a1 + 4 b a1².
+        let b = (l2 - 2.0 * l1) / (2.0 * a1 * a1);
+        let a = (l1 - b * a1 * a1) / a1;
+        let target = self.f0();
+        // The cancellation-free root of b A² + a A − mg = 0 (b → 0 for symmetric strokes,
+        // whose rotational lift averages out).
+        let disc = a * a + 4.0 * b * target;
+        if !(disc >= 0.0 && a + disc.sqrt() > 0.0) {
+            return Err(Error::Model(ModelError::InvalidParameter {
+                name: "wing_area",
+                value: self.wing_area,
+                reason: "no wing area balances the weight with this morphology",
+            }));
+        }
+        let area = 2.0 * target / (a + disc.sqrt());
+        let out = Self {
+            wing_area: area,
+            ..*self
+        };
+        out.validate()?;
+        Ok(out)
+    }
+
+    /// Parses TOML; absent fields take the blowfly's value (before balancing).
+    /// Set `balance_wing_area = true` to solve for `A_w` after loading.
+    pub fn from_toml_str(text: &str) -> Result<Self, Error> {
+        let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::Config {
+            message: e.to_string(),
+        })?;
+        let balance = match table.remove("balance_wing_area") {
+            None => false,
+            Some(toml::Value::Boolean(b)) => b,
+            Some(other) => {
+                return Err(Error::Config {
+                    message: format!("balance_wing_area must be true or false, got {other}"),
+                });
+            }
+        };
+        let base = toml::Table::try_from(Self::blowfly()).map_err(|e| Error::Config {
+            message: e.to_string(),
+        })?;
+        let mut merged = base;
+        for (k, v) in table {
+            if !merged.contains_key(&k) {
+                return Err(Error::Config {
+                    message: format!("unknown field `{k}`"),
+                });
+            }
+            merged.insert(k, v);
+        }
+        let m: Self = merged
+            .try_into()
+            .map_err(|e: toml::de::Error| Error::Config {
+                message: e.to_string(),
+            })?;
+        m.validate()?;
+        if balance { m.balanced() } else { Ok(m) }
+    }
+
+    /// Reads and parses a TOML file.
+    pub fn from_toml_file(path: &std::path::Path) -> Result<Self, Error> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::File {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        Self::from_toml_str(&text)
+    }
+}

@@ -1,0 +1,104 @@
+//! Affine least squares `y ≈ w₀ + W x`, with rank and fit-quality diagnostics.
+
+use crate::error::NumericsError;
+use nalgebra::{DMatrix, DVector};
+
+/// `w₀`, `W` and how well they fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AffineFit {
+    /// Offset (length q).
+    pub offset: DVector<f64>,
+    /// Gain (q × p).
+    pub gain: DMatrix<f64>,
+    /// Coefficient of determination of each output row (1 − SS_res/SS_tot; NaN-free:
+    /// a constant output gets 1 if fitted exactly, else 0).
+    pub r_squared: Vec<f64>,
+    /// Largest absolute residual of each output row.
+    pub max_residual: Vec<f64>,
+    /// Smallest singular value of the design `[1 X]` over its largest.
+    pub conditioning: f64,
+}
+
+/// Fits `y_i ≈ w₀ + W x_i` by SVD least squares. `xs`: n × p, `ys`: n × q.
+/// Errors if `n < p + 1`, on non-finite data, or if the design has rank < p + 1
+/// (relative singular value below 1e-12).
+pub fn fit_affine(xs: &DMatrix<f64>, ys: &DMatrix<f64>) -> Result<AffineFit, NumericsError> {
+    let (n, p) = xs.shape();
+    let q = ys.ncols();
+    if ys.nrows() != n {
+        return Err(NumericsError::InvalidArgument {
+            name: "ys",
+            value: ys.nrows() as f64,
+            reason: "must have one row per sample",
+        });
+    }
+    if n < p + 1 {
+        return Err(NumericsError::TooFewPoints {
+            what: "affine fit",
+            need: p + 1,
+            got: n,
+        });
+    }
+    if !xs.iter().chain(ys.iter()).all(|v| v.is_finite()) {
+        return Err(NumericsError::InvalidArgument {
+            name: "data",
+            value: f64::NAN,
+            reason: "samples must be finite",
+        });
+    }
+    let mut design = DMatrix::<f64>::zeros(n, p + 1);
+    design.column_mut(0).fill(1.0);
+    design.view_mut((0, 1), (n, p)).copy_from(xs);
+    let svd = design.clone().svd(true, true);
+    let smax = svd.singular_values.max();
+    let smin = svd.singular_values.min();
+    let cond = if smax > 0.0 { smin / smax } else { 0.0 };
+    if !(cond > 1e-12) {
+        let rank = svd
+            .singular_values
+            .iter()
+            .filter(|s| **s > 1e-12 * smax)
+            .count();
+        return Err(NumericsError::Singular {
+            context: "affine least squares (design matrix)",
+            rank,
+            need: p + 1,
+        });
+    }
+    let coef = svd
+        .solve(ys, 1e-12 * smax)
+        .map_err(|_| NumericsError::Singular {
+            context: "affine least squares",
+            rank: 0,
+            need: p + 1,
+        })?;
+    let pred = &design * &coef;
+    let mut r2 = Vec::with_capacity(q);
+    let mut maxr = Vec::with_capacity(q);
+    for j in 0..q {
+        let y = ys.column(j);
+        let mean = y.mean();
+        let ss_tot: f64 = y.iter().map(|v| (v - mean).powi(2)).sum();
+        let res: Vec<f64> = y
+            .iter()
+            .zip(pred.column(j).iter())
+            .map(|(a, b)| a - b)
+            .collect();
+        let ss_res: f64 = res.iter().map(|r| r * r).sum();
+        r2.push(if ss_tot > 0.0 {
+            1.0 - ss_res / ss_tot
+        } else if ss_res == 0.0 {
+            1.0
+        } else {
+            0.0
+        });
+        maxr.push(res.iter().fold(0.0f64, |m, r| m.max(r.abs())));
+    }
+    Ok(AffineFit {
+        offset: coef.row(0).transpose(),
+        gain: coef.rows(1, p).transpose(),
+        r_squared: r2,
+        max_residual: maxr,
+        conditioning: cond,
+    })
+}
