@@ -23,6 +23,7 @@ fn benches(c: &mut Criterion) {
         v: SVector::zeros(),
     };
     let o = IntegratorOptions::default();
+    let sched = Schedule::of(&body).unwrap();
     c.bench_function("one wingbeat, open loop", |b| {
         b.iter(|| {
             flow(

@@ -34,6 +34,13 @@ enum Command {
     },
     /// List the check groups.
     List,
+    /// Write the data behind a thesis figure as CSV (e.g. `figure 5.3 --out fig53.csv`).
+    Figure {
+        /// Figure number: 5.3 (predicted vs exact mean wrench, 200 samples).
+        number: String,
+        #[arg(long, value_name = "FILE")]
+        out: std::path::PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -45,6 +52,19 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
+        Command::Figure { number, out } => match figure(&number) {
+            Ok(csv) => match std::fs::write(&out, csv) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("error: cannot write `{}`: {e}", out.display());
+                    ExitCode::from(2)
+                }
+            },
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
+            }
+        },
         Command::Verify { json, only, quiet } => {
             let groups: Vec<_> = theorems::all()
                 .into_iter()
@@ -86,5 +106,38 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         }
+    }
+}
+
+/// CSV data of a thesis figure.
+fn figure(number: &str) -> Result<String, String> {
+    use flapping_flight::mfi::{Morphology, map};
+    match number {
+        "5.3" => {
+            let m = Morphology::blowfly();
+            let fit = map::fit_map(&m, 200, map::SEED).map_err(|e| e.to_string())?;
+            let mut s = String::from("sample,component,predicted,exact\n");
+            let names = [
+                "f_x/f0",
+                "f_y/f0",
+                "f_z/f0",
+                "tau_x/tau0",
+                "tau_y/tau0",
+                "tau_z/tau0",
+            ];
+            for (k, (_, exact, pred)) in fit.samples.iter().enumerate() {
+                for i in 0..6 {
+                    let unit = if i < 3 { m.f0() } else { m.tau0() };
+                    s.push_str(&format!(
+                        "{k},{},{:.6e},{:.6e}\n",
+                        names[i],
+                        pred[i] / unit,
+                        exact[i] / unit
+                    ));
+                }
+            }
+            Ok(s)
+        }
+        other => Err(format!("no data for figure `{other}` (available: 5.3)")),
     }
 }

@@ -71,3 +71,27 @@ fn list_names_every_group() {
         assert!(s.contains(g), "missing {g} in {s}");
     }
 }
+
+#[test]
+fn figure_5_3_writes_the_scatter_as_csv() {
+    let path = std::env::temp_dir().join(format!("ff-fig53-{}.csv", std::process::id()));
+    let out = bin()
+        .args(["figure", "5.3", "--out"])
+        .arg(&path)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(text.lines().count(), 1 + 200 * 6);
+    assert!(text.starts_with("sample,component,predicted,exact"));
+    let _ = std::fs::remove_file(&path);
+    let bad = bin()
+        .args(["figure", "9.9", "--out", "/tmp/x.csv"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+}

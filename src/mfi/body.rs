@@ -125,6 +125,18 @@ impl PeriodicField<12> for FlappingBody {
     fn period(&self) -> f64 {
         self.morphology.period()
     }
+    /// The kinks of the wing forces (reversals, flips, the C_T switch) for this `v`,
+    /// so the integrator steps to them instead of straddling them.
+    fn breakpoints(&self) -> Vec<f64> {
+        let (pr, pl) = super::kinematics::split(&self.v);
+        let period = self.morphology.period();
+        let mut k = super::wrench::kinks(period, &pr);
+        k.extend(super::wrench::kinks(period, &pl));
+        k.retain(|s| *s > 1e-12 && *s < 1.0 - 1e-12);
+        k.sort_by(f64::total_cmp);
+        k.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+        k
+    }
 }
 
 /// The averaged body: the same rigid body driven by the mean wrench `w̄(v)` (5.6).

@@ -410,7 +410,7 @@ pub fn open_loop() -> Result<Evidence, Error> {
         .map(|k| k as f64 * m.period() / 64.0)
         .collect();
     let x0 = SVector::<f64, 12>::zeros();
-    let xs = sample(&exact, &Schedule::none(), 0.0, &x0, &times, &o)?;
+    let xs = sample(&exact, &Schedule::of(&exact)?, 0.0, &x0, &times, &o)?;
     let ys = sample(&avg, &Schedule::none(), 0.0, &x0, &times, &o)?;
     let ripple_z = xs.iter().map(|x| x[2]).fold(f64::NEG_INFINITY, f64::max)
         - xs.iter().map(|x| x[2]).fold(f64::INFINITY, f64::min);
@@ -447,11 +447,89 @@ impl FlappingBody {
     }
 }
 
+/// How the dominant entries of `W` depend on the assumptions the thesis does not state.
+pub fn sensitivity() -> Result<Evidence, Error> {
+    let base = Morphology::blowfly();
+    let variants: [(&str, Morphology); 7] = [
+        ("baseline", base),
+        (
+            "r̂₂ = 0.6",
+            Morphology {
+                r2_hat: 0.6,
+                ..base
+            },
+        ),
+        (
+            "r̂₂ = 0.7",
+            Morphology {
+                r2_hat: 0.7,
+                ..base
+            },
+        ),
+        ("ĉ = 0.5", Morphology { c_hat: 0.5, ..base }),
+        (
+            "ĉ = 0.75",
+            Morphology {
+                c_hat: 0.75,
+                ..base
+            },
+        ),
+        (
+            "hinges 1 mm above the CoM",
+            Morphology {
+                stroke_plane_origin: [0.0, 0.0, 1e-3],
+                ..base
+            },
+        ),
+        (
+            "stroke plane tilted 10°",
+            Morphology {
+                stroke_plane_tilt: 10f64.to_radians(),
+                ..base
+            },
+        ),
+    ];
+    // (row, column, name) of the entries that carry the map.
+    let entries = [
+        (0, 2, "f_x/β_r"),
+        (2, 0, "f_z/γ_r"),
+        (3, 0, "τ_x/γ_r"),
+        (4, 4, "τ_y/ρ_r"),
+        (4, 0, "τ_y/γ_r"),
+        (5, 2, "τ_z/β_r"),
+    ];
+    let mut e = Evidence::new(
+        "eq-5.17/sensitivity",
+        "the dominant entries of W keep their signs, and change size by tens of per cent, across the unstated assumptions (r̂₂, ĉ, hinge offset, stroke-plane tilt)",
+    );
+    let mut base_signs = [0.0f64; 6];
+    let mut signs_kept = true;
+    for (k, (name, m)) in variants.iter().enumerate() {
+        let m = m.balanced()?;
+        let w = normalized(&m, &fit_map(&m, 200, SEED)?.w);
+        for (j, (r, c, label)) in entries.iter().enumerate() {
+            e = e.figure(format!("{label} ({name})"), w[(*r, *c)]);
+            if k == 0 {
+                base_signs[j] = w[(*r, *c)].signum();
+            } else if w[(*r, *c)].signum() != base_signs[j] {
+                signs_kept = false;
+            }
+        }
+    }
+    Ok(e.require(
+        "every dominant entry keeps its sign in every variant",
+        "the reading of (5.17) must not hang on an unstated parameter",
+        signs_kept,
+    )
+    .reading("wing area re-balanced (w̄(0) = mg ẑ) for each variant; forces in f₀ do not depend on r̂₂ once balanced (U ∝ r̂₂ and A_w absorbs it), torques in τ₀ scale with r̂₂"))
+}
+
 pub fn checks() -> Result<Vec<Evidence>, Error> {
     let mut out = vec![lift_drag()?, torque()?];
     out.extend(euler_kinematics()?);
     out.push(mean_wrench_convergence()?);
     out.extend(wrench_map()?);
+    out.push(sensitivity()?);
     out.push(accelerations()?);
     out.push(open_loop()?);
     Ok(out)
