@@ -32,6 +32,25 @@ fn fitted_w_golden_to_three_digits() {
 }
 
 #[test]
+fn exact_jacobian_golden_beside_the_fit() {
+    // ∂w̄/∂v at v = 0 by central differences: the linear part of the map without the
+    // fit's averaging of the nonlinearity over the unit box.
+    let m = Morphology::blowfly();
+    let (_, j) = map::jacobian_at_zero(&m).unwrap();
+    let j = map::normalized(&m, &j);
+    let rows: Vec<Vec<String>> = (0..6)
+        .map(|i| {
+            (0..6)
+                .map(|c| flapping_flight::evidence::round_sig(j[(i, c)], 3, 1e-4))
+                .collect()
+        })
+        .collect();
+    insta::with_settings!({snapshot_path => "../golden", prepend_module_to_snapshot => false, omit_expression => true}, {
+        insta::assert_yaml_snapshot!("eq_5_16_jacobian_at_zero", rows);
+    });
+}
+
+#[test]
 fn the_fit_rejects_a_rank_deficient_design() {
     // Every sample with γ_r = γ_l: the design cannot separate the two columns.
     let m = Morphology::blowfly();
