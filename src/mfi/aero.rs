@@ -135,9 +135,17 @@ pub fn wing_force(
     let s = if d.dot(&e_phi) >= 0.0 { 1.0 } else { -1.0 };
     let alpha_rate = s * w.rotation_rate;
     let q = 0.5 * m.air_density * m.wing_area;
-    let f_n =
-        q * (c_n(alpha) * speed * speed + m.c_rot() * m.c_hat * m.max_chord() * alpha_rate * speed);
-    let f_t = q * c_t(alpha) * speed * speed;
+    // Trig-free coefficients: sin α = |n·d| (d lies in the chord plane), and for
+    // α' = min(α, π − α), cos 2α' = 2 cos²α − 1 with C_T ≠ 0 iff |cos α| ≥ cos 45°.
+    let sin_a = normal.dot(&d).abs();
+    let cn = 3.4 * sin_a;
+    let ct = if cos_a * cos_a >= 0.5 {
+        0.4 * (2.0 * cos_a * cos_a - 1.0).powi(2)
+    } else {
+        0.0
+    };
+    let f_n = q * (cn * speed * speed + m.c_rot() * m.c_hat * m.max_chord() * alpha_rate * speed);
+    let f_t = q * ct * speed * speed;
     let n_dir = if d.dot(&normal) >= 0.0 {
         -normal
     } else {

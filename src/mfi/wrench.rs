@@ -35,7 +35,17 @@ fn wrench_of(
     t: f64,
     v_body: &Vector3<f64>,
 ) -> SVector<f64, 6> {
-    let rot = stroke_plane_rotation(m);
+    wrench_with(m, &stroke_plane_rotation(m), pr, pl, t, v_body)
+}
+
+fn wrench_with(
+    m: &Morphology,
+    rot: &Matrix3<f64>,
+    pr: &WingParams,
+    pl: &WingParams,
+    t: f64,
+    v_body: &Vector3<f64>,
+) -> SVector<f64, 6> {
     let origin = Vector3::from(m.stroke_plane_origin);
     let v_sp = rot.transpose() * v_body;
     let period = m.period();
@@ -127,17 +137,18 @@ pub struct MeanWrench {
     pub wrench: SVector<f64, 6>,
     /// Smooth pieces the period was cut into.
     pub pieces: usize,
-    /// Gauss–Legendre nodes per piece.
-    pub nodes_per_piece: usize,
+    /// Gauss–Legendre nodes used over the period.
+    pub nodes: usize,
 }
 
 /// `w̄(v) = (1/T)∫₀ᵀ w(g(v, t), ġ(v, t)) dt` at hover (body at rest), eq. (5.7),
-/// by Gauss–Legendre on each smooth piece between kinks (16 nodes per piece).
+/// by Gauss–Legendre on each smooth piece between kinks: 96 nodes per period,
+/// shared among the pieces in proportion to their length, at least 4 per piece.
 pub fn mean_wrench(m: &Morphology, v: &SVector<f64, 6>) -> Result<MeanWrench, NumericsError> {
-    mean_wrench_with(m, v, 16, 0.0)
+    mean_wrench_with(m, v, 96, 0.0)
 }
 
-/// As [`mean_wrench`] with `nodes` per piece and the period starting at phase `start`.
+/// As [`mean_wrench`] with `nodes` per period and the period starting at phase `start`.
 pub fn mean_wrench_with(
     m: &Morphology,
     v: &SVector<f64, 6>,
@@ -167,14 +178,18 @@ pub fn mean_wrench_with(
     rel.push(1.0);
     rel.sort_by(f64::total_cmp);
     rel.dedup_by(|a, b| (*a - *b).abs() < 1e-13);
-    let gl = GaussLegendre::new(nodes);
+    let rot = stroke_plane_rotation(m);
     let zero = Vector3::zeros();
     let mut acc = SVector::<f64, 6>::zeros();
+    let mut total = 0;
     for w in rel.windows(2) {
         let (a, b) = (w[0], w[1]);
+        let n = ((nodes as f64 * (b - a)).ceil() as usize).max(4);
+        total += n;
+        let gl = GaussLegendre::cached(n);
         for (x, wt) in gl.nodes.iter().zip(&gl.weights) {
             let s = start + a + (b - a) * x;
-            acc += wrench_of(m, &pr, &pl, s * period, &zero) * ((b - a) * wt);
+            acc += wrench_with(m, &rot, &pr, &pl, s * period, &zero) * ((b - a) * wt);
         }
     }
     if !acc.iter().all(|x| x.is_finite()) {
@@ -187,6 +202,6 @@ pub fn mean_wrench_with(
     Ok(MeanWrench {
         wrench: acc,
         pieces: rel.len() - 1,
-        nodes_per_piece: nodes,
+        nodes: total,
     })
 }

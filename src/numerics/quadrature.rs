@@ -61,6 +61,22 @@ impl GaussLegendre {
     }
 }
 
+impl GaussLegendre {
+    /// The `m`-point rule from a table built once per process (m ≤ 128), so hot
+    /// loops do not pay for Newton's iterations; larger `m` are built and leaked once.
+    pub fn cached(m: usize) -> &'static GaussLegendre {
+        use std::sync::OnceLock;
+        static TABLE: OnceLock<Vec<GaussLegendre>> = OnceLock::new();
+        let table = TABLE.get_or_init(|| (0..=128).map(|k| GaussLegendre::new(k.max(1))).collect());
+        let m = m.max(1);
+        if m <= 128 {
+            &table[m]
+        } else {
+            Box::leak(Box::new(GaussLegendre::new(m)))
+        }
+    }
+}
+
 /// A fixed rule for the mean over one period: phases `s_i ∈ [0, 1)` and weights summing to 1.
 #[derive(Debug, Clone)]
 pub struct PeriodicRule {
