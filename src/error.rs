@@ -53,6 +53,14 @@ pub enum NumericsError {
         rank: usize,
         need: usize,
     },
+    /// `(A, B)` is not stabilizable: an eigenvalue of `A` with `Re λ ≥ 0` is uncontrollable (PBH test).
+    #[error("(A, B) is not stabilizable: uncontrollable eigenvalue {re} + {im}i")]
+    Unstabilizable { re: f64, im: f64 },
+    /// The Hamiltonian of a Riccati equation has an eigenvalue on the imaginary axis.
+    #[error(
+        "the Hamiltonian has an eigenvalue on the imaginary axis ({re} + {im}i): no stabilizing solution"
+    )]
+    ImaginaryAxisEigenvalue { re: f64, im: f64 },
     /// An adaptive rule did not meet its tolerance before its limit.
     #[error("{what} did not converge: last change {change:e} after {evaluations} evaluations")]
     NotConverged {

@@ -11,6 +11,7 @@
 pub mod compare;
 pub mod convergence;
 pub mod integrate;
+pub mod lqr;
 pub mod lstsq;
 pub mod newton;
 pub mod periodic_orbit;
