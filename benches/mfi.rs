@@ -28,7 +28,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             flow(
                 &body,
-                &Schedule::none(),
+                &sched,
                 0.0,
                 black_box(&SVector::<f64, 12>::zeros()),
                 m.period(),
