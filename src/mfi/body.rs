@@ -71,16 +71,34 @@ pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
     Vector3::new(m[(2, 1)], m[(0, 2)], m[(1, 0)])
 }
 
+/// `W(Θ)⁻¹` in closed form (ZYX: singular at `θ = ±π/2`).
+pub fn body_rate_to_euler(euler: &Vector3<f64>) -> Matrix3<f64> {
+    let (sf, cf) = euler[0].sin_cos();
+    let (st, ct) = euler[1].sin_cos();
+    let (tt, sec) = (st / ct, 1.0 / ct);
+    Matrix3::new(1.0, sf * tt, cf * tt, 0.0, cf, -sf, 0.0, sf * sec, cf * sec)
+}
+
 /// The 12-state rigid body driven by a body-frame wrench, (5.1).
 pub fn rigid_body_rhs(
     m: &Morphology,
     x: &SVector<f64, 12>,
     wrench: &SVector<f64, 6>,
 ) -> SVector<f64, 12> {
+    let euler = Vector3::new(x[6], x[7], x[8]);
+    rigid_body_rhs_with(m, x, wrench, &rotation(&euler))
+}
+
+/// As [`rigid_body_rhs`] with `R(Θ)` already computed.
+pub fn rigid_body_rhs_with(
+    m: &Morphology,
+    x: &SVector<f64, 12>,
+    wrench: &SVector<f64, 6>,
+    r: &Matrix3<f64>,
+) -> SVector<f64, 12> {
     let vel = Vector3::new(x[3], x[4], x[5]);
     let euler = Vector3::new(x[6], x[7], x[8]);
     let rate = Vector3::new(x[9], x[10], x[11]);
-    let r = rotation(&euler);
     let f = Vector3::new(wrench[0], wrench[1], wrench[2]);
     let tau = Vector3::new(wrench[3], wrench[4], wrench[5]);
     let acc =
@@ -90,12 +108,14 @@ pub fn rigid_body_rhs(
     let wd = euler_to_body_rate_dot(&euler, &rate);
     let omega = w * rate;
     let rhs = tau - omega.cross(&(inertia * omega)) - inertia * wd * rate;
-    let iw = inertia * w;
-    // IW is invertible away from θ = ±π/2 (the ZYX singularity); NaN there is reported by the integrator.
-    let ddot = iw
-        .lu()
-        .solve(&rhs)
-        .unwrap_or_else(|| Vector3::repeat(f64::NAN));
+    // (IW)⁻¹ = W⁻¹ I⁻¹ (I diagonal); W⁻¹ is singular at θ = ±π/2, where the
+    // infinities reach the integrator, which reports a non-finite state.
+    let i_inv_rhs = Vector3::new(
+        rhs[0] / m.inertia[0],
+        rhs[1] / m.inertia[1],
+        rhs[2] / m.inertia[2],
+    );
+    let ddot = body_rate_to_euler(&euler) * i_inv_rhs;
     let mut out = SVector::<f64, 12>::zeros();
     out.fixed_rows_mut::<3>(0).copy_from(&vel);
     out.fixed_rows_mut::<3>(3).copy_from(&acc);
@@ -115,9 +135,10 @@ pub struct FlappingBody {
 impl VectorField<12> for FlappingBody {
     fn eval(&self, t: f64, x: &SVector<f64, 12>) -> SVector<f64, 12> {
         let euler = Vector3::new(x[6], x[7], x[8]);
-        let v_body = rotation(&euler).transpose() * Vector3::new(x[3], x[4], x[5]);
+        let r = rotation(&euler);
+        let v_body = r.transpose() * Vector3::new(x[3], x[4], x[5]);
         let w = wrench_at(&self.morphology, &self.v, t, &v_body);
-        rigid_body_rhs(&self.morphology, x, &w)
+        rigid_body_rhs_with(&self.morphology, x, &w, &r)
     }
 }
 
