@@ -11,6 +11,7 @@
 
 pub mod aero;
 pub mod body;
+pub mod control;
 pub mod kinematics;
 pub mod map;
 pub mod morphology;

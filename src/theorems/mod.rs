@@ -10,11 +10,13 @@
 //! | [`thm_4_4_2`] | Theorem 4.4.2, Lemma 4.4.1, Example 4.4.1 |
 //! | [`ex_4_4_2`] | Example 4.4.2 and Table 4.1 |
 //! | [`mfi_model`] | chapter 3 and §5.1: the flight model, (5.16)–(5.18), §1.2 |
+//! | [`flight_control`] | §5.2: hover designed on (5.21), flown on the exact model |
 //! | [`generic`] | the study any user's periodic system goes through |
 
 pub mod brockett;
 pub mod ex_4_1;
 pub mod ex_4_4_2;
+pub mod flight_control;
 pub mod generic;
 pub mod lemma_4_2_1;
 pub mod mfi_model;
@@ -67,10 +69,16 @@ pub fn chapter4() -> Vec<Group> {
 
 /// The flight-model groups (chapter 3, §5.1).
 pub fn chapter5() -> Vec<Group> {
-    vec![Group {
-        name: "MFI model (chapter 3, section 5.1)",
-        run: mfi_model::checks,
-    }]
+    vec![
+        Group {
+            name: "MFI model (chapter 3, section 5.1)",
+            run: mfi_model::checks,
+        },
+        Group {
+            name: "Flight control (section 5.2)",
+            run: flight_control::checks,
+        },
+    ]
 }
 
 /// Every group `verify` runs.

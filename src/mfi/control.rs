@@ -1,0 +1,169 @@
+//! Hover control designed on the averaged model, eqs. (5.19)–(5.23).
+//!
+//! State order here is the body's, `x = (p, ṗ, Θ, Θ̇)` (the thesis's (5.21) orders
+//! it `(Θ, Θ̇, p, ṗ)`; the blocks are the same). Linearizing the averaged model
+//! (5.19) at hover with `w̄(v) ≈ w₀ + Wv`, `w₀ = mg ẑ`:
+//! `p̈ = −(b/m)ṗ + MΘ + W_f v/m` with `M = [[0, g, 0], [−g, 0, 0], [0, 0, 0]]` and
+//! `Θ̈ = I⁻¹W_τ v` (5.20)–(5.21). The feedback is `v = −K x` (the thesis writes
+//! `v = K_h x`; the sign is absorbed in `K`), and the flapping insect flies
+//! `u = g₀(t) + G(t)v` (5.23) with `v` updated continuously from the state.
+
+use super::body::{rigid_body_rhs_with, rotation};
+use super::morphology::Morphology;
+use super::wrench::wrench_at;
+use crate::error::NumericsError;
+use crate::model::{PeriodicField, VectorField};
+use crate::numerics::lqr::{Lqr, lqr};
+use nalgebra::{DMatrix, SMatrix, SVector, Vector3};
+
+/// `(A, B)` of the linearized averaged hover model (5.21), body state order.
+pub fn hover_linearization(
+    m: &Morphology,
+    w: &SMatrix<f64, 6, 6>,
+) -> (SMatrix<f64, 12, 12>, SMatrix<f64, 12, 6>) {
+    let mut a = SMatrix::<f64, 12, 12>::zeros();
+    let mut b = SMatrix::<f64, 12, 6>::zeros();
+    for i in 0..3 {
+        a[(i, 3 + i)] = 1.0; // ṗ
+        a[(3 + i, 3 + i)] = -m.body_damping / m.mass;
+        a[(6 + i, 9 + i)] = 1.0; // Θ̇
+    }
+    a[(3, 7)] = m.gravity; // ẍ = g θ
+    a[(4, 6)] = -m.gravity; // ÿ = −g φ
+    for j in 0..6 {
+        for i in 0..3 {
+            b[(3 + i, j)] = w[(i, j)] / m.mass;
+            b[(9 + i, j)] = w[(3 + i, j)] / m.inertia[i];
+        }
+    }
+    (a, b)
+}
+
+/// Rank of the controllability matrix `[B, AB, …, A¹¹B]` (relative tolerance 1e-9 after column scaling).
+pub fn controllability_rank(a: &SMatrix<f64, 12, 12>, b: &SMatrix<f64, 12, 6>) -> usize {
+    let mut c = DMatrix::<f64>::zeros(12, 72);
+    let mut blk = *b;
+    for k in 0..12 {
+        // Scale each block so that powers of A do not swamp the rank test.
+        let n = blk.norm().max(1e-300);
+        c.view_mut((0, 6 * k), (12, 6)).copy_from(&(blk / n));
+        blk = a * blk;
+    }
+    let s = c.singular_values();
+    let smax = s.max();
+    s.iter().filter(|v| **v > 1e-9 * smax).count()
+}
+
+/// LQR weights by Bryson's rule: `Q = diag(1/x_max²)`, `R = diag(1/v_max²)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoverWeights {
+    /// Largest acceptable position error, m.
+    pub position: f64,
+    /// Largest acceptable velocity error, m/s.
+    pub velocity: f64,
+    /// Largest acceptable attitude error, rad.
+    pub angle: f64,
+    /// Largest acceptable angular rate, rad/s.
+    pub rate: f64,
+    /// Largest intended kinematic parameter (|v_i|).
+    pub input: f64,
+}
+
+impl Default for HoverWeights {
+    /// 1 cm, 0.1 m/s, 20°, 10 rad/s, |v| ≤ 0.5: chosen so that the test disturbances
+    /// (mm offsets, several degrees) keep ‖v‖∞ ≤ 1 and the closed-loop bandwidth stays an
+    /// order of magnitude below the 942 rad/s wingbeat (`eq-5.23/hover-design` measures both).
+    fn default() -> Self {
+        Self {
+            position: 0.01,
+            velocity: 0.1,
+            angle: 20f64.to_radians(),
+            rate: 10.0,
+            input: 0.5,
+        }
+    }
+}
+
+/// The hover gain and what it does on the averaged linear model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HoverDesign {
+    pub a: SMatrix<f64, 12, 12>,
+    pub b: SMatrix<f64, 12, 6>,
+    pub k: SMatrix<f64, 6, 12>,
+    pub lqr: Lqr,
+}
+
+impl HoverDesign {
+    /// Largest |λ| of the closed loop, rad/s (the bandwidth compared with the wingbeat).
+    pub fn bandwidth(&self) -> f64 {
+        self.lqr
+            .closed_loop
+            .iter()
+            .map(|l| l.norm())
+            .fold(0.0, f64::max)
+    }
+    /// Slowest decay rate of the closed loop, 1/s.
+    pub fn slowest_rate(&self) -> f64 {
+        self.lqr
+            .closed_loop
+            .iter()
+            .map(|l| -l.re)
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// LQR on (5.21) with the given weights.
+pub fn design_hover(
+    m: &Morphology,
+    w: &SMatrix<f64, 6, 6>,
+    weights: &HoverWeights,
+) -> Result<HoverDesign, NumericsError> {
+    let (a, b) = hover_linearization(m, w);
+    let mut q = DMatrix::<f64>::zeros(12, 12);
+    for i in 0..3 {
+        q[(i, i)] = weights.position.powi(-2);
+        q[(3 + i, 3 + i)] = weights.velocity.powi(-2);
+        q[(6 + i, 6 + i)] = weights.angle.powi(-2);
+        q[(9 + i, 9 + i)] = weights.rate.powi(-2);
+    }
+    let r = DMatrix::<f64>::identity(6, 6) * weights.input.powi(-2);
+    let ad = DMatrix::from_column_slice(12, 12, a.as_slice());
+    let bd = DMatrix::from_column_slice(12, 6, b.as_slice());
+    let sol = lqr(&ad, &bd, &q, &r)?;
+    let k = SMatrix::<f64, 6, 12>::from_fn(|i, j| sol.k[(i, j)]);
+    Ok(HoverDesign { a, b, k, lqr: sol })
+}
+
+/// The exact, time-periodic insect under `v = −K x` (continuous update), eq. (5.23).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoverLoop {
+    pub morphology: Morphology,
+    pub k: SMatrix<f64, 6, 12>,
+}
+
+impl HoverLoop {
+    /// The kinematic parameters the controller commands at state `x`.
+    pub fn command(&self, x: &SVector<f64, 12>) -> SVector<f64, 6> {
+        -(self.k * x)
+    }
+}
+
+impl VectorField<12> for HoverLoop {
+    fn eval(&self, t: f64, x: &SVector<f64, 12>) -> SVector<f64, 12> {
+        let euler = Vector3::new(x[6], x[7], x[8]);
+        let r = rotation(&euler);
+        let v_body = r.transpose() * Vector3::new(x[3], x[4], x[5]);
+        let w = wrench_at(&self.morphology, &self.command(x), t, &v_body);
+        rigid_body_rhs_with(&self.morphology, x, &w, &r)
+    }
+}
+
+impl PeriodicField<12> for HoverLoop {
+    fn period(&self) -> f64 {
+        self.morphology.period()
+    }
+    /// The nominal kinks (v = 0); they move with v, and the step control handles that.
+    fn breakpoints(&self) -> Vec<f64> {
+        vec![0.25, 0.5, 0.75]
+    }
+}

@@ -1,0 +1,172 @@
+//! §5.2: hover control designed on the averaged model, flown on the exact one.
+//!
+//! (5.21) is built from the fitted map (5.16); `K_h` by LQR (Bryson weights,
+//! [`HoverWeights`]); the exact insect flies `u = g₀(t) + G(t)v`, `v = −K_h x`
+//! (5.23). Theorem 4.3.1 predicts convergence to a periodic orbit near hover;
+//! §5.2 says its pitch ripple is below 1° (Figure 5.5).
+
+use crate::error::Error;
+use crate::evidence::Evidence;
+use crate::mfi::body::AveragedBody;
+use crate::mfi::control::{
+    HoverLoop, HoverWeights, controllability_rank, design_hover, hover_linearization,
+};
+use crate::mfi::map::{SEED, fit_map};
+use crate::mfi::morphology::Morphology;
+use crate::mfi::wrench::mean_wrench;
+use crate::model::VectorField;
+use crate::numerics::integrate::{IntegratorOptions, Schedule, flow};
+use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
+use nalgebra::{SVector, Vector3};
+
+/// The perturbed starts of the hover tests: position offsets of a few mm, attitude of several degrees.
+pub fn test_starts() -> Vec<SVector<f64, 12>> {
+    let mut out = Vec::new();
+    for (p, ang) in [
+        ([3e-3, 0.0, -2e-3], [5.0, -5.0, 0.0]),
+        ([-2e-3, 3e-3, 2e-3], [-4.0, 6.0, 8.0]),
+        ([0.0, 0.0, 0.0], [0.0, 8.0, 0.0]),
+    ] {
+        let mut x = SVector::<f64, 12>::zeros();
+        for i in 0..3 {
+            x[i] = p[i];
+            x[6 + i] = f64::to_radians(ang[i]);
+        }
+        out.push(x);
+    }
+    out
+}
+
+/// The averaged closed loop `x' = s(x) + S(x) w̄(−Kx)` with the exact mean wrench by quadrature.
+struct AveragedHover {
+    morphology: Morphology,
+    k: nalgebra::SMatrix<f64, 6, 12>,
+}
+
+impl VectorField<12> for AveragedHover {
+    fn eval(&self, _t: f64, x: &SVector<f64, 12>) -> SVector<f64, 12> {
+        let v = -(self.k * x);
+        let w = mean_wrench(&self.morphology, &v)
+            .map(|m| m.wrench)
+            .unwrap_or_else(|_| SVector::repeat(f64::NAN));
+        AveragedBody {
+            morphology: self.morphology,
+            mean_wrench: w,
+        }
+        .eval(0.0, x)
+    }
+}
+
+pub fn checks() -> Result<Vec<Evidence>, Error> {
+    let m = Morphology::blowfly();
+    let fit = fit_map(&m, 200, SEED)?;
+    let (a, b) = hover_linearization(&m, &fit.w);
+    let rank = controllability_rank(&a, &b);
+    let mut out = vec![
+        Evidence::new(
+            "eq-5.21/controllability",
+            "the linearized averaged hover model (5.21) is controllable (rank 12) though unstable",
+        )
+        .figure("rank of [B, AB, …, A¹¹B]", rank as f64)
+        .require("rank = 12", "§5.2: 'unstable but controllable'", rank == 12),
+    ];
+    let weights = HoverWeights::default();
+    let design = design_hover(&m, &fit.w, &weights)?;
+    let wingbeat = 2.0 * std::f64::consts::PI * m.wingbeat_frequency;
+    let lp = HoverLoop {
+        morphology: m,
+        k: design.k,
+    };
+    let o = IntegratorOptions::default();
+    let sched = Schedule::of(&lp)?;
+    let period = m.period();
+    let (mut vmax, mut final_err) = (0.0f64, 0.0f64);
+    let mut finals = Vec::new();
+    let avg = AveragedHover {
+        morphology: m,
+        k: design.k,
+    };
+    let mut dist = 0.0f64;
+    for x0 in test_starts() {
+        let mut x = x0;
+        let mut xa = x0;
+        let steps = 8 * 300; // 2 s, 300 wingbeats, sampled 8 times per wingbeat
+        for k in 0..steps {
+            let (t0, t1) = (k as f64 * period / 8.0, (k + 1) as f64 * period / 8.0);
+            x = flow(&lp, &sched, t0, &x, t1, &o)?;
+            vmax = vmax.max(lp.command(&x).amax());
+            if k < 8 * 60 {
+                // Exact vs averaged over the first 0.4 s, where the transient lives.
+                xa = flow(&avg, &Schedule::none(), t0, &xa, t1, &o)?;
+                let pos = |s: &SVector<f64, 12>| Vector3::new(s[0], s[1], s[2]);
+                dist = dist.max((pos(&x) - pos(&xa)).norm());
+            }
+        }
+        final_err = final_err.max(Vector3::new(x[0], x[1], x[2]).norm());
+        finals.push(x);
+    }
+    out.push(
+        Evidence::new(
+            "eq-5.23/hover-design",
+            "K_h by LQR on (5.21): Riccati residual at round-off, closed-loop bandwidth well below the wingbeat, ‖v‖∞ ≤ 1 on the test disturbances (mm offsets, 4–8°)",
+        )
+        .figure("LQR relative residual", design.lqr.relative_residual)
+        .figure("closed-loop bandwidth max|λ|, rad/s", design.bandwidth())
+        .figure("slowest closed-loop rate, 1/s", design.slowest_rate())
+        .figure("wingbeat 2πf / bandwidth", wingbeat / design.bandwidth())
+        .figure("max ‖v‖∞ on the exact closed loop (3 starts, 2 s)", vmax)
+        .figure("max |K_h| entry", design.k.amax())
+        .require("residual ≤ 1e-12", "sign function + Newton–Kleinman (tests/lqr.rs)", design.lqr.relative_residual <= 1e-12)
+        .require("wingbeat ≥ 10 × bandwidth", "§4.5 rule of thumb 3–5×, with margin", wingbeat >= 10.0 * design.bandwidth())
+        .require("‖v‖∞ ≤ 1 throughout", "§5.2: v limited to the unit box", vmax <= 1.0)
+        .reading("Bryson weights: 1 cm, 0.1 m/s, 20°, 10 rad/s, |v| ≤ 0.5; v = −K_h x updated continuously"),
+    );
+    // The periodic orbit near hover.
+    let sh = ShootingOptions::default();
+    let orbit = find_periodic_orbit(&lp, &finals[0], &sh)?;
+    let mean = orbit.mean();
+    let spread = finals[1..]
+        .iter()
+        .map(|x| find_periodic_orbit(&lp, x, &sh).map(|o| (o.x0 - orbit.x0).amax()))
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .fold(0.0, f64::max);
+    let mut e = Evidence::new(
+        "fig-5.5/hover-orbit",
+        "the exact closed loop converges from every test start to one periodic orbit near hover, exponentially stable, with a pitch ripple below 1°",
+    )
+    .figure("max Floquet multiplier modulus", orbit.spectral_radius())
+    .figure("decay rate from the multipliers, 1/s", orbit.decay_rate())
+    .figure("pitch ripple (peak-to-peak), deg", orbit.ripple(7).to_degrees())
+    .figure("roll ripple, deg", orbit.ripple(6).to_degrees())
+    .figure("z ripple, m", orbit.ripple(2))
+    .figure("mean position offset |p̄|, m", Vector3::new(mean[0], mean[1], mean[2]).norm())
+    .figure("mean pitch offset, deg", mean[7].to_degrees())
+    .figure_with_floor("max distance between orbits from the three starts", spread, 1e-8)
+    .figure("max |p| after 2 s over the starts, m", final_err)
+    .figure("max |p − p̄_averaged| over the first 0.4 s, m", dist);
+    e = e
+        .require(
+            "every Floquet multiplier |μ| < 1",
+            "Theorem 4.3.1",
+            orbit.spectral_radius() < 1.0,
+        )
+        .require(
+            "pitch ripple < 1°",
+            "§5.2, Figure 5.5",
+            orbit.ripple(7).to_degrees() < 1.0,
+        )
+        .require(
+            "one orbit from all starts (to 1e-8)",
+            "uniqueness, shooting tol 1e-10",
+            spread <= 1e-8,
+        )
+        .require(
+            "orbit within 1 mm and 1° of hover on average",
+            "O(T) offset of Theorem 4.3.1",
+            Vector3::new(mean[0], mean[1], mean[2]).norm() < 1e-3
+                && mean[7].to_degrees().abs() < 1.0,
+        );
+    out.push(e);
+    Ok(out)
+}
