@@ -57,6 +57,62 @@ impl VectorField<12> for AveragedHover {
     }
 }
 
+/// Theorem 4.3.1's `‖x_T‖ ≤ kT` on the hover loop as the wingbeat frequency varies
+/// (100–600 Hz; the wing area re-balanced and the map refitted and `K_h` redesigned
+/// at each frequency with the same weights).
+pub fn hover_order_in_period() -> Result<Evidence, Error> {
+    use crate::numerics::convergence::fit_power_law;
+    let freqs = [100.0, 150.0, 225.0, 300.0, 450.0, 600.0];
+    let (mut periods, mut sup, mut att, mut rate_rip, mut rho) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), 0.0f64);
+    for f in freqs {
+        let m = Morphology {
+            wingbeat_frequency: f,
+            ..Morphology::blowfly()
+        }
+        .balanced()?;
+        let fit = fit_map(&m, 200, SEED)?;
+        let d = design_hover(&m, &fit.w, &HoverWeights::default())?;
+        let lp = HoverLoop {
+            morphology: m,
+            k: d.k,
+        };
+        let o = find_periodic_orbit(&lp, &SVector::zeros(), &ShootingOptions::default())?;
+        let mean = o.mean();
+        periods.push(1.0 / f);
+        sup.push(o.amplitude());
+        att.push(Vector3::new(mean[6], mean[7], mean[8]).norm());
+        rate_rip.push(
+            o.samples
+                .iter()
+                .map(|x| (x.fixed_rows::<3>(9) - mean.fixed_rows::<3>(9)).norm())
+                .fold(0.0, f64::max),
+        );
+        rho = rho.max(o.spectral_radius());
+    }
+    let f_sup = fit_power_law(&periods, &sup)?;
+    let f_att = fit_power_law(&periods, &att)?;
+    let f_rate = fit_power_law(&periods, &rate_rip)?;
+    let e = super::generic::with_sweep_figures(
+        Evidence::new(
+            "fig-5.5/hover-order-in-T",
+            "the exact hover orbit's size sup‖x_T‖ shrinks like the wingbeat period T (Theorem 4.3.1), from 100 to 600 Hz",
+        ),
+        "T",
+        "sup‖x_T‖",
+        &periods,
+        &sup,
+        &f_sup,
+    );
+    Ok(e.figure("fitted order of the mean attitude offset", f_att.order)
+        .figure("fitted order of the angular-rate ripple", f_rate.order)
+        .figure("max Floquet multiplier modulus over the sweep", rho)
+        .require("|fitted order of sup‖x_T‖ − 1| ≤ 0.1", "Theorem 4.3.1: ‖x_T‖ ≤ kT", (f_sup.order - 1.0).abs() <= 0.1)
+        .require("rms log residual ≤ 0.05", "a clean power law", f_sup.rms_log_residual <= 0.05)
+        .require("|μ| < 1 at every frequency", "exponentially stable orbit", rho < 1.0)
+        .reading("span 6 in T (below 100 Hz Newton shooting needs seconds per orbit; 50 Hz converges to |μ| = 0.947); map refitted per frequency"))
+}
+
 pub fn checks() -> Result<Vec<Evidence>, Error> {
     let m = Morphology::blowfly();
     let fit = fit_map(&m, 200, SEED)?;
@@ -168,5 +224,6 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
                 && mean[7].to_degrees().abs() < 1.0,
         );
     out.push(e);
+    out.push(hover_order_in_period()?);
     Ok(out)
 }
