@@ -18,17 +18,7 @@ fn fitted_w_golden_to_three_digits() {
     // W in units of f₀, τ₀, the figure a reviewer compares with (5.17).
     let m = Morphology::blowfly();
     let fit = map::fit_map(&m, 200, map::SEED).unwrap();
-    let w = map::normalized(&m, &fit.w);
-    let rows: Vec<Vec<String>> = (0..6)
-        .map(|i| {
-            (0..6)
-                .map(|j| flapping_flight::evidence::round_sig(w[(i, j)], 3, 1e-4))
-                .collect()
-        })
-        .collect();
-    insta::with_settings!({snapshot_path => "../golden", prepend_module_to_snapshot => false, omit_expression => true}, {
-        insta::assert_yaml_snapshot!("eq_5_17_fitted_w", rows);
-    });
+    common::snapshot_matrix("eq_5_17_fitted_w", &map::normalized(&m, &fit.w), 1e-4);
 }
 
 #[test]
@@ -37,17 +27,7 @@ fn exact_jacobian_golden_beside_the_fit() {
     // fit's averaging of the nonlinearity over the unit box.
     let m = Morphology::blowfly();
     let (_, j) = map::jacobian_at_zero(&m).unwrap();
-    let j = map::normalized(&m, &j);
-    let rows: Vec<Vec<String>> = (0..6)
-        .map(|i| {
-            (0..6)
-                .map(|c| flapping_flight::evidence::round_sig(j[(i, c)], 3, 1e-4))
-                .collect()
-        })
-        .collect();
-    insta::with_settings!({snapshot_path => "../golden", prepend_module_to_snapshot => false, omit_expression => true}, {
-        insta::assert_yaml_snapshot!("eq_5_16_jacobian_at_zero", rows);
-    });
+    common::snapshot_matrix("eq_5_16_jacobian_at_zero", &map::normalized(&m, &j), 1e-4);
 }
 
 #[test]

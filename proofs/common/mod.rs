@@ -37,3 +37,26 @@ pub fn find<'a>(records: &'a [Evidence], id: &str) -> &'a Evidence {
         panic!("no record `{id}`; have {ids:?}")
     })
 }
+
+/// Snapshots a matrix rounded to `GOLDEN_DIGITS`, entries below `floor` shown as `< floor`.
+#[allow(dead_code)] // used by some proof targets, not all
+pub fn snapshot_matrix<const R: usize, const C: usize>(
+    name: &str,
+    m: &nalgebra::SMatrix<f64, R, C>,
+    floor: f64,
+) {
+    let rows: Vec<Vec<String>> = (0..R)
+        .map(|i| {
+            (0..C)
+                .map(|j| flapping_flight::evidence::round_sig(m[(i, j)], GOLDEN_DIGITS, floor))
+                .collect()
+        })
+        .collect();
+    insta::with_settings!({
+        snapshot_path => "../../golden",
+        prepend_module_to_snapshot => false,
+        omit_expression => true,
+    }, {
+        insta::assert_yaml_snapshot!(name, rows);
+    });
+}
