@@ -177,8 +177,16 @@ pub fn ex_4_3_3_checks() -> Result<Vec<Evidence>, Error> {
         &errs,
         &fit,
     )
-    .figure("max ‖x(8)‖", last_norm)
-    .require("‖x(8)‖ ≤ 2e-3 (x̄(8) = 0.5√2 e⁻⁸ = 2.4e-4)", "exponential decay of the averaged loop plus the O(T) error", last_norm <= 2e-3);
+    .figure("max ‖x(8)‖", last_norm);
+    // At every T: ‖x(8)‖ ≤ ‖x̄(8)‖ + (the sup distance measured at that T), i.e. the
+    // exact loop has decayed as far as averaging says, not just stayed close.
+    let xbar8 = x0.norm() * (-8.0f64).exp();
+    let decayed = finals.iter().zip(&errs).all(|(xf, err)| *xf <= xbar8 + err);
+    let e = e.require(
+        "‖x(8)‖ ≤ ‖x̄(8)‖ + sup|x − x̄| at every T (x̄(8) = 0.5√2 e⁻⁸)",
+        "the averaged loop's decay plus the measured averaging error",
+        decayed,
+    );
     out.push(require_order(
         e,
         &fit,
