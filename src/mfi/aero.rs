@@ -103,14 +103,27 @@ pub fn wing_axes(
     (e_r, e_phi, chord)
 }
 
-/// Quasi-steady force on one wing, (3.5)–(3.12), with the body's velocity
-/// `air_velocity` (stroke-plane frame) added to the wing's own, (3.10).
-pub fn wing_force(
+/// Force and centre of pressure only (the hot path of the mean wrench): no `acos`.
+pub fn wing_force_vector(
     m: &Morphology,
     side: Side,
     w: &WingState,
     body_velocity: &Vector3<f64>,
-) -> WingForce {
+) -> (Vector3<f64>, Vector3<f64>) {
+    let c = force_core(m, side, w, body_velocity);
+    (c.force, c.cop)
+}
+
+struct Core {
+    force: Vector3<f64>,
+    cop: Vector3<f64>,
+    /// Unit direction of motion (zero when the wing is at rest).
+    d: Vector3<f64>,
+    cos_a: f64,
+    speed: f64,
+}
+
+fn force_core(m: &Morphology, side: Side, w: &WingState, body_velocity: &Vector3<f64>) -> Core {
     let (e_r, e_phi, chord) = wing_axes(side, w, m.stroke_sign);
     let r_cp = m.r2_hat * m.wing_length;
     let cop = e_r * r_cp;
@@ -119,18 +132,16 @@ pub fn wing_force(
     let u = v - e_r * v.dot(&e_r);
     let speed = u.norm();
     if speed <= 1e-14 * (1.0 + r_cp * w.stroke_rate.abs()) {
-        return WingForce {
+        return Core {
             force: Vector3::zeros(),
             cop,
-            lift: 0.0,
-            drag: 0.0,
-            alpha: PI / 2.0,
+            d: Vector3::zeros(),
+            cos_a: 0.0,
             speed,
         };
     }
     let d = u / speed;
     let cos_a = chord.dot(&d).clamp(-1.0, 1.0);
-    let alpha = cos_a.acos();
     let normal = chord.cross(&e_r);
     let s = if d.dot(&e_phi) >= 0.0 { 1.0 } else { -1.0 };
     let alpha_rate = s * w.rotation_rate;
@@ -152,13 +163,40 @@ pub fn wing_force(
         normal
     };
     let c_dir = if d.dot(&chord) >= 0.0 { -chord } else { chord };
-    let force = n_dir * f_n + c_dir * f_t;
-    WingForce {
-        force,
+    Core {
+        force: n_dir * f_n + c_dir * f_t,
         cop,
-        lift: force[2],
-        drag: -force.dot(&d),
-        alpha,
+        d,
+        cos_a,
         speed,
+    }
+}
+
+/// Quasi-steady force on one wing, (3.5)–(3.12), with the body's velocity
+/// `body_velocity` (stroke-plane frame) added to the wing's own, (3.10).
+pub fn wing_force(
+    m: &Morphology,
+    side: Side,
+    w: &WingState,
+    body_velocity: &Vector3<f64>,
+) -> WingForce {
+    let c = force_core(m, side, w, body_velocity);
+    if c.speed == 0.0 || c.d == Vector3::zeros() {
+        return WingForce {
+            force: c.force,
+            cop: c.cop,
+            lift: 0.0,
+            drag: 0.0,
+            alpha: PI / 2.0,
+            speed: c.speed,
+        };
+    }
+    WingForce {
+        force: c.force,
+        cop: c.cop,
+        lift: c.force[2],
+        drag: -c.force.dot(&c.d),
+        alpha: c.cos_a.acos(),
+        speed: c.speed,
     }
 }

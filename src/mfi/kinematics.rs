@@ -58,11 +58,33 @@ fn g_cubed(t: f64, period: f64) -> (f64, f64) {
     (a * sn.powi(3), a * 3.0 * sn * sn * cs * PI / period)
 }
 
-/// The wing's angles at time `t` for parameters `p`, wingbeat period `T` (5.8)–(5.13).
-pub fn wing_state(t: f64, period: f64, p: &WingParams) -> WingState {
+/// The parametrizing functions at one instant, shared by both wings:
+/// `(sin ωt, cos ωt, g_γ, ġ_γ)` with `ω = 2π/T`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Basis {
+    sn: f64,
+    cs: f64,
+    g: f64,
+    gd: f64,
+    w: f64,
+}
+
+/// The basis functions of (5.10)–(5.13) at time `t`.
+pub fn basis(t: f64, period: f64) -> Basis {
     let w = 2.0 * PI / period;
     let (sn, cs) = (w * t).sin_cos();
     let (g, gd) = g_cubed(t, period);
+    Basis { sn, cs, g, gd, w }
+}
+
+/// The wing's angles at time `t` for parameters `p`, wingbeat period `T` (5.8)–(5.13).
+pub fn wing_state(t: f64, period: f64, p: &WingParams) -> WingState {
+    wing_state_at(&basis(t, period), p)
+}
+
+/// [`wing_state`] from precomputed basis functions.
+pub fn wing_state_at(b: &Basis, p: &WingParams) -> WingState {
+    let Basis { sn, cs, g, gd, w } = *b;
     WingState {
         stroke: PI / 3.0 * cs + p.gamma * g + p.rho * PI / 15.0,
         stroke_rate: -PI / 3.0 * w * sn + p.gamma * gd,

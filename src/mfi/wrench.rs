@@ -1,8 +1,8 @@
 //! The aerodynamic wrench on the body, (3.15)–(3.17) and the fixed stroke-plane
 //! transform, and its mean over one wingbeat, eq. (5.7).
 
-use super::aero::{Side, wing_force};
-use super::kinematics::{WingParams, split, wing_state};
+use super::aero::{Side, wing_force_vector};
+use super::kinematics::{WingParams, basis, split, wing_state, wing_state_at};
 use super::morphology::Morphology;
 use crate::error::NumericsError;
 use crate::numerics::quadrature::GaussLegendre;
@@ -51,12 +51,13 @@ fn wrench_with(
     let period = m.period();
     let mut f = Vector3::zeros();
     let mut tau = Vector3::zeros();
+    let b = basis(t, period);
     for (side, p) in [(Side::Right, pr), (Side::Left, pl)] {
-        let w = wing_state(t, period, p);
-        let wf = wing_force(m, side, &w, &v_sp);
-        let fb = rot * wf.force;
+        let w = wing_state_at(&b, p);
+        let (force, cop) = wing_force_vector(m, side, &w, &v_sp);
+        let fb = rot * force;
         f += fb;
-        tau += (origin + rot * wf.cop).cross(&fb);
+        tau += (origin + rot * cop).cross(&fb);
     }
     SVector::<f64, 6>::new(f[0], f[1], f[2], tau[0], tau[1], tau[2])
 }
