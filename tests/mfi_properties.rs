@@ -51,8 +51,8 @@ proptest! {
     #[test]
     fn mean_wrench_is_invariant_to_the_start_of_the_period(v in v6(), start in 0.0f64..1.0) {
         let m = Morphology::blowfly();
-        let a = mean_wrench_with(&m, &v, 96, 0.0).unwrap().wrench;
-        let b = mean_wrench_with(&m, &v, 96, start).unwrap().wrench;
+        let a = mean_wrench_with(&m, &v, 48, 0.0).unwrap().wrench;
+        let b = mean_wrench_with(&m, &v, 48, start).unwrap().wrench;
         prop_assert!(close(&m, &a, &b));
     }
 
@@ -61,8 +61,8 @@ proptest! {
     #[test]
     fn half_period_shift_leaves_the_mean_unchanged(v in v6()) {
         let m = Morphology::blowfly();
-        let a = mean_wrench_with(&m, &v, 96, 0.0).unwrap().wrench;
-        let b = mean_wrench_with(&m, &v, 96, 0.5).unwrap().wrench;
+        let a = mean_wrench_with(&m, &v, 48, 0.0).unwrap().wrench;
+        let b = mean_wrench_with(&m, &v, 48, 0.5).unwrap().wrench;
         prop_assert!(close(&m, &a, &b));
     }
 

@@ -64,35 +64,73 @@ fn wrench_with(
 
 /// Phases in (0, 1) where the integrand has a kink, for one wing: stroke reversals
 /// (`φ̇ = 0`, where the flow direction flips), flips (`ϕ = 0`), and the switch of
-/// `C_T` (`|ϕ| = π/4`, i.e. α = 45°). One pass of 48 samples brackets the sign
-/// changes (the kinematics have at most a few per period); each bracket is refined
-/// by the Illinois false-position method to round-off.
+/// `C_T` (`|ϕ| = π/4`, i.e. α = 45°).
+///
+/// One pass of 48 samples brackets the sign changes of `φ̇`, `ϕ` and `ϕ̇`; each is
+/// refined by the Illinois false-position method to round-off. The `|ϕ| = π/4`
+/// crossings are then sought between consecutive extrema of `ϕ` (where `ϕ` is
+/// monotone, so each has at most one), which also finds the close pairs that a
+/// nearly tangent excursion past 45° makes and plain sampling would miss.
 pub fn kinks(period: f64, p: &WingParams) -> Vec<f64> {
+    kinks_of(period, std::slice::from_ref(p))
+}
+
+/// [`kinks`] of several wings at once, sharing the sampled basis functions.
+pub fn kinks_of(period: f64, wings: &[WingParams]) -> Vec<f64> {
     const N: usize = 48;
-    let eval = |s: f64| -> [f64; 4] {
-        let w = wing_state(s * period, period, p);
-        [
-            w.stroke_rate,
-            w.rotation,
-            w.rotation - PI / 4.0,
-            w.rotation + PI / 4.0,
-        ]
-    };
     let mut out = Vec::new();
+    let mut extrema: Vec<Vec<f64>> = vec![vec![0.0]; wings.len()];
+    let mut prev: Vec<super::kinematics::WingState> = {
+        let b0 = basis(0.0, period);
+        wings.iter().map(|p| wing_state_at(&b0, p)).collect()
+    };
     let mut a = 0.0;
-    let mut fa = eval(a);
     for k in 1..=N {
         let b = k as f64 / N as f64;
-        let fb = eval(b);
-        for i in 0..4 {
-            if fa[i] * fb[i] < 0.0 {
-                out.push(illinois(|s| eval(s)[i], a, b, fa[i], fb[i]));
-            } else if fb[i] == 0.0 && k < N {
-                out.push(b);
+        let bb = basis(b * period, period);
+        for (j, p) in wings.iter().enumerate() {
+            let (wa, wb) = (prev[j], wing_state_at(&bb, p));
+            let pairs = [
+                (wa.stroke_rate, wb.stroke_rate),
+                (wa.rotation, wb.rotation),
+                (wa.rotation_rate, wb.rotation_rate),
+            ];
+            for (which, (fa, fb)) in pairs.into_iter().enumerate() {
+                let f = |s: f64| {
+                    let w = wing_state(s * period, period, p);
+                    [w.stroke_rate, w.rotation, w.rotation_rate][which]
+                };
+                let root = if fa * fb < 0.0 {
+                    Some(illinois(f, a, b, fa, fb))
+                } else if fb == 0.0 && k < N {
+                    Some(b)
+                } else {
+                    None
+                };
+                if let Some(r) = root {
+                    if which == 2 {
+                        extrema[j].push(r);
+                    } else {
+                        out.push(r);
+                    }
+                }
             }
+            prev[j] = wb;
         }
         a = b;
-        fa = fb;
+    }
+    for (j, p) in wings.iter().enumerate() {
+        let phi = |s: f64| wing_state(s * period, period, p).rotation;
+        extrema[j].push(1.0);
+        for w in extrema[j].windows(2) {
+            let (lo, hi) = (w[0], w[1]);
+            for level in [PI / 4.0, -PI / 4.0] {
+                let (flo, fhi) = (phi(lo) - level, phi(hi) - level);
+                if flo * fhi < 0.0 {
+                    out.push(illinois(|s| phi(s) - level, lo, hi, flo, fhi));
+                }
+            }
+        }
     }
     out
 }
@@ -131,6 +169,9 @@ fn illinois(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64, mut fb:
     b
 }
 
+/// Fewest Gauss–Legendre nodes on a piece, however short.
+const MIN_NODES: usize = 8;
+
 /// The mean wrench and how it was computed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeanWrench {
@@ -143,10 +184,11 @@ pub struct MeanWrench {
 }
 
 /// `w̄(v) = (1/T)∫₀ᵀ w(g(v, t), ġ(v, t)) dt` at hover (body at rest), eq. (5.7),
-/// by Gauss–Legendre on each smooth piece between kinks: 96 nodes per period,
-/// shared among the pieces in proportion to their length, at least 4 per piece.
+/// by Gauss–Legendre on each smooth piece between kinks: 48 nodes per period,
+/// shared among the pieces in proportion to their length, at least 8 per piece
+/// (short pieces next to a reversal need them: with 4 the error plateaus near 1e-11).
 pub fn mean_wrench(m: &Morphology, v: &SVector<f64, 6>) -> Result<MeanWrench, NumericsError> {
-    mean_wrench_with(m, v, 96, 0.0)
+    mean_wrench_with(m, v, 48, 0.0)
 }
 
 /// As [`mean_wrench`] with `nodes` per period and the period starting at phase `start`.
@@ -167,8 +209,7 @@ pub fn mean_wrench_with(
     let (pr, pl) = split(v);
     // Phase 0 is a kink too: g_γ = g_β = (π/15) sin³(π·frac(t/T)) is only C² there.
     let mut cuts: Vec<f64> = vec![0.0];
-    cuts.extend(kinks(period, &pr));
-    cuts.extend(kinks(period, &pl));
+    cuts.extend(kinks_of(period, &[pr, pl]));
     // Cuts relative to the chosen start, in [0, 1).
     let mut rel: Vec<f64> = cuts
         .iter()
@@ -185,7 +226,7 @@ pub fn mean_wrench_with(
     let mut total = 0;
     for w in rel.windows(2) {
         let (a, b) = (w[0], w[1]);
-        let n = ((nodes as f64 * (b - a)).ceil() as usize).max(4);
+        let n = ((nodes as f64 * (b - a)).ceil() as usize).max(MIN_NODES);
         total += n;
         let gl = GaussLegendre::cached(n);
         for (x, wt) in gl.nodes.iter().zip(&gl.weights) {

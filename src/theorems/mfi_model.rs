@@ -238,9 +238,9 @@ pub fn mean_wrench_convergence() -> Result<Evidence, Error> {
     let (mut change, mut shift) = (0.0f64, 0.0f64);
     let scale = m.f0().max(m.tau0() / m.wing_length);
     for v in &vs {
-        let a = mean_wrench_with(&m, v, 96, 0.0)?.wrench;
-        let b = mean_wrench_with(&m, v, 192, 0.0)?.wrench;
-        let c = mean_wrench_with(&m, v, 96, 0.37)?.wrench;
+        let a = mean_wrench_with(&m, v, 48, 0.0)?.wrench;
+        let b = mean_wrench_with(&m, v, 96, 0.0)?.wrench;
+        let c = mean_wrench_with(&m, v, 48, 0.37)?.wrench;
         let rel = |x: &SVector<f64, 6>| {
             let mut s = *x;
             for i in 3..6 {
@@ -268,9 +268,9 @@ pub fn mean_wrench_convergence() -> Result<Evidence, Error> {
     let trap_change = (trap(256) - trap(512)).amax() / m.f0();
     Ok(Evidence::new(
         "eq-5.7/convergence",
-        "the mean wrench by Gauss–Legendre between the kinks (reversals, flips, the C_T switch) is converged: 96 → 192 nodes per period changes it by < 1e-10",
+        "the mean wrench by Gauss–Legendre between the kinks (reversals, flips, the C_T switch) is converged: 48 → 96 nodes per period changes it by < 1e-10",
     )
-    .figure_with_floor("max relative change 96 → 192 nodes per period (20 random v)", change, 1e-10)
+    .figure_with_floor("max relative change 48 → 96 nodes per period (20 random v)", change, 1e-10)
     .figure_with_floor("max relative change when the period starts at phase 0.37", shift, 1e-10)
     .figure("trapezoid 256 → 512 nodes, no splitting (relative)", trap_change)
     .require("refinement changes < 1e-10", "issue #3", change < 1e-10)
