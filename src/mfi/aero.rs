@@ -143,8 +143,6 @@ fn force_core(m: &Morphology, side: Side, w: &WingState, body_velocity: &Vector3
     let d = u / speed;
     let cos_a = chord.dot(&d).clamp(-1.0, 1.0);
     let normal = chord.cross(&e_r);
-    let s = if d.dot(&e_phi) >= 0.0 { 1.0 } else { -1.0 };
-    let alpha_rate = s * w.rotation_rate;
     let q = 0.5 * m.air_density * m.wing_area;
     // Trig-free coefficients: sin α = |n·d| (d lies in the chord plane), and for
     // α' = min(α, π − α), cos 2α' = 2 cos²α − 1 with C_T ≠ 0 iff |cos α| ≥ cos 45°.
@@ -155,16 +153,24 @@ fn force_core(m: &Morphology, side: Side, w: &WingState, body_velocity: &Vector3
     } else {
         0.0
     };
-    let f_n = q * (cn * speed * speed + m.c_rot() * m.c_hat * m.max_chord() * alpha_rate * speed);
-    let f_t = q * ct * speed * speed;
     let n_dir = if d.dot(&normal) >= 0.0 {
         -normal
     } else {
         normal
     };
     let c_dir = if d.dot(&chord) >= 0.0 { -chord } else { chord };
+    // Rotational force (3.8): magnitude q C_rot ĉ c_max α̇ U along the normal force. With
+    // α = π/2 + sϕ (s = sign of the stroke-wise motion) and the normal force along
+    // −sign(d·n) n, the sign s cancels: the force is −κ q C_rot ĉ c_max ϕ̇ U n with
+    // κ = sign(e_φ·n), fixed by the wing's geometry. Written so, it stays continuous when
+    // the body's velocity reverses the flow (3.10) while U ≠ 0.
+    let kappa = if e_phi.dot(&normal) >= 0.0 { 1.0 } else { -1.0 };
+    let f_rot =
+        normal * (-kappa * q * m.c_rot() * m.c_hat * m.max_chord() * w.rotation_rate * speed);
+    let f_n = q * cn * speed * speed;
+    let f_t = q * ct * speed * speed;
     Core {
-        force: n_dir * f_n + c_dir * f_t,
+        force: n_dir * f_n + f_rot + c_dir * f_t,
         cop,
         d,
         cos_a,

@@ -167,3 +167,182 @@ impl PeriodicField<12> for HoverLoop {
         vec![0.25, 0.5, 0.75]
     }
 }
+
+/// A steady straight flight of the averaged model, (5.24): body pitched by `θ₀`,
+/// mean thrust `f₀` along the body z axis, world velocity `v* = (v_x, 0, v_z)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CruiseTrim {
+    pub velocity: Vector3<f64>,
+    /// `θ₀ = atan(c v_x / (c v_z + mg))`.
+    pub pitch: f64,
+    /// `f₀ = √((c v_z + mg)² + (c v_x)²)`.
+    pub thrust: f64,
+    /// Kinematic parameters giving `w̄ = (0, ·, f₀, 0, 0, 0)` on the affine map (minimum norm).
+    pub v: SVector<f64, 6>,
+}
+
+/// The trim of (5.24) for a commanded velocity `(v_x, 0, v_z)`, on the affine map `w₀ + Wv`.
+/// A trim needing `‖v‖∞ > 1` is refused: the map is only trusted in the unit box.
+pub fn cruise_trim(
+    m: &Morphology,
+    w0: &SVector<f64, 6>,
+    w: &SMatrix<f64, 6, 6>,
+    vx: f64,
+    vz: f64,
+) -> Result<CruiseTrim, crate::error::Error> {
+    use crate::error::ModelError;
+    let c = m.body_damping;
+    let (vx, vz) = (
+        crate::error::finite("v_x", vx)?,
+        crate::error::finite("v_z", vz)?,
+    );
+    let up = c * vz + m.f0();
+    if up <= 0.0 {
+        return Err(ModelError::InvalidParameter {
+            name: "v_z",
+            value: vz,
+            reason: "descent faster than free fall at this damping: no upward thrust trims it",
+        }
+        .into());
+    }
+    let pitch = (c * vx / up).atan();
+    let thrust = (up * up + (c * vx).powi(2)).sqrt();
+    let rows = [0usize, 2, 3, 4, 5];
+    let target = [0.0, thrust, 0.0, 0.0, 0.0];
+    let a = DMatrix::from_fn(5, 6, |i, j| w[(rows[i], j)]);
+    let rhs = nalgebra::DVector::from_fn(5, |i, _| target[i] - w0[rows[i]]);
+    let pinv = a
+        .pseudo_inverse(1e-12)
+        .map_err(|_| NumericsError::Singular {
+            context: "cruise trim",
+            rank: 0,
+            need: 5,
+        })?;
+    let v = SVector::<f64, 6>::from_iterator((pinv * rhs).iter().copied());
+    if v.amax() > 1.0 {
+        return Err(ModelError::InvalidParameter {
+            name: "commanded velocity",
+            value: vx.hypot(vz),
+            reason: "infeasible trim: needs kinematic parameters outside ‖v‖∞ ≤ 1",
+        }
+        .into());
+    }
+    Ok(CruiseTrim {
+        velocity: Vector3::new(vx, 0.0, vz),
+        pitch,
+        thrust,
+        v,
+    })
+}
+
+/// The averaged design model about a cruise trim, state `z = (v − v*, Θ − Θ₀, Θ̇)`, by
+/// central differences of the nonlinear averaged model with the affine map (step 1e-7).
+pub fn cruise_linearization(
+    m: &Morphology,
+    w0: &SVector<f64, 6>,
+    w: &SMatrix<f64, 6, 6>,
+    trim: &CruiseTrim,
+) -> (SMatrix<f64, 9, 9>, SMatrix<f64, 9, 6>) {
+    let f = |z: &SVector<f64, 9>, v: &SVector<f64, 6>| -> SVector<f64, 9> {
+        let mut x = SVector::<f64, 12>::zeros();
+        for i in 0..3 {
+            x[3 + i] = trim.velocity[i] + z[i];
+            x[6 + i] = z[3 + i] + if i == 1 { trim.pitch } else { 0.0 };
+            x[9 + i] = z[6 + i];
+        }
+        let d = super::body::rigid_body_rhs(m, &x, &(w0 + w * v));
+        SVector::<f64, 9>::from_fn(|i, _| d[3 + i])
+    };
+    let h = 1e-7;
+    let mut a = SMatrix::<f64, 9, 9>::zeros();
+    let mut b = SMatrix::<f64, 9, 6>::zeros();
+    let z0 = SVector::<f64, 9>::zeros();
+    for j in 0..9 {
+        let mut e = SVector::<f64, 9>::zeros();
+        e[j] = h;
+        a.set_column(
+            j,
+            &((f(&(z0 + e), &trim.v) - f(&(z0 - e), &trim.v)) / (2.0 * h)),
+        );
+    }
+    for j in 0..6 {
+        let mut e = SVector::<f64, 6>::zeros();
+        e[j] = h;
+        b.set_column(
+            j,
+            &((f(&z0, &(trim.v + e)) - f(&z0, &(trim.v - e))) / (2.0 * h)),
+        );
+    }
+    (a, b)
+}
+
+/// The exact flapping insect in cruise, `v = v_trim − K (z − z*)`, state `z = (ṗ, Θ, Θ̇)`
+/// (the position does not enter the dynamics, so the loop is `T`-periodic in `z`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CruiseLoop {
+    pub morphology: Morphology,
+    pub trim: CruiseTrim,
+    pub k: SMatrix<f64, 6, 9>,
+}
+
+impl CruiseLoop {
+    /// The commanded kinematic parameters, clipped to the unit box `‖v‖∞ ≤ 1` (each
+    /// component saturates: the affine map is only trusted there, (5.17)).
+    pub fn command(&self, z: &SVector<f64, 9>) -> SVector<f64, 6> {
+        self.unclipped_command(z).map(|c| c.clamp(-1.0, 1.0))
+    }
+
+    /// The command before saturation (to report how far outside the box it asked).
+    pub fn unclipped_command(&self, z: &SVector<f64, 9>) -> SVector<f64, 6> {
+        let mut dz = *z;
+        for i in 0..3 {
+            dz[i] -= self.trim.velocity[i];
+        }
+        dz[4] -= self.trim.pitch;
+        self.trim.v - self.k * dz
+    }
+}
+
+impl VectorField<9> for CruiseLoop {
+    fn eval(&self, t: f64, z: &SVector<f64, 9>) -> SVector<f64, 9> {
+        let mut x = SVector::<f64, 12>::zeros();
+        x.fixed_rows_mut::<9>(3).copy_from(z);
+        let euler = Vector3::new(z[3], z[4], z[5]);
+        let r = rotation(&euler);
+        let v_body = r.transpose() * Vector3::new(z[0], z[1], z[2]);
+        let w = wrench_at(&self.morphology, &self.command(z), t, &v_body);
+        let d = rigid_body_rhs_with(&self.morphology, &x, &w, &r);
+        SVector::<f64, 9>::from_fn(|i, _| d[3 + i])
+    }
+}
+
+impl PeriodicField<9> for CruiseLoop {
+    fn period(&self) -> f64 {
+        self.morphology.period()
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        vec![0.25, 0.5, 0.75]
+    }
+}
+
+/// LQR for the cruise model with Bryson weights (velocity, angle, rate, input).
+pub fn design_cruise(
+    a: &SMatrix<f64, 9, 9>,
+    b: &SMatrix<f64, 9, 6>,
+    weights: &HoverWeights,
+) -> Result<(SMatrix<f64, 6, 9>, Lqr), NumericsError> {
+    let mut q = DMatrix::<f64>::zeros(9, 9);
+    for i in 0..3 {
+        q[(i, i)] = weights.velocity.powi(-2);
+        q[(3 + i, 3 + i)] = weights.angle.powi(-2);
+        q[(6 + i, 6 + i)] = weights.rate.powi(-2);
+    }
+    let r = DMatrix::<f64>::identity(6, 6) * weights.input.powi(-2);
+    let sol = lqr(
+        &DMatrix::from_column_slice(9, 9, a.as_slice()),
+        &DMatrix::from_column_slice(9, 6, b.as_slice()),
+        &q,
+        &r,
+    )?;
+    Ok((SMatrix::<f64, 6, 9>::from_fn(|i, j| sol.k[(i, j)]), sol))
+}
