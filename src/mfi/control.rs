@@ -134,17 +134,45 @@ pub fn design_hover(
     Ok(HoverDesign { a, b, k, lqr: sol })
 }
 
-/// The exact, time-periodic insect under `v = −K x` (continuous update), eq. (5.23).
+/// The exact, time-periodic insect under `v = −K x̃` (continuous update), eq. (5.23),
+/// hovering at the origin with heading `ψ*` (`heading`, rad; 0 for plain hover).
+///
+/// Steering on the spot: yaw is a symmetry of the hover dynamics, so the hover gain
+/// serves any heading if the error is taken in the target-heading frame:
+/// `x̃ = (R_z(−ψ*)p, R_z(−ψ*)ṗ, Θ − (0, 0, ψ*), Θ̇)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HoverLoop {
     pub morphology: Morphology,
     pub k: SMatrix<f64, 6, 12>,
+    pub heading: f64,
 }
 
 impl HoverLoop {
+    /// Hover at heading 0.
+    pub fn new(morphology: Morphology, k: SMatrix<f64, 6, 12>) -> Self {
+        Self {
+            morphology,
+            k,
+            heading: 0.0,
+        }
+    }
+
+    /// The error state `x̃` in the target-heading frame.
+    pub fn error(&self, x: &SVector<f64, 12>) -> SVector<f64, 12> {
+        let (s, c) = self.heading.sin_cos();
+        let rot = |a: f64, b: f64| (c * a + s * b, -s * a + c * b);
+        let mut e = *x;
+        (e[0], e[1]) = rot(x[0], x[1]);
+        (e[3], e[4]) = rot(x[3], x[4]);
+        // Wrap the heading error into (−π, π].
+        e[8] = (x[8] - self.heading + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+            - std::f64::consts::PI;
+        e
+    }
+
     /// The kinematic parameters the controller commands at state `x`.
     pub fn command(&self, x: &SVector<f64, 12>) -> SVector<f64, 6> {
-        -(self.k * x)
+        -(self.k * self.error(x))
     }
 }
 

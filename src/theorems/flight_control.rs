@@ -73,10 +73,7 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
         .balanced()?;
         let fit = fit_map(&m, 200, SEED)?;
         let d = design_hover(&m, &fit.w, &HoverWeights::default())?;
-        let lp = HoverLoop {
-            morphology: m,
-            k: d.k,
-        };
+        let lp = HoverLoop::new(m, d.k);
         let o = find_periodic_orbit(&lp, &SVector::zeros(), &ShootingOptions::default())?;
         let mean = o.mean();
         periods.push(1.0 / f);
@@ -111,6 +108,49 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
         .require("rms log residual ≤ 0.05", "a clean power law", f_sup.rms_log_residual <= 0.05)
         .require("|μ| < 1 at every frequency", "exponentially stable orbit", rho < 1.0)
         .reading("span 6 in T (below 100 Hz Newton shooting needs seconds per orbit; 50 Hz converges to |μ| = 0.947); map refitted per frequency"))
+}
+
+/// Steering on the spot: turn to a 45° heading from hover, flown on the exact model.
+pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
+    let m = Morphology::blowfly();
+    let fit = fit_map(&m, 200, SEED)?;
+    let d = design_hover(&m, &fit.w, &HoverWeights::default())?;
+    let target = 45f64.to_radians();
+    let lp = HoverLoop {
+        heading: target,
+        ..HoverLoop::new(m, d.k)
+    };
+    let o = IntegratorOptions::default();
+    let sched = Schedule::of(&lp)?;
+    let mut x = SVector::<f64, 12>::zeros();
+    let mut vmax = 0.0f64;
+    let mut t90 = f64::NAN;
+    for i in 0..(8 * 300) {
+        let (t0, t1) = (
+            i as f64 * m.period() / 8.0,
+            (i + 1) as f64 * m.period() / 8.0,
+        );
+        x = flow(&lp, &sched, t0, &x, t1, &o)?;
+        vmax = vmax.max(lp.command(&x).amax());
+        if t90.is_nan() && x[8] >= 0.9 * target {
+            t90 = t1;
+        }
+    }
+    let orbit = find_periodic_orbit(&lp, &x, &ShootingOptions::default())?;
+    let mean = orbit.mean();
+    Ok(Evidence::new(
+        "sec-5.2/yaw-on-the-spot",
+        "steering on the spot: the hover gain, with errors taken in the target-heading frame, turns the exact insect to a 45° heading and holds it on a stable periodic orbit near the start point",
+    )
+    .figure("mean heading on the final orbit, deg", mean[8].to_degrees())
+    .figure("time to 90 % of the turn, s", t90)
+    .figure("mean position offset on the orbit, m", Vector3::new(mean[0], mean[1], mean[2]).norm())
+    .figure("max |μ|", orbit.spectral_radius())
+    .figure("max ‖v‖∞ during the turn", vmax)
+    .require("heading within 1° of 45°", "the yaw mode of (5.21) is stabilized", (mean[8] - target).abs().to_degrees() < 1.0)
+    .require("|μ| < 1", "Theorem 4.3.1", orbit.spectral_radius() < 1.0)
+    .require("‖v‖∞ ≤ 1 during the turn", "§5.2", vmax <= 1.0)
+    .require("position held within 1 mm", "hover about the start point", Vector3::new(mean[0], mean[1], mean[2]).norm() < 1e-3))
 }
 
 /// Cruise (5.24)–(5.26): trim, linearization against the printed blocks, the exact loop.
@@ -230,10 +270,7 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
     let weights = HoverWeights::default();
     let design = design_hover(&m, &fit.w, &weights)?;
     let wingbeat = 2.0 * std::f64::consts::PI * m.wingbeat_frequency;
-    let lp = HoverLoop {
-        morphology: m,
-        k: design.k,
-    };
+    let lp = HoverLoop::new(m, design.k);
     let o = IntegratorOptions::default();
     let sched = Schedule::of(&lp)?;
     let period = m.period();
@@ -326,6 +363,7 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
         );
     out.push(e);
     out.push(hover_order_in_period()?);
+    out.push(yaw_on_the_spot()?);
     out.extend(cruise()?);
     Ok(out)
 }
