@@ -170,8 +170,15 @@ impl HoverLoop {
         e
     }
 
-    /// The kinematic parameters the controller commands at state `x`.
+    /// The kinematic parameters flown at state `x`: the command clipped to the unit box
+    /// `‖v‖∞ ≤ 1`, where the affine map is trusted (5.17). Checks report
+    /// [`HoverLoop::unclipped_command`], so saturation is seen, not hidden.
     pub fn command(&self, x: &SVector<f64, 12>) -> SVector<f64, 6> {
+        self.unclipped_command(x).map(|c| c.clamp(-1.0, 1.0))
+    }
+
+    /// `−K x̃` before saturation.
+    pub fn unclipped_command(&self, x: &SVector<f64, 12>) -> SVector<f64, 6> {
         -(self.k * self.error(x))
     }
 }

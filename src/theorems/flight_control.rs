@@ -131,7 +131,7 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
             (i + 1) as f64 * m.period() / 8.0,
         );
         x = flow(&lp, &sched, t0, &x, t1, &o)?;
-        vmax = vmax.max(lp.command(&x).amax());
+        vmax = vmax.max(lp.unclipped_command(&x).amax());
         if t90.is_nan() && x[8] >= 0.9 * target {
             t90 = t1;
         }
@@ -288,7 +288,7 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
         for k in 0..steps {
             let (t0, t1) = (k as f64 * period / 8.0, (k + 1) as f64 * period / 8.0);
             x = flow(&lp, &sched, t0, &x, t1, &o)?;
-            vmax = vmax.max(lp.command(&x).amax());
+            vmax = vmax.max(lp.unclipped_command(&x).amax());
             if k < 8 * 60 {
                 // Exact vs averaged over the first 0.4 s, where the transient lives.
                 xa = flow(&avg, &Schedule::none(), t0, &xa, t1, &o)?;
