@@ -110,6 +110,75 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
         .reading("span 6 in T (below 100 Hz Newton shooting needs seconds per orbit; 50 Hz converges to |μ| = 0.947); map refitted per frequency"))
 }
 
+/// Does the exact hover loop, designed on the average at wingbeat frequency `f`, hold a
+/// 3° pitch perturbation for 1 s? "Holds" = stays within 1 cm and 0.5 rad and the
+/// integrator succeeds. Returns (holds, wingbeat/bandwidth ratio, peak unclipped ‖v‖∞).
+fn holds_hover(f: f64) -> Result<(bool, f64, f64), Error> {
+    let m = Morphology {
+        wingbeat_frequency: f,
+        ..Morphology::blowfly()
+    }
+    .balanced()?;
+    let fit = fit_map(&m, 200, SEED)?;
+    let d = design_hover(&m, &fit.w, &HoverWeights::default())?;
+    let ratio = 2.0 * std::f64::consts::PI * f / d.bandwidth();
+    let lp = HoverLoop::new(m, d.k);
+    let o = IntegratorOptions::default();
+    let sched = Schedule::of(&lp)?;
+    let mut x = SVector::<f64, 12>::zeros();
+    x[7] = 3f64.to_radians();
+    let mut peak = 0.0f64;
+    let beats = f.ceil() as usize;
+    for k in 0..beats {
+        match flow(&lp, &sched, k as f64 / f, &x, (k + 1) as f64 / f, &o) {
+            Ok(y) => x = y,
+            Err(_) => return Ok((false, ratio, peak)),
+        }
+        peak = peak.max(lp.unclipped_command(&x).amax());
+        let pos = Vector3::new(x[0], x[1], x[2]).norm();
+        let ang = Vector3::new(x[6], x[7], x[8]).amax();
+        if !(pos < 0.01 && ang < 0.5) {
+            return Ok((false, ratio, peak));
+        }
+    }
+    Ok((true, ratio, peak))
+}
+
+/// Where averaging stops carrying the design: lower the wingbeat frequency at fixed
+/// weights (wing area re-balanced, map refitted, K_h redesigned: the bandwidth stays
+/// ≈ 34 rad/s) until the exact loop no longer holds hover; bisection on the frequency.
+pub fn breaking_point() -> Result<Evidence, Error> {
+    let (mut lo, mut hi) = (20.0f64, 150.0f64);
+    let (ok_hi, _, _) = holds_hover(hi)?;
+    let (ok_lo, _, _) = holds_hover(lo)?;
+    for _ in 0..7 {
+        let mid = 0.5 * (lo + hi);
+        if holds_hover(mid)?.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let (_, ratio_hold, peak_hold) = holds_hover(hi)?;
+    let (_, ratio_break, _) = holds_hover(lo)?;
+    Ok(Evidence::new(
+        "sec-4.5/breaking-ratio",
+        "the averaged design stops carrying the exact insect when the wingbeat is only a few times faster than the closed loop; the thesis's rule of thumb is 3–5×",
+    )
+    .figure("lowest wingbeat that holds hover, Hz", hi)
+    .figure("highest wingbeat that fails, Hz", lo)
+    .figure("wingbeat/bandwidth where it still holds", ratio_hold)
+    .figure("wingbeat/bandwidth where it fails", ratio_break)
+    .figure("peak unclipped ‖v‖∞ at the lowest holding wingbeat", peak_hold)
+    .require("150 Hz holds and 20 Hz fails (the bracket is real)", "the bisection needs a sign change", ok_hi && !ok_lo)
+    .require(
+        "the breaking ratio is of the order of the rule of thumb: between 2 and 20",
+        "§4.5 (3–5×); an order-of-magnitude check, the rule is not a theorem",
+        (2.0..=20.0).contains(&ratio_break),
+    )
+    .reading("holding = within 1 cm and 0.5 rad for 1 s after a 3° pitch perturbation, v clipped to the unit box; bisection to 1 Hz"))
+}
+
 /// Steering on the spot: turn to a 45° heading from hover, flown on the exact model.
 pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
     let m = Morphology::blowfly();
@@ -364,6 +433,7 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
     out.push(e);
     out.push(hover_order_in_period()?);
     out.push(yaw_on_the_spot()?);
+    out.push(breaking_point()?);
     out.extend(cruise()?);
     Ok(out)
 }
