@@ -15,6 +15,7 @@ pub mod control;
 pub mod kinematics;
 pub mod map;
 pub mod morphology;
+pub mod sawtooth;
 pub mod wrench;
 
 pub use morphology::Morphology;

@@ -11,6 +11,7 @@
 //! | [`ex_4_4_2`] | Example 4.4.2 and Table 4.1 |
 //! | [`mfi_model`] | chapter 3 and §5.1: the flight model, (5.16)–(5.18), §1.2 |
 //! | [`flight_control`] | §5.2: hover designed on (5.21), flown on the exact model |
+//! | [`sawtooth`] | §5.4.1: the sawtooth wing's mean wrench (5.38)–(5.39) |
 //! | [`generic`] | the study any user's periodic system goes through |
 
 pub mod brockett;
@@ -20,6 +21,7 @@ pub mod flight_control;
 pub mod generic;
 pub mod lemma_4_2_1;
 pub mod mfi_model;
+pub mod sawtooth;
 pub mod thm_4_3_1;
 pub mod thm_4_4_1;
 pub mod thm_4_4_2;
@@ -77,6 +79,10 @@ pub fn chapter5() -> Vec<Group> {
         Group {
             name: "Flight control (section 5.2)",
             run: flight_control::checks,
+        },
+        Group {
+            name: "Sawtooth wing (section 5.4.1)",
+            run: sawtooth::checks,
         },
     ]
 }

@@ -1,0 +1,176 @@
+//! The 1-DOF sawtooth wing of §5.4.1, eqs. (5.32)–(5.39).
+//!
+//! Each wing sweeps at constant rate: `φ = a(1 − 2t/(ρT)) + c` on the downstroke
+//! `[0, ρT]`, `φ = a(2(t − ρT)/((1 − ρ)T) − 1) + c` on the upstroke, with
+//! `a = A₀(1 + κ)`, `c = γA₀`; the angle of attack is 45° throughout. Only the normal
+//! translational force is kept (5.33), so `F_L = Aφ̇²`, `F_D = −A|φ̇|φ̇`,
+//! `A = ¼ρ_a C A_w r̂₂²R²` with `C = 3.5` as (5.33) prints it (3.2 has 3.4).
+//!
+//! The instantaneous wrench is (5.36)–(5.37) with its typo mended (the right wing's
+//! `f_x` uses `cos φ_r`, not `cos φ_l`; erratum E12). Its mean has a closed form,
+//! derived here (the means of `cos φ`, `sin φ` over a uniform sweep of `c ± a` are
+//! `cos c · sinc a`, `sin c · sinc a`), with `K = 4Aa²/T²`, `S = ρ(1 − ρ)`, `D = 1 − 2ρ`,
+//! `r = r̂₂R`, `σ = +1` left, `−1` right:
+//! `f̄_x = Σ K cos c sinc a D/S`, `f̄_y = −Σ σ K sin c sinc a D/S`, `f̄_z = Σ K/S`,
+//! `τ̄_x = Σ σ K r cos c sinc a/S`, `τ̄_y = −Σ K r sin c sinc a/S`, `τ̄_z = −Σ σ K r D/S`.
+
+use super::morphology::Morphology;
+use crate::error::ModelError;
+use crate::numerics::quadrature::GaussLegendre;
+use nalgebra::SVector;
+
+/// One wing's parameters `(ρ, κ, γ)`: downstroke fraction, amplitude change, offset.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SawParams {
+    pub rho: f64,
+    pub kappa: f64,
+    pub gamma: f64,
+}
+
+/// The sawtooth insect: force constant `A`, stroke range `A₀`, period `T`, arm `r̂₂R`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sawtooth {
+    pub force_constant: f64,
+    pub a0: f64,
+    pub period: f64,
+    pub arm: f64,
+}
+
+/// `sin x / x`, 1 at 0.
+pub fn sinc(x: f64) -> f64 {
+    if x.abs() < 1e-8 {
+        1.0 - x * x / 6.0
+    } else {
+        x.sin() / x
+    }
+}
+
+impl Sawtooth {
+    /// From a morphology, with `A₀` chosen so that `f₀ = 32AA₀²/T² = mg` (5.41).
+    pub fn balanced(m: &Morphology) -> Result<Self, ModelError> {
+        m.validate()?;
+        let arm = m.r2_hat * m.wing_length;
+        let a = 0.25 * m.air_density * 3.5 * m.wing_area * arm * arm;
+        let t = m.period();
+        let a0 = t * (m.f0() / (32.0 * a)).sqrt();
+        Ok(Self {
+            force_constant: a,
+            a0,
+            period: t,
+            arm,
+        })
+    }
+
+    /// `(φ, φ̇)` of one wing at time `t` (5.32).
+    pub fn stroke(&self, p: &SawParams, t: f64) -> (f64, f64) {
+        let s = (t / self.period).rem_euclid(1.0);
+        let (a, c) = (self.a0 * (1.0 + p.kappa), p.gamma * self.a0);
+        if s <= p.rho {
+            (
+                a * (1.0 - 2.0 * s / p.rho) + c,
+                -2.0 * a / (p.rho * self.period),
+            )
+        } else {
+            (
+                a * (2.0 * (s - p.rho) / (1.0 - p.rho) - 1.0) + c,
+                2.0 * a / ((1.0 - p.rho) * self.period),
+            )
+        }
+    }
+
+    /// The instantaneous wrench (5.36)–(5.37), right wing's `cos φ_r` mended.
+    pub fn wrench(&self, left: &SawParams, right: &SawParams, t: f64) -> SVector<f64, 6> {
+        let (pl, dl) = self.stroke(left, t);
+        let (pr, dr) = self.stroke(right, t);
+        let a = self.force_constant;
+        let (ql, qr) = (dl.abs() * dl, dr.abs() * dr);
+        let f = [
+            -ql * pl.cos() - qr * pr.cos(),
+            ql * pl.sin() - qr * pr.sin(),
+            dl * dl + dr * dr,
+        ];
+        let tau = [
+            dl * dl * pl.cos() - dr * dr * pr.cos(),
+            -dl * dl * pl.sin() - dr * dr * pr.sin(),
+            ql - qr,
+        ];
+        SVector::<f64, 6>::new(
+            a * f[0],
+            a * f[1],
+            a * f[2],
+            a * self.arm * tau[0],
+            a * self.arm * tau[1],
+            a * self.arm * tau[2],
+        )
+    }
+
+    /// The mean by Gauss–Legendre on the four smooth pieces (both wings' switches).
+    pub fn mean_by_quadrature(
+        &self,
+        left: &SawParams,
+        right: &SawParams,
+        nodes: usize,
+    ) -> SVector<f64, 6> {
+        let mut cuts = vec![0.0, left.rho, right.rho, 1.0];
+        cuts.sort_by(f64::total_cmp);
+        let gl = GaussLegendre::cached(nodes);
+        let mut acc = SVector::<f64, 6>::zeros();
+        for w in cuts.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            if b - a <= 0.0 {
+                continue;
+            }
+            for (x, wt) in gl.nodes.iter().zip(&gl.weights) {
+                acc += self.wrench(left, right, (a + (b - a) * x) * self.period) * ((b - a) * wt);
+            }
+        }
+        acc
+    }
+
+    /// The derived closed form of the mean (module docs).
+    pub fn mean_closed_form(&self, left: &SawParams, right: &SawParams) -> SVector<f64, 6> {
+        let mut out = SVector::<f64, 6>::zeros();
+        for (p, sigma) in [(left, 1.0), (right, -1.0)] {
+            let a = self.a0 * (1.0 + p.kappa);
+            let c = p.gamma * self.a0;
+            let k = 4.0 * self.force_constant * a * a / self.period.powi(2);
+            let (s, d) = (p.rho * (1.0 - p.rho), 1.0 - 2.0 * p.rho);
+            let sa = sinc(a);
+            out += SVector::<f64, 6>::new(
+                k * c.cos() * sa * d / s,
+                -sigma * k * c.sin() * sa * d / s,
+                k / s,
+                sigma * k * self.arm * c.cos() * sa / s,
+                -k * self.arm * c.sin() * sa / s,
+                -sigma * k * self.arm * d / s,
+            );
+        }
+        out
+    }
+
+    /// (5.38)–(5.39) exactly as printed (`F = A`, `L = r̂₂R`, `sinc(A₀/4)`, the `A₀³` torque factor).
+    pub fn mean_printed(&self, left: &SawParams, right: &SawParams) -> SVector<f64, 6> {
+        let (f, l, a0, t) = (self.force_constant, self.arm, self.a0, self.period);
+        let sa = sinc(a0 / 4.0);
+        let ff = 4.0 * f * a0 * a0 / (t * t);
+        let ft = 4.0 * f * l * a0.powi(3) / (t * t);
+        let term = |p: &SawParams| {
+            (
+                (1.0 + p.kappa).powi(2),
+                p.rho * (1.0 - p.rho),
+                1.0 - 2.0 * p.rho,
+                p.gamma * a0,
+            )
+        };
+        let (kl, sl, dl, cl) = term(left);
+        let (kr, sr, dr, cr) = term(right);
+        SVector::<f64, 6>::new(
+            ff * (sa * cl.cos() * kl * dl / sl + sa * cr.cos() * kr * dr / sr),
+            ff * (-sa * cl.sin() * kl * dl / sl + sa * cr.sin() * kr * dr / sr),
+            ff * (kl / sl + kr / sr),
+            ft * (-sa * cl.cos() * kl / sl + sa * cr.cos() * kr / sr),
+            ft * (-2.0 * sa * cl.sin() * kl / (a0 * sl) - 2.0 * sa * cr.sin() * kr / (a0 * sr)),
+            ft * (-kl * dl / sl + kr * dr / sr),
+        )
+    }
+}
