@@ -57,6 +57,19 @@ impl VectorField<12> for AveragedHover {
     }
 }
 
+/// The blowfly at wingbeat frequency `f` (wing area re-balanced), its map refitted and
+/// `K_h` designed with the default weights.
+fn hover_design_at(f: f64) -> Result<(Morphology, crate::mfi::control::HoverDesign), Error> {
+    let m = Morphology {
+        wingbeat_frequency: f,
+        ..Morphology::blowfly()
+    }
+    .balanced()?;
+    let fit = fit_map(&m, 200, SEED)?;
+    let d = design_hover(&m, &fit.w, &HoverWeights::default())?;
+    Ok((m, d))
+}
+
 /// Theorem 4.3.1's `‖x_T‖ ≤ kT` on the hover loop as the wingbeat frequency varies
 /// (100–600 Hz; the wing area re-balanced and the map refitted and `K_h` redesigned
 /// at each frequency with the same weights).
@@ -66,13 +79,7 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
     let (mut periods, mut sup, mut att, mut rate_rip, mut rho) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new(), 0.0f64);
     for f in freqs {
-        let m = Morphology {
-            wingbeat_frequency: f,
-            ..Morphology::blowfly()
-        }
-        .balanced()?;
-        let fit = fit_map(&m, 200, SEED)?;
-        let d = design_hover(&m, &fit.w, &HoverWeights::default())?;
+        let (m, d) = hover_design_at(f)?;
         let lp = HoverLoop::new(m, d.k);
         let o = find_periodic_orbit(&lp, &SVector::zeros(), &ShootingOptions::default())?;
         let mean = o.mean();
@@ -114,13 +121,7 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
 /// 3° pitch perturbation for 1 s? "Holds" = stays within 1 cm and 0.5 rad and the
 /// integrator succeeds. Returns (holds, wingbeat/bandwidth ratio, peak unclipped ‖v‖∞).
 fn holds_hover(f: f64) -> Result<(bool, f64, f64), Error> {
-    let m = Morphology {
-        wingbeat_frequency: f,
-        ..Morphology::blowfly()
-    }
-    .balanced()?;
-    let fit = fit_map(&m, 200, SEED)?;
-    let d = design_hover(&m, &fit.w, &HoverWeights::default())?;
+    let (m, d) = hover_design_at(f)?;
     let ratio = 2.0 * std::f64::consts::PI * f / d.bandwidth();
     let lp = HoverLoop::new(m, d.k);
     let o = IntegratorOptions::default();
