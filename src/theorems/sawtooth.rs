@@ -8,6 +8,149 @@ use crate::mfi::sawtooth::{SawParams, Sawtooth};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+/// `v = (ρ_l, ρ_r, κ_l, κ_r, γ_l, γ_r)` (the order of (5.41)) to the two wings.
+fn wings(v: &nalgebra::SVector<f64, 6>) -> (SawParams, SawParams) {
+    (
+        SawParams {
+            rho: v[0],
+            kappa: v[2],
+            gamma: v[4],
+        },
+        SawParams {
+            rho: v[1],
+            kappa: v[3],
+            gamma: v[5],
+        },
+    )
+}
+
+/// (5.40)–(5.41) against central differences of the quadrature mean, and (5.42)'s
+/// right inverse `B†` with `BB† = I`.
+pub fn linearization() -> Result<Vec<Evidence>, Error> {
+    use nalgebra::{DMatrix, SMatrix, SVector};
+    let m = Morphology::blowfly();
+    let s = Sawtooth::balanced(&m)?;
+    let v0 = SVector::<f64, 6>::from([0.5, 0.5, 0.0, 0.0, 0.0, 0.0]);
+    let mean = |v: &SVector<f64, 6>| {
+        let (l, r) = wings(v);
+        s.mean_by_quadrature(&l, &r, 16)
+    };
+    let h = 1e-5;
+    let mut j = SMatrix::<f64, 6, 6>::zeros();
+    for c in 0..6 {
+        let mut e = SVector::<f64, 6>::zeros();
+        e[c] = h;
+        j.set_column(c, &((mean(&(v0 + e)) - mean(&(v0 - e))) / (2.0 * h)));
+    }
+    let (a0, t, fa) = (s.a0, s.period, s.force_constant);
+    let f0 = 32.0 * fa * a0 * a0 / (t * t);
+    let tau0 = 32.0 * fa * s.arm * a0.powi(3) / (t * t);
+    let a = crate::mfi::sawtooth::sinc(a0 / 4.0);
+    let p = SMatrix::<f64, 6, 6>::from_row_slice(&[
+        -a * f0,
+        -a * f0,
+        0.0,
+        0.0,
+        0.0,
+        0.0, //
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0, //
+        0.0,
+        0.0,
+        f0,
+        f0,
+        0.0,
+        0.0, //
+        0.0,
+        0.0,
+        -a * tau0,
+        a * tau0,
+        0.0,
+        0.0, //
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -a * tau0,
+        -a * tau0, //
+        tau0,
+        -tau0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ]);
+    // Sparsity: entries above 1e-9 of their row's scale.
+    let unit = |i: usize| if i < 3 { m.f0() } else { m.f0() * s.arm };
+    let (mut pattern_same, mut worst_rel) = (true, 0.0f64);
+    let mut e = Evidence::new(
+        "eq-5.41/linearization",
+        "the Jacobian of the sawtooth mean wrench at v₀ = (½, ½, 0, 0, 0, 0) has the sparsity of (5.41); its entries (finite differences of the quadrature) against the printed ones",
+    )
+    .erratum("E12");
+    let names = ["f_x", "f_y", "f_z", "τ_x", "τ_y", "τ_z"];
+    let params = ["ρ_l", "ρ_r", "κ_l", "κ_r", "γ_l", "γ_r"];
+    for i in 0..6 {
+        for c in 0..6 {
+            let (jv, pv) = (j[(i, c)] / unit(i), p[(i, c)] / unit(i));
+            if (jv.abs() > 1e-7) != (pv.abs() > 1e-7) {
+                pattern_same = false;
+            }
+            if pv != 0.0 {
+                e = e
+                    .figure(format!("J[{},{}] measured", names[i], params[c]), jv)
+                    .figure(format!("J[{},{}] printed", names[i], params[c]), pv);
+                worst_rel = worst_rel.max((jv - pv).abs() / pv.abs());
+            }
+        }
+    }
+    let e = e
+        .figure("max relative deviation of the printed entries", worst_rel)
+        .require(
+            "the same ten non-zero entries as (5.41)",
+            "the structure the text argues from",
+            pattern_same,
+        )
+        .require(
+            "f_z/κ equals f₀ (to 1e-6)",
+            "the one entry (5.38) gets right",
+            ((j[(2, 2)] - f0) / f0).abs() < 1e-6,
+        );
+    // (5.42): w = B v (order ν = (ρ_l, κ_l, γ_l, ρ_r, κ_r, γ_r)); B† = Bᵀ(BBᵀ)⁻¹, not (BᵀB)⁻¹Bᵀ.
+    let sa = crate::mfi::sawtooth::sinc(a0 / 4.0);
+    let b = DMatrix::from_row_slice(
+        5,
+        6,
+        &[
+            -sa, 0.0, 0.0, -sa, 0.0, 0.0, //
+            0.0, 1.0, 0.0, 0.0, 1.0, 0.0, //
+            0.0, -sa, 0.0, 0.0, sa, 0.0, //
+            0.0, 0.0, -sa, 0.0, 0.0, -sa, //
+            1.0, 0.0, 0.0, -1.0, 0.0, 0.0,
+        ],
+    );
+    let btb_rank = (b.transpose() * &b).rank(1e-12);
+    let right = b.transpose()
+        * (&b * b.transpose())
+            .try_inverse()
+            .unwrap_or_else(|| DMatrix::from_element(5, 5, f64::NAN));
+    let bbd = (&b * &right - DMatrix::<f64>::identity(5, 5)).amax();
+    let e2 = Evidence::new(
+        "eq-5.42/pseudoinverse",
+        "B (5.42) has a right inverse B† = Bᵀ(BBᵀ)⁻¹ with BB† = I; the printed (BᵀB)⁻¹Bᵀ does not exist (BᵀB is 6×6 of rank 5)",
+    )
+    .figure("rank of BᵀB", btb_rank as f64)
+    .figure_with_floor("max |BB† − I|", bbd, 1e-15)
+    .require("BB† = I to 1e-14", "round-off", bbd <= 1e-14)
+    .require("BᵀB is singular (rank 5)", "an erratum must be seen", btb_rank == 5)
+    .erratum("E12");
+    Ok(vec![e, e2])
+}
+
 pub fn checks() -> Result<Vec<Evidence>, Error> {
     let m = Morphology::blowfly();
     let s = Sawtooth::balanced(&m)?;
@@ -56,7 +199,7 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
         );
     }
     let printed_wrong = dev_printed.iter().filter(|d| **d > 1e-3).count();
-    Ok(vec![
+    let mut out = vec![
         e.require(
             "f̄(v₀) = mg ẑ to 1e-12",
             "A₀ chosen by f₀ = 32AA₀²/T² (5.41)",
@@ -73,5 +216,7 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
             dev_printed[2] <= 1e-12 && printed_wrong > 0,
         )
         .erratum("E12"),
-    ])
+    ];
+    out.extend(linearization()?);
+    Ok(out)
 }
