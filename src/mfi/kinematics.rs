@@ -99,3 +99,18 @@ pub fn inputs(t: f64, period: f64, v: &SVector<f64, 6>) -> SVector<f64, 4> {
     let (wr, wl) = (wing_state(t, period, &r), wing_state(t, period, &l));
     SVector::<f64, 4>::new(wr.stroke, wl.stroke, wr.rotation, wl.rotation)
 }
+
+/// Second derivatives `(φ̈, ϕ̈)` of the kinematics at time `t` (for the actuator
+/// feedforward (5.27)/(5.30)). `g_γ = (π/15) sin³(πs)` gives
+/// `g̈ = (π/15)(π/T)²(6 sin πs cos² πs − 3 sin³ πs)`.
+pub fn wing_accelerations(t: f64, period: f64, p: &WingParams) -> (f64, f64) {
+    let w = 2.0 * PI / period;
+    let (sn, cs) = (w * t).sin_cos();
+    let s = (t / period).rem_euclid(1.0);
+    let (a, b) = (PI * s).sin_cos();
+    let gdd = PI / 15.0 * (PI / period).powi(2) * (6.0 * a * b * b - 3.0 * a.powi(3));
+    (
+        -PI / 3.0 * w * w * cs + p.gamma * gdd,
+        -PI / 4.0 * w * w * sn + p.beta * gdd,
+    )
+}

@@ -9,6 +9,7 @@
 //! | [`body`] | rigid-body dynamics (3.13), (3.18), (5.1)–(5.2) |
 //! | [`map`] | the affine mean-wrench map (5.16), its fit and the 5-DOF claim (5.18) |
 
+pub mod actuator;
 pub mod aero;
 pub mod body;
 pub mod control;

@@ -62,6 +62,28 @@ fn wrench_with(
     SVector::<f64, 6>::new(f[0], f[1], f[2], tau[0], tau[1], tau[2])
 }
 
+/// The wrench from the wings' actual angles and rates (right, left), e.g. as the
+/// thorax actuators deliver them rather than as the kinematics command.
+pub fn wrench_from_states(
+    m: &Morphology,
+    right: &super::kinematics::WingState,
+    left: &super::kinematics::WingState,
+    v_body: &Vector3<f64>,
+) -> SVector<f64, 6> {
+    let rot = stroke_plane_rotation(m);
+    let origin = Vector3::from(m.stroke_plane_origin);
+    let v_sp = rot.transpose() * v_body;
+    let mut f = Vector3::zeros();
+    let mut tau = Vector3::zeros();
+    for (side, w) in [(Side::Right, right), (Side::Left, left)] {
+        let (force, cop) = wing_force_vector(m, side, w, &v_sp);
+        let fb = rot * force;
+        f += fb;
+        tau += (origin + rot * cop).cross(&fb);
+    }
+    SVector::<f64, 6>::new(f[0], f[1], f[2], tau[0], tau[1], tau[2])
+}
+
 /// Phases in (0, 1) where the integrand has a kink, for one wing: stroke reversals
 /// (`φ̇ = 0`, where the flow direction flips), flips (`ϕ = 0`), and the switch of
 /// `C_T` (`|ϕ| = π/4`, i.e. α = 45°).

@@ -180,6 +180,98 @@ pub fn breaking_point() -> Result<Evidence, Error> {
     .reading("holding = within 1 cm and 0.5 rad for 1 s after a 3° pitch perturbation, v clipped to the unit box; bisection to 1 Hz"))
 }
 
+/// Lemma 4.4.1 on the full model: hover through the thorax actuators (5.27)–(5.31).
+pub fn thorax_hover() -> Result<Evidence, Error> {
+    use crate::mfi::actuator::{ActuatedHover, Thorax};
+    let m = Morphology::blowfly();
+    let fit = fit_map(&m, 200, SEED)?;
+    let thorax = Thorax::blowfly();
+    let actuator_rate = thorax.omega0 / (2.0 * thorax.q);
+    let base = HoverWeights::default();
+    let mut e = Evidence::new(
+        "lemma-4.4.1/thorax-hover",
+        "with the thorax actuators in the loop (feedforward (5.31)), hover stays stable when the control bandwidth is a few times below the actuators' (decay rate ω₀/2Q), and loses stability when the two are comparable, while the actuator-free loop is still stable",
+    )
+    .figure("actuator decay rate ω₀/2Q, 1/s", actuator_rate)
+    .reading("J = 4e-12 kg·m² per angle (assumed); the actuators start on their steady state; v clipped to the unit box");
+    let mut results = Vec::new();
+    for scale in [1.0, 4.0] {
+        let w = HoverWeights {
+            position: base.position / scale,
+            velocity: base.velocity / scale,
+            angle: base.angle / scale,
+            rate: base.rate / scale,
+            input: base.input,
+        };
+        let d = design_hover(&m, &fit.w, &w)?;
+        let hover = HoverLoop::new(m, d.k);
+        let act = ActuatedHover { hover, thorax };
+        let free = find_periodic_orbit(&hover, &SVector::zeros(), &ShootingOptions::default())?;
+        // Settle for 2 s from a perturbed start, then shoot.
+        let mut x0 = SVector::<f64, 12>::zeros();
+        x0[0] = 3e-3;
+        x0[7] = 5f64.to_radians();
+        let mut st = act.on_steady_state(0.0, &x0);
+        let o = IntegratorOptions::default();
+        let sched = Schedule::of(&act)?;
+        let mut tmax = 0.0f64;
+        for k in 0..300 {
+            let (t0, t1) = (k as f64 * m.period(), (k + 1) as f64 * m.period());
+            st = flow(&act, &sched, t0, &st, t1, &o)?;
+            let x = SVector::<f64, 12>::from_fn(|i, _| st[i]);
+            for q in act.torques(t1, &x) {
+                tmax = tmax.max(q.abs());
+            }
+        }
+        let orbit = find_periodic_orbit(&act, &st, &ShootingOptions::default())?;
+        let tag = format!("bandwidth {:.0} rad/s", d.bandwidth());
+        let mean = orbit.mean();
+        e = e
+            .figure(
+                format!("control/actuator rate ratio ({tag})"),
+                d.bandwidth() / actuator_rate,
+            )
+            .figure(
+                format!("max |μ| with actuators ({tag})"),
+                orbit.spectral_radius(),
+            )
+            .figure(
+                format!("max |μ| actuator-free ({tag})"),
+                free.spectral_radius(),
+            )
+            .figure(
+                format!("mean |p| with actuators, m ({tag})"),
+                Vector3::new(mean[0], mean[1], mean[2]).norm(),
+            )
+            .figure(
+                format!("mean pitch with actuators, deg ({tag})"),
+                mean[7].to_degrees(),
+            )
+            .figure(
+                format!("mean pitch actuator-free, deg ({tag})"),
+                free.mean()[7].to_degrees(),
+            )
+            .figure(format!("peak actuator torque, N·m ({tag})"), tmax);
+        results.push((
+            orbit.spectral_radius(),
+            free.spectral_radius(),
+            tmax,
+            d.bandwidth() / actuator_rate,
+        ));
+    }
+    let (slow, fast) = (results[0], results[1]);
+    Ok(e.require(
+        "separated (bandwidth ≤ actuator rate/3): stable with actuators, torque ≤ 10 µN·m",
+        "Lemma 4.4.1; §3.3.3 torque limit",
+        slow.3 <= 1.0 / 3.0 && slow.0 < 1.0 && slow.2 <= thorax.torque_limit,
+    )
+    .require(
+        "not separated (ratio ≈ 1): unstable with actuators, stable without",
+        "Lemma 4.4.1 needs the separation; §5.3",
+        fast.3 >= 0.5 && fast.0 > 1.0 && fast.1 < 1.0,
+    ))
+}
+
 /// Steering on the spot: turn to a 45° heading from hover, flown on the exact model.
 pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
     let m = Morphology::blowfly();
@@ -435,6 +527,7 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
     out.push(hover_order_in_period()?);
     out.push(yaw_on_the_spot()?);
     out.push(breaking_point()?);
+    out.push(thorax_hover()?);
     out.extend(cruise()?);
     Ok(out)
 }

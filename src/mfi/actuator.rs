@@ -1,0 +1,137 @@
+//! Thorax actuators, (3.21) and (5.27)–(5.31): each wing angle is a stable second-order
+//! system driven by an actuator torque, `J ü + (Jω₀/Q) u̇ + Jω₀² u = V`, for the four
+//! angles `u = (φ_r, φ_l, ϕ_r, ϕ_l)` (decoupled: the thesis designs the thorax "almost
+//! decoupled at all frequencies").
+//!
+//! Assumed (the thesis gives only Q = 3 at f₀ = 150 Hz and the 10 µN·m limit):
+//! `J = 4e-12 kg·m²` per angle (a 0.1 mg wing of 11 mm, `m_w R²/3`, plus transmission),
+//! so the nominal stroke needs about 1.2 µN·m at resonance.
+//!
+//! The feedforward (5.30) `V = q(t) + Q(t)v = J(g̈ + (ω₀/Q)ġ + ω₀²g)` with `g = g(v, t)`
+//! makes the kinematics the actuators' steady state `h_T(v, t)` (Lemma 4.4.1).
+
+use super::body::{rigid_body_rhs_with, rotation};
+use super::control::HoverLoop;
+use super::kinematics::{WingParams, WingState, split, wing_accelerations, wing_state};
+use super::morphology::Morphology;
+use super::wrench::wrench_from_states;
+use crate::model::{PeriodicField, VectorField};
+use nalgebra::{SVector, Vector3};
+
+/// Thorax parameters, the same for the four angles.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Thorax {
+    /// Resonant frequency ω₀, rad/s.
+    pub omega0: f64,
+    /// Quality factor Q.
+    pub q: f64,
+    /// Effective inertia per angle J, kg·m².
+    pub inertia: f64,
+    /// Actuator torque limit, N·m (10 µN·m, §3.3.3).
+    pub torque_limit: f64,
+}
+
+impl Thorax {
+    /// Q = 3 at 150 Hz, J = 4e-12 kg·m², 10 µN·m.
+    pub fn blowfly() -> Self {
+        Self {
+            omega0: 2.0 * std::f64::consts::PI * 150.0,
+            q: 3.0,
+            inertia: 4e-12,
+            torque_limit: 10e-6,
+        }
+    }
+
+    /// The torque that makes `(u, u̇, ü)` a solution, (5.27).
+    pub fn torque(&self, u: f64, du: f64, ddu: f64) -> f64 {
+        self.inertia * (ddu + self.omega0 / self.q * du + self.omega0 * self.omega0 * u)
+    }
+
+    /// `ü` under torque `V`.
+    pub fn acceleration(&self, u: f64, du: f64, v: f64) -> f64 {
+        v / self.inertia - self.omega0 / self.q * du - self.omega0 * self.omega0 * u
+    }
+}
+
+/// Hover with actuator dynamics: state `(x ∈ R¹², u ∈ R⁴, u̇ ∈ R⁴)`, `u = (φ_r, φ_l, ϕ_r, ϕ_l)`.
+/// The torques are the feedforward (5.31) of the commanded kinematics at `v = clip(−K x̃)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActuatedHover {
+    pub hover: HoverLoop,
+    pub thorax: Thorax,
+}
+
+impl ActuatedHover {
+    /// The four torques at time `t` and body state `x`.
+    pub fn torques(&self, t: f64, x: &SVector<f64, 12>) -> [f64; 4] {
+        let period = self.hover.morphology.period();
+        let (pr, pl) = split(&self.hover.command(x));
+        let mut out = [0.0; 4];
+        for (k, p) in [pr, pl].iter().enumerate() {
+            let w = wing_state(t, period, p);
+            let (sdd, rdd) = wing_accelerations(t, period, p);
+            out[k] = self.thorax.torque(w.stroke, w.stroke_rate, sdd);
+            out[2 + k] = self.thorax.torque(w.rotation, w.rotation_rate, rdd);
+        }
+        out
+    }
+
+    /// The state with the actuators on their steady state for the body state `x` at `t`.
+    pub fn on_steady_state(&self, t: f64, x: &SVector<f64, 12>) -> SVector<f64, 20> {
+        let period = self.hover.morphology.period();
+        let (pr, pl): (WingParams, WingParams) = split(&self.hover.command(x));
+        let (wr, wl) = (wing_state(t, period, &pr), wing_state(t, period, &pl));
+        let mut s = SVector::<f64, 20>::zeros();
+        s.fixed_rows_mut::<12>(0).copy_from(x);
+        let u = [wr.stroke, wl.stroke, wr.rotation, wl.rotation];
+        let du = [
+            wr.stroke_rate,
+            wl.stroke_rate,
+            wr.rotation_rate,
+            wl.rotation_rate,
+        ];
+        for i in 0..4 {
+            s[12 + i] = u[i];
+            s[16 + i] = du[i];
+        }
+        s
+    }
+}
+
+impl VectorField<20> for ActuatedHover {
+    fn eval(&self, t: f64, s: &SVector<f64, 20>) -> SVector<f64, 20> {
+        let m: &Morphology = &self.hover.morphology;
+        let x = SVector::<f64, 12>::from_fn(|i, _| s[i]);
+        let euler = Vector3::new(x[6], x[7], x[8]);
+        let r = rotation(&euler);
+        let v_body = r.transpose() * Vector3::new(x[3], x[4], x[5]);
+        let right = WingState {
+            stroke: s[12],
+            stroke_rate: s[16],
+            rotation: s[14],
+            rotation_rate: s[18],
+        };
+        let left = WingState {
+            stroke: s[13],
+            stroke_rate: s[17],
+            rotation: s[15],
+            rotation_rate: s[19],
+        };
+        let w = wrench_from_states(m, &right, &left, &v_body);
+        let dx = rigid_body_rhs_with(m, &x, &w, &r);
+        let tq = self.torques(t, &x);
+        let mut out = SVector::<f64, 20>::zeros();
+        out.fixed_rows_mut::<12>(0).copy_from(&dx);
+        for i in 0..4 {
+            out[12 + i] = s[16 + i];
+            out[16 + i] = self.thorax.acceleration(s[12 + i], s[16 + i], tq[i]);
+        }
+        out
+    }
+}
+
+impl PeriodicField<20> for ActuatedHover {
+    fn period(&self) -> f64 {
+        self.hover.morphology.period()
+    }
+}
