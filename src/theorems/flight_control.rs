@@ -114,7 +114,7 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
         .require("|fitted order of sup‖x_T‖ − 1| ≤ 0.1", "Theorem 4.3.1: ‖x_T‖ ≤ kT", (f_sup.order - 1.0).abs() <= 0.1)
         .require("rms log residual ≤ 0.05", "a clean power law", f_sup.rms_log_residual <= 0.05)
         .require("|μ| < 1 at every frequency", "exponentially stable orbit", rho < 1.0)
-        .reading("span 6 in T (below 100 Hz Newton shooting needs seconds per orbit; 50 Hz converges to |μ| = 0.947); map refitted per frequency"))
+        .reading("span 6 in T (below 100 Hz Newton shooting from rest needs seconds per orbit, and below 45 Hz hover fails: sec-4.5/breaking-ratio); map refitted per frequency"))
 }
 
 /// Does the exact hover loop, designed on the average at wingbeat frequency `f`, hold a
