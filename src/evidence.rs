@@ -167,12 +167,11 @@ pub fn round_sig(value: f64, digits: usize, floor: f64) -> String {
     }
     let s = format!("{:.*e}", digits.saturating_sub(1), value);
     // Present mid-sized numbers plainly: 1.23e0 → 1.23, 4.56e-2 → 0.0456.
-    let (mant, exp) = s.split_once('e').unwrap_or((&s, "0"));
+    let (_, exp) = s.split_once('e').unwrap_or((&s, "0"));
     let exp: i32 = exp.parse().unwrap_or(0);
     if (-3..=4).contains(&exp) {
         let decimals = (digits as i32 - 1 - exp).max(0) as usize;
         let v: f64 = s.parse().unwrap_or(value);
-        let _ = mant;
         format!("{v:.decimals$}")
     } else {
         s

@@ -23,7 +23,7 @@ fn closed_loop_mean_force_at_the_hover_orbit_balances_gravity() {
     let mut acc = Vector3::zeros();
     let n = orbit.samples.len();
     for k in 0..n - 1 {
-        let mut f = |i: usize| {
+        let f = |i: usize| {
             let x = &orbit.samples[i];
             let r = rotation(&Vector3::new(x[6], x[7], x[8]));
             let vb = r.transpose() * Vector3::new(x[3], x[4], x[5]);

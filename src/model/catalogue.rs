@@ -9,7 +9,7 @@
 
 use super::{ControlSystem, Feedback, Parametrization, PeriodicField, VectorField};
 use crate::error::{ModelError, positive};
-use nalgebra::{SMatrix, SVector, Vector1, Vector2, Vector3};
+use nalgebra::{SMatrix, Vector1, Vector2, Vector3};
 use std::f64::consts::PI;
 
 type V1 = Vector1<f64>;
@@ -673,19 +673,5 @@ impl VectorField<3> for Ex442 {
 impl PeriodicField<3> for Ex442 {
     fn period(&self) -> f64 {
         2.0 * PI / self.omega
-    }
-}
-
-/// A periodic field given its state dimension, for tests of generic code.
-pub fn as_vector<const N: usize>(x: [f64; N]) -> SVector<f64, N> {
-    SVector::<f64, N>::from(x)
-}
-
-impl Perturbed441 {
-    pub fn new(eps: f64, c: f64) -> Result<Self, ModelError> {
-        Ok(Self {
-            eps: positive("eps", eps)?,
-            c: crate::error::finite("c", c)?,
-        })
     }
 }

@@ -147,7 +147,7 @@ pub fn find_periodic_orbit<const N: usize, F: PeriodicField<N>>(
     let t1 = t0 + period;
     let o = &opts.integrator;
     let mut x = *guess;
-    let (mut px, mut m) = flow_with_sensitivity(f, &schedule, t0, &x, t1, o)?;
+    let (px, mut m) = flow_with_sensitivity(f, &schedule, t0, &x, t1, o)?;
     let mut r = px - x;
     let mut res = r.amax();
     let mut it = 0;
@@ -173,7 +173,6 @@ pub fn find_periodic_orbit<const N: usize, F: PeriodicField<N>>(
                 let rt = pxt - xt;
                 if rt.amax() < res || lambda < 1e-5 {
                     x = xt;
-                    px = pxt;
                     m = mt;
                     r = rt;
                     res = rt.amax();
@@ -190,7 +189,6 @@ pub fn find_periodic_orbit<const N: usize, F: PeriodicField<N>>(
             });
         }
     }
-    let _ = px;
     let mut times = grid(t0, t1, opts.samples_per_period.max(8));
     for &s in schedule.phases() {
         times.push(t0 + s * period);

@@ -46,43 +46,14 @@ pub fn linearization() -> Result<Vec<Evidence>, Error> {
     let f0 = 32.0 * fa * a0 * a0 / (t * t);
     let tau0 = 32.0 * fa * s.arm * a0.powi(3) / (t * t);
     let a = crate::mfi::sawtooth::sinc(a0 / 4.0);
+    #[rustfmt::skip]
     let p = SMatrix::<f64, 6, 6>::from_row_slice(&[
-        -a * f0,
-        -a * f0,
-        0.0,
-        0.0,
-        0.0,
-        0.0, //
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0, //
-        0.0,
-        0.0,
-        f0,
-        f0,
-        0.0,
-        0.0, //
-        0.0,
-        0.0,
-        -a * tau0,
-        a * tau0,
-        0.0,
-        0.0, //
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        -a * tau0,
-        -a * tau0, //
-        tau0,
-        -tau0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
+        -a * f0, -a * f0, 0.0,        0.0,       0.0,        0.0,
+        0.0,     0.0,     0.0,        0.0,       0.0,        0.0,
+        0.0,     0.0,     f0,         f0,        0.0,        0.0,
+        0.0,     0.0,     -a * tau0,  a * tau0,  0.0,        0.0,
+        0.0,     0.0,     0.0,        0.0,       -a * tau0,  -a * tau0,
+        tau0,    -tau0,   0.0,        0.0,       0.0,        0.0,
     ]);
     // Sparsity: entries above 1e-9 of their row's scale.
     let unit = |i: usize| if i < 3 { m.f0() } else { m.f0() * s.arm };

@@ -14,11 +14,11 @@ use super::generic::{AveragingStudy, require_order, run_study, with_sweep_figure
 use crate::averaging::{Averaged, Trajectory};
 use crate::error::Error;
 use crate::evidence::Evidence;
+use crate::model::VectorField;
 use crate::model::catalogue::{
     Ex433Tracking, Ex433TrackingAveraged, averaged_stroke_loop, ex_4_3_1, ex_4_3_2, ex_4_3_3,
 };
 use crate::model::from_fn::FnField;
-use crate::model::{PeriodicField, VectorField};
 use crate::numerics::compare::{sample_times, sup_distance};
 use crate::numerics::convergence::{Sweep, fit_power_law};
 use crate::numerics::integrate::{IntegratorOptions, Schedule, sample};
@@ -232,6 +232,3 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
     out.extend(ex_4_3_3_checks()?);
     Ok(out)
 }
-
-#[allow(dead_code)]
-fn _assert_periodic<F: PeriodicField<2>>(_: &F) {}

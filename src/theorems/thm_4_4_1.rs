@@ -44,7 +44,6 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
                 .map(|z| z.re)
                 .fold(f64::NEG_INFINITY, f64::max),
         );
-        let _ = g.eval(0.0, &x0);
     }
     let fit = fit_power_law(&eps, &sizes)?;
     let e = with_sweep_figures(

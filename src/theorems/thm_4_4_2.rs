@@ -22,7 +22,7 @@ use crate::averaging::Trajectory;
 use crate::averaging::two_timescale::steady_state;
 use crate::error::Error;
 use crate::evidence::Evidence;
-use crate::model::catalogue::{Ex441, Ex441SmallEps, Ex441SmallT, Offset442, averaged_stroke_loop};
+use crate::model::catalogue::{Ex441, Ex441SmallEps, Ex441SmallT, Offset442};
 use crate::numerics::compare::{sample_times, sup_distance};
 use crate::numerics::convergence::{Sweep, fit_power_law};
 use crate::numerics::integrate::{IntegratorOptions, Schedule, sample};
@@ -187,7 +187,6 @@ fn reduced_errors(eps: f64, t: f64, o: &IntegratorOptions) -> Result<[f64; 3], E
             (a[0] - 2.0 * x0 * q / (2.0 - x0 + x0 * q)).abs()
         })
         .fold(0.0, f64::max);
-    debug_assert!(averaged_stroke_loop(0.0) == 0.0);
     Ok([e43, e44, e45])
 }
 
@@ -340,7 +339,6 @@ pub fn offset_check() -> Result<Evidence, Error> {
             worst_mean = worst_mean.max((mean - xstar).abs() / (t * t));
             worst_k = worst_k.max(sup_x / (eps + t));
             min_shift = min_shift.min(xstar / eps);
-            let _ = steady_state_sign(&f);
         }
     }
     Ok(e.figure("max |mean x_T − x*| / T²", worst_mean)
@@ -361,10 +359,6 @@ pub fn offset_check() -> Result<Evidence, Error> {
             "p̄(0,0) = a²/2 ≠ 0",
             min_shift >= 0.25,
         ))
-}
-
-fn steady_state_sign(f: &Offset442) -> f64 {
-    f.steady_state(0.0, 0.0)
 }
 
 pub fn checks() -> Result<Vec<Evidence>, Error> {
