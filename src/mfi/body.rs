@@ -124,6 +124,22 @@ pub fn rigid_body_rhs_with(
     out
 }
 
+/// `x' = s(x) + S(x) w(g(v, t), ġ(v, t))` (5.4): the rigid body under the instantaneous
+/// wing wrench of kinematic parameters `v`, with the body's velocity in the wing forces (3.10).
+/// Shared by every exact (flapping) model, open or closed loop.
+pub fn flapping_rhs(
+    m: &Morphology,
+    v: &SVector<f64, 6>,
+    t: f64,
+    x: &SVector<f64, 12>,
+) -> SVector<f64, 12> {
+    let euler = Vector3::new(x[6], x[7], x[8]);
+    let r = rotation(&euler);
+    let v_body = r.transpose() * Vector3::new(x[3], x[4], x[5]);
+    let w = wrench_at(m, v, t, &v_body);
+    rigid_body_rhs_with(m, x, &w, &r)
+}
+
 /// The open-loop flapping insect: instantaneous wing forces (with the body's velocity,
 /// (3.10)) at fixed kinematic parameters `v`. Periodic with the wingbeat period.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,11 +150,7 @@ pub struct FlappingBody {
 
 impl VectorField<12> for FlappingBody {
     fn eval(&self, t: f64, x: &SVector<f64, 12>) -> SVector<f64, 12> {
-        let euler = Vector3::new(x[6], x[7], x[8]);
-        let r = rotation(&euler);
-        let v_body = r.transpose() * Vector3::new(x[3], x[4], x[5]);
-        let w = wrench_at(&self.morphology, &self.v, t, &v_body);
-        rigid_body_rhs_with(&self.morphology, x, &w, &r)
+        flapping_rhs(&self.morphology, &self.v, t, x)
     }
 }
 

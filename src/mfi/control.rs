@@ -8,9 +8,8 @@
 //! `v = K_h x`; the sign is absorbed in `K`), and the flapping insect flies
 //! `u = g₀(t) + G(t)v` (5.23) with `v` updated continuously from the state.
 
-use super::body::{rigid_body_rhs_with, rotation};
+use super::body::flapping_rhs;
 use super::morphology::Morphology;
-use super::wrench::wrench_at;
 use crate::error::NumericsError;
 use crate::model::{PeriodicField, VectorField};
 use crate::numerics::lqr::{Lqr, lqr};
@@ -185,11 +184,7 @@ impl HoverLoop {
 
 impl VectorField<12> for HoverLoop {
     fn eval(&self, t: f64, x: &SVector<f64, 12>) -> SVector<f64, 12> {
-        let euler = Vector3::new(x[6], x[7], x[8]);
-        let r = rotation(&euler);
-        let v_body = r.transpose() * Vector3::new(x[3], x[4], x[5]);
-        let w = wrench_at(&self.morphology, &self.command(x), t, &v_body);
-        rigid_body_rhs_with(&self.morphology, x, &w, &r)
+        flapping_rhs(&self.morphology, &self.command(x), t, x)
     }
 }
 
@@ -342,11 +337,7 @@ impl VectorField<9> for CruiseLoop {
     fn eval(&self, t: f64, z: &SVector<f64, 9>) -> SVector<f64, 9> {
         let mut x = SVector::<f64, 12>::zeros();
         x.fixed_rows_mut::<9>(3).copy_from(z);
-        let euler = Vector3::new(z[3], z[4], z[5]);
-        let r = rotation(&euler);
-        let v_body = r.transpose() * Vector3::new(z[0], z[1], z[2]);
-        let w = wrench_at(&self.morphology, &self.command(z), t, &v_body);
-        let d = rigid_body_rhs_with(&self.morphology, &x, &w, &r);
+        let d = flapping_rhs(&self.morphology, &self.command(z), t, &x);
         SVector::<f64, 9>::from_fn(|i, _| d[3 + i])
     }
 }

@@ -12,6 +12,10 @@ use std::f64::consts::PI;
 /// Rotation from the stroke-plane frame to the body frame (`R_cbᵀ` of §3.3.2):
 /// a tilt about the body y axis.
 pub fn stroke_plane_rotation(m: &Morphology) -> Matrix3<f64> {
+    // The default horizontal stroke plane needs no trigonometry on the hot path.
+    if m.stroke_plane_tilt == 0.0 {
+        return Matrix3::identity();
+    }
     let (s, c) = m.stroke_plane_tilt.sin_cos();
     Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
 }
