@@ -230,6 +230,23 @@ pub fn require_order(
     )
 }
 
+/// The whole order claim in one step: fit `values ≈ k·params^p`, add the sweep's
+/// figures to `e`, and hold the order to `expected` ([`require_order`]).
+pub fn order_evidence(
+    e: Evidence,
+    parameter: &str,
+    what: &str,
+    params: &[f64],
+    values: &[f64],
+    expected: f64,
+    source: &str,
+) -> Result<Evidence, Error> {
+    let fit = fit_power_law(params, values)?;
+    let span = params_span(params);
+    let e = with_sweep_figures(e, parameter, what, params, values, &fit);
+    Ok(require_order(e, &fit, expected, span, source))
+}
+
 impl StudyResult {
     fn params(&self) -> Vec<f64> {
         self.points.iter().map(|p| p.parameter).collect()
@@ -243,17 +260,15 @@ impl StudyResult {
         values: Vec<f64>,
         source: &str,
     ) -> Result<Evidence, Error> {
-        let params = self.params();
-        let fit = fit_power_law(&params, &values)?;
-        let e = with_sweep_figures(
+        order_evidence(
             Evidence::new(id, claim),
             &self.parameter,
             what,
-            &params,
+            &self.params(),
             &values,
-            &fit,
-        );
-        Ok(require_order(e, &fit, 1.0, self.span, source))
+            1.0,
+            source,
+        )
     }
 
     /// Bullet 1: `x(t, T) − x̄(t) = O(T)` on `[0, b]` (printed O(1): erratum E2).

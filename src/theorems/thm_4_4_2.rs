@@ -17,7 +17,7 @@
 //! `(1 − x) sin²(t/T − φ)` but must equal (4.43)'s `(1 − x) sin(t/T − φ)` (erratum E4).
 //! The proof's sign of `p` (4.36) is `p = −(∂h_T/∂x) f`; with it `p̄ = 2(1 − x)y` as printed in (4.44).
 
-use super::generic::{require_order, with_sweep_figures};
+use super::generic::order_evidence;
 use crate::averaging::Trajectory;
 use crate::averaging::two_timescale::steady_state;
 use crate::error::Error;
@@ -202,23 +202,16 @@ pub fn reduced_systems_check() -> Result<Vec<Evidence>, Error> {
         .iter()
         .map(|&e| reduced_errors(e, t_fixed, &o).map(|r| r[0]))
         .collect::<Result<_, _>>()?;
-    let fit = fit_power_law(eps_sweep.values(), &e43)?;
-    let ev = with_sweep_figures(
+    out.push(order_evidence(
         Evidence::new("ex-4.4.1/small-eps", "x of (4.42) follows (4.43) (z replaced by h_T) within O(ε), T = 0.0005 fixed, on [0, 4]")
             .reading("x(0) = 0.5, z(0) = 0: the fast state starts off its steady state"),
         "ε",
         "sup|x − x₄₃|",
         eps_sweep.values(),
         &e43,
-        &fit,
-    );
-    out.push(require_order(
-        ev,
-        &fit,
         1.0,
-        eps_sweep.span(),
         "Theorem 4.4.2 (singular perturbation part)",
-    ));
+    )?);
     // (4.44): error O(T) at fixed ε.
     let t_sweep = Sweep::geometric(0.0005, 2.0, 7)?;
     let eps_fixed = 0.16;
@@ -227,8 +220,7 @@ pub fn reduced_systems_check() -> Result<Vec<Evidence>, Error> {
         .iter()
         .map(|&t| reduced_errors(eps_fixed, t, &o).map(|r| r[1]))
         .collect::<Result<_, _>>()?;
-    let fit = fit_power_law(t_sweep.values(), &e44)?;
-    let ev = with_sweep_figures(
+    out.push(order_evidence(
         Evidence::new(
             "ex-4.4.1/small-T",
             "x of (4.42) follows the averaged (4.44) within O(T), ε = 0.16 fixed, on [0, 4]",
@@ -237,15 +229,9 @@ pub fn reduced_systems_check() -> Result<Vec<Evidence>, Error> {
         "sup|x − x₄₄|",
         t_sweep.values(),
         &e44,
-        &fit,
-    );
-    out.push(require_order(
-        ev,
-        &fit,
         1.0,
-        t_sweep.span(),
         "Theorem 4.4.2 (averaging part)",
-    ));
+    )?);
     // (4.45): error O(ε + T) along ε = T.
     let diag = Sweep::geometric(0.0025, 2.0, 7)?;
     let e45: Vec<f64> = diag
@@ -253,8 +239,7 @@ pub fn reduced_systems_check() -> Result<Vec<Evidence>, Error> {
         .iter()
         .map(|&s| reduced_errors(s, s, &o).map(|r| r[2]))
         .collect::<Result<_, _>>()?;
-    let fit = fit_power_law(diag.values(), &e45)?;
-    let ev = with_sweep_figures(
+    out.push(order_evidence(
         Evidence::new(
             "ex-4.4.1/both-small",
             "x of (4.42) follows (4.45) x' = (1 − x)² − 1 within O(ε + T), along ε = T",
@@ -264,15 +249,9 @@ pub fn reduced_systems_check() -> Result<Vec<Evidence>, Error> {
         "sup|x − x₄₅|",
         diag.values(),
         &e45,
-        &fit,
-    );
-    out.push(require_order(
-        ev,
-        &fit,
         1.0,
-        diag.span(),
         "Theorem 4.4.2: k(ε + T)",
-    ));
+    )?);
     out.push(grid_check(&o)?);
     Ok(out)
 }
