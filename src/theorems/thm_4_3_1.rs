@@ -10,7 +10,9 @@
 //! Examples: 4.3.1 (sine stroke, `O(T)` orbit), 4.3.2 (sawtooth stroke, orbit
 //! identically zero), 4.3.3 (PWM on `x' = u, y' = u³`, stabilization and tracking).
 
-use super::generic::{AveragingStudy, require_order, run_study, with_sweep_figures};
+use super::generic::{
+    AveragingStudy, order_evidence, require_order, run_study, with_sweep_figures,
+};
 use crate::averaging::{Averaged, Trajectory};
 use crate::error::Error;
 use crate::evidence::Evidence;
@@ -75,8 +77,7 @@ pub fn ex_4_3_1_checks() -> Result<Vec<Evidence>, Error> {
             .fold(0.0, f64::max);
         sizes.push(sup);
     }
-    let fit = fit_power_law(&params, &sizes)?;
-    let e = with_sweep_figures(
+    out.push(order_evidence(
         Evidence::new(
             "ex-4.3.1/input-size",
             "the stroke amplitude on the limit cycle shrinks like T (u̇, not u, drives x)",
@@ -85,15 +86,9 @@ pub fn ex_4_3_1_checks() -> Result<Vec<Evidence>, Error> {
         "sup|u|",
         &params,
         &sizes,
-        &fit,
-    );
-    out.push(require_order(
-        e,
-        &fit,
         1.0,
-        s.sweep.span(),
         "Example 4.3.1: v = (T/2π)(1 − x)",
-    ));
+    )?);
     Ok(out)
 }
 
@@ -206,23 +201,16 @@ pub fn ex_4_3_3_checks() -> Result<Vec<Evidence>, Error> {
         let (sup, _) = sup_distance(&times, &xs, &ys, |a, b| (a - b).norm());
         terrs.push(sup);
     }
-    let fit = fit_power_law(&params, &terrs)?;
-    let e = with_sweep_figures(
+    out.push(order_evidence(
         Evidence::new("ex-4.3.3/figure-eight", "tracking (sin 2πt, sin 4πt) with (4.27): the exact loop follows the averaged one within O(T)")
             .reading("v = φ⁻¹(V) updated at each period start and held (zero-order hold); see Ex433Tracking::simulate_sampled"),
         "T",
         "sup|x−x̄| on [0,3]",
         &params,
         &terrs,
-        &fit,
-    );
-    out.push(require_order(
-        e,
-        &fit,
         1.0,
-        sweep.span(),
         "Theorem 4.3.1 with a slowly varying reference",
-    ));
+    )?);
     Ok(out)
 }
 
