@@ -2,7 +2,9 @@
 
 use flapping_flight::mfi::Morphology;
 use flapping_flight::mfi::body::{euler_to_body_rate, rotation, vee};
-use flapping_flight::mfi::wrench::{mean_wrench, mean_wrench_with};
+use flapping_flight::mfi::aero::{Side, wing_force_at_rest, wing_force_vector};
+use flapping_flight::mfi::kinematics::{WingState, split, wing_state};
+use flapping_flight::mfi::wrench::{kinks, mean_wrench, mean_wrench_with, wrench_at};
 use nalgebra::{Matrix3, SVector, Vector3};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
@@ -73,6 +75,73 @@ proptest! {
         let m2 = Morphology { wingbeat_frequency: m.wingbeat_frequency * k, air_density: m.air_density * q, ..m };
         let (a, b) = (mean_wrench(&m, &v).unwrap().wrench, mean_wrench(&m2, &v).unwrap().wrench);
         prop_assert!(close(&m, &(a * (q * k * k)), &b));
+    }
+
+    /// The closed-form force at rest (the mean wrench's integrand) is the general
+    /// quasi-steady force with zero body velocity, on both sides, both stroke-angle
+    /// conventions, for rotations past 45° (C_T on) and past 90° (κ flips).
+    #[test]
+    fn at_rest_force_is_the_general_force(
+        stroke in -2.0f64..2.0, stroke_rate in -3000.0f64..3000.0,
+        rotation in -2.0f64..2.0, rotation_rate in -5000.0f64..5000.0,
+        left in proptest::bool::ANY, toward_head in proptest::bool::ANY,
+    ) {
+        let m = Morphology { stroke_sign: if toward_head { 1.0 } else { -1.0 }, ..Morphology::blowfly() };
+        let side = if left { Side::Left } else { Side::Right };
+        let w = WingState { stroke, stroke_rate, rotation, rotation_rate };
+        let (f, cop) = wing_force_at_rest(&m, side, &w);
+        let (g, cop_g) = wing_force_vector(&m, side, &w, &Vector3::zeros());
+        // Round-off of a few operations on forces of size |g| (plus 1e-20 N for U = 0).
+        prop_assert!((f - g).amax() <= 1e-13 * g.amax() + 1e-20, "{f:?} vs {g:?}");
+        prop_assert!((cop - cop_g).amax() <= 1e-18);
+    }
+
+    /// The cuts of the quadrature are where the integrand bends, and the flip is not
+    /// one of them. One-sided first and second differences at step h: at a reversal
+    /// the slope jumps by O(f₀) whatever h; at a C_T switch the curvature does; at the
+    /// flip (ϕ = 0) both jumps shrink with h, as at any smooth point.
+    #[test]
+    fn kinks_are_where_the_integrand_bends(v in v6()) {
+        let m = Morphology::blowfly();
+        let t = m.period();
+        let g = |s: f64| {
+            let mut x = wrench_at(&m, &v, s * t, &Vector3::zeros());
+            for i in 3..6 { x[i] /= m.wing_length; }
+            x / m.f0()
+        };
+        let jumps = |s0: f64, h: f64| {
+            let d1 = ((g(s0 + h) - g(s0)) / h - (g(s0) - g(s0 - h)) / h).amax();
+            let d2 = ((g(s0 + 2.0 * h) - 2.0 * g(s0 + h) + g(s0))
+                - (g(s0) - 2.0 * g(s0 - h) + g(s0 - 2.0 * h))).amax() / (h * h);
+            (d1, d2)
+        };
+        let (pr, pl) = split(&v);
+        for p in [pr, pl] {
+            // The mid-stroke reversal sits at s = 1/2 for every v (φ̇ = 0 there), and ϕ̇ = −πω/4.
+            let (d1, _) = jumps(0.5, 1e-5);
+            prop_assert!(d1 > 0.1, "reversal slope jump {d1}");
+            // The flip of the upstroke, by bisection on ϕ in (0.4, 0.6).
+            let phi = |s: f64| wing_state(s * t, t, &p).rotation;
+            let (mut a, mut b) = (0.4, 0.6);
+            prop_assume!(phi(a) > 0.0 && phi(b) < 0.0);
+            for _ in 0..80 {
+                let c = 0.5 * (a + b);
+                if phi(c) > 0.0 { a = c } else { b = c }
+            }
+            // With β ≈ 0 the flip meets the reversal at s = 1/2 (ϕ(1/2) = βπ/15): skip those.
+            prop_assume!((a - 0.5).abs() > 1e-3);
+            // A jump J(h) = J₀ + O(h): J₀ from h and h/10 (Richardson).
+            let j0 = |s0: f64| {
+                let ((a1, a2), (b1, b2)) = (jumps(s0, 1e-4), jumps(s0, 1e-5));
+                ((10.0 * b1 - a1) / 9.0, (10.0 * b2 - a2) / 9.0)
+            };
+            let (f1, f2) = j0(a);
+            prop_assert!(f1.abs() <= 1e-4 && f2.abs() <= 1e-2, "flip at {a}: {f1} {f2}");
+            for k in kinks(t, &p) {
+                let (k1, k2) = j0(k);
+                prop_assert!(k1 > 0.1 || k2 > 0.05, "kink at {k}: {k1} {k2}");
+            }
+        }
     }
 
     /// Rotation matrices are orthonormal with det 1; Euler kinematics agree with ω̂ = RᵀṘ.

@@ -114,6 +114,41 @@ pub fn wing_force_vector(
     (c.force, c.cop)
 }
 
+/// [`wing_force_vector`] for a body at rest (the mean wrench (5.7)), in closed form.
+///
+/// With no body velocity the motion is along the stroke direction: `U = r̂₂R|φ̇|`,
+/// `d = sign(φ̇) e_φ`, and with `k` = `stroke_sign`, `σ` = side,
+/// `n = c × e_r = (−σ cos ϕ cos φ, k cos ϕ sin φ, −kσ sin ϕ)`, `n·d = −kσ sign(φ̇) cos ϕ`.
+/// The normal force `−3.4 q (n·d) U n` and the rotational force `−κ q C_rot ĉ c_max ϕ̇ U n`
+/// (`κ = sign(e_φ·n) = −kσ sign(cos ϕ)`) then combine into one multiple of `n`, and the
+/// tangential force is `sign(φ̇) sign(sin ϕ) q C_T U² c`. Same numbers as the general
+/// path (the property test `at_rest_force_is_the_general_force` holds them together),
+/// without its projection, square root and division.
+pub fn wing_force_at_rest(m: &Morphology, side: Side, w: &WingState) -> (Vector3<f64>, Vector3<f64>) {
+    let (sg, k) = (side.sign(), m.stroke_sign);
+    let (sp, cp) = w.stroke.sin_cos();
+    let (sr, cr) = w.rotation.sin_cos();
+    let r_cp = m.r2_hat * m.wing_length;
+    let cop = Vector3::new(k * sp, sg * cp, 0.0) * r_cp;
+    let speed = r_cp * w.stroke_rate.abs();
+    let q = 0.5 * m.air_density * m.wing_area;
+    let normal = Vector3::new(-sg * cr * cp, k * cr * sp, -k * sg * sr);
+    let ks = k * sg;
+    let kappa = if -ks * cr >= 0.0 { 1.0 } else { -1.0 };
+    let along_n = q * speed
+        * (3.4 * ks * cr * r_cp * w.stroke_rate
+            - kappa * m.c_rot() * m.c_hat * m.max_chord() * w.rotation_rate);
+    let mut force = normal * along_n;
+    // C_T ≠ 0 iff |cos α| = |sin ϕ| ≥ cos 45°; cos 2α' = 2 sin²ϕ − 1.
+    if sr * sr >= 0.5 {
+        let ct = 0.4 * (2.0 * sr * sr - 1.0).powi(2);
+        let sign = if (w.stroke_rate >= 0.0) == (sr >= 0.0) { 1.0 } else { -1.0 };
+        let chord = Vector3::new(-sr * k * cp, sr * sg * sp, cr);
+        force += chord * (sign * q * ct * speed * speed);
+    }
+    (force, cop)
+}
+
 struct Core {
     force: Vector3<f64>,
     cop: Vector3<f64>,

@@ -50,14 +50,6 @@ pub fn split(v: &SVector<f64, 6>) -> (WingParams, WingParams) {
     )
 }
 
-/// `(g(t), ġ(t))` for `g = (π/15) sin³(π·frac(t/T))`.
-fn g_cubed(t: f64, period: f64) -> (f64, f64) {
-    let s = (t / period).rem_euclid(1.0);
-    let (sn, cs) = (PI * s).sin_cos();
-    let a = PI / 15.0;
-    (a * sn.powi(3), a * 3.0 * sn * sn * cs * PI / period)
-}
-
 /// The parametrizing functions at one instant, shared by both wings:
 /// `(sin ωt, cos ωt, g_γ, ġ_γ)` with `ω = 2π/T`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -70,11 +62,70 @@ pub struct Basis {
 }
 
 /// The basis functions of (5.10)–(5.13) at time `t`.
+///
+/// One `sin_cos` serves all of them: with `s = frac(t/T)`, `a = sin πs`, `b = cos πs`,
+/// `sin 2πs = 2ab`, `cos 2πs = 1 − 2a²`, `g_γ = (π/15)a³`, `ġ_γ = (π/15)(3π/T)a²b`.
 pub fn basis(t: f64, period: f64) -> Basis {
-    let w = 2.0 * PI / period;
-    let (sn, cs) = (w * t).sin_cos();
-    let (g, gd) = g_cubed(t, period);
-    Basis { sn, cs, g, gd, w }
+    let s = phase(t / period);
+    let (a, b) = (PI * s).sin_cos();
+    let k = PI / 15.0;
+    Basis {
+        sn: 2.0 * a * b,
+        cs: 1.0 - 2.0 * a * a,
+        g: k * a * a * a,
+        gd: k * 3.0 * PI / period * a * a * b,
+        w: 2.0 * PI / period,
+    }
+}
+
+/// Rates and their derivatives at phase `s` (one `sin_cos`): what a root search
+/// on the kinks needs. Derivatives are with respect to the phase `s = t/T`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Jet {
+    /// `φ̇` and `dφ̇/ds = T φ̈`.
+    pub stroke_rate: (f64, f64),
+    /// `ϕ` and `dϕ/ds = T ϕ̇`.
+    pub rotation: (f64, f64),
+    /// `ϕ̇` and `dϕ̇/ds = T ϕ̈`.
+    pub rotation_rate: (f64, f64),
+}
+
+/// `frac(s)`, without the cost of `fmod` when `s` is already in `[0, 1)` (the hot case).
+fn phase(s: f64) -> f64 {
+    if (0.0..1.0).contains(&s) {
+        s
+    } else {
+        s.rem_euclid(1.0)
+    }
+}
+
+/// `(sin πs, cos πs)` at `s = frac(s)`: what [`jet_from`] shares between wings.
+pub(crate) fn half_turn(s: f64) -> (f64, f64) {
+    (PI * phase(s)).sin_cos()
+}
+
+/// [`Jet`] of a wing at phase `s`, period `T`.
+pub(crate) fn jet(s: f64, period: f64, p: &WingParams) -> Jet {
+    jet_from(half_turn(s), period, p)
+}
+
+/// [`Jet`] from `(sin πs, cos πs)`.
+pub(crate) fn jet_from((a, b): (f64, f64), period: f64, p: &WingParams) -> Jet {
+    let (sn, cs) = (2.0 * a * b, 1.0 - 2.0 * a * a);
+    let (w, k, pi_t) = (2.0 * PI / period, PI / 15.0, PI / period);
+    let g = k * a * a * a;
+    let gd = k * 3.0 * pi_t * a * a * b;
+    let gdd = k * pi_t * pi_t * (6.0 * a * b * b - 3.0 * a * a * a);
+    let stroke_rate = -PI / 3.0 * w * sn + p.gamma * gd;
+    let stroke_acc = -PI / 3.0 * w * w * cs + p.gamma * gdd;
+    let rotation = PI / 4.0 * sn + p.beta * g;
+    let rotation_rate = PI / 4.0 * w * cs + p.beta * gd;
+    let rotation_acc = -PI / 4.0 * w * w * sn + p.beta * gdd;
+    Jet {
+        stroke_rate: (stroke_rate, period * stroke_acc),
+        rotation: (rotation, period * rotation_rate),
+        rotation_rate: (rotation_rate, period * rotation_acc),
+    }
 }
 
 /// The wing's angles at time `t` for parameters `p`, wingbeat period `T` (5.8)–(5.13).
@@ -106,8 +157,7 @@ pub fn inputs(t: f64, period: f64, v: &SVector<f64, 6>) -> SVector<f64, 4> {
 pub fn wing_accelerations(t: f64, period: f64, p: &WingParams) -> (f64, f64) {
     let w = 2.0 * PI / period;
     let (sn, cs) = (w * t).sin_cos();
-    let s = (t / period).rem_euclid(1.0);
-    let (a, b) = (PI * s).sin_cos();
+    let (a, b) = half_turn(t / period);
     let gdd = PI / 15.0 * (PI / period).powi(2) * (6.0 * a * b * b - 3.0 * a.powi(3));
     (
         -PI / 3.0 * w * w * cs + p.gamma * gdd,

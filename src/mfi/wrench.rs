@@ -1,8 +1,8 @@
 //! The aerodynamic wrench on the body, (3.15)–(3.17) and the fixed stroke-plane
 //! transform, and its mean over one wingbeat, eq. (5.7).
 
-use super::aero::{Side, wing_force_vector};
-use super::kinematics::{WingParams, basis, split, wing_state, wing_state_at};
+use super::aero::{Side, wing_force_at_rest, wing_force_vector};
+use super::kinematics::{WingParams, basis, half_turn, jet, jet_from, split, wing_state_at};
 use super::morphology::Morphology;
 use crate::error::NumericsError;
 use crate::numerics::quadrature::GaussLegendre;
@@ -66,6 +66,27 @@ fn wrench_with(
     SVector::<f64, 6>::new(f[0], f[1], f[2], tau[0], tau[1], tau[2])
 }
 
+/// [`wrench_with`] with the body at rest, by [`wing_force_at_rest`]: the mean wrench's integrand.
+fn wrench_at_rest(
+    m: &Morphology,
+    rot: &Matrix3<f64>,
+    pr: &WingParams,
+    pl: &WingParams,
+    t: f64,
+) -> SVector<f64, 6> {
+    let origin = Vector3::from(m.stroke_plane_origin);
+    let b = basis(t, m.period());
+    let mut f = Vector3::zeros();
+    let mut tau = Vector3::zeros();
+    for (side, p) in [(Side::Right, pr), (Side::Left, pl)] {
+        let (force, cop) = wing_force_at_rest(m, side, &wing_state_at(&b, p));
+        let fb = rot * force;
+        f += fb;
+        tau += (origin + rot * cop).cross(&fb);
+    }
+    SVector::<f64, 6>::new(f[0], f[1], f[2], tau[0], tau[1], tau[2])
+}
+
 /// The wrench from the wings' actual angles and rates (right, left), e.g. as the
 /// thorax actuators deliver them rather than as the kinematics command.
 pub fn wrench_from_states(
@@ -89,110 +110,163 @@ pub fn wrench_from_states(
 }
 
 /// Phases in (0, 1) where the integrand has a kink, for one wing: stroke reversals
-/// (`φ̇ = 0`, where the flow direction flips), flips (`ϕ = 0`), and the switch of
-/// `C_T` (`|ϕ| = π/4`, i.e. α = 45°).
+/// (`φ̇ = 0`, where the flow direction flips: `U = r̂₂R|φ̇|` has a corner) and the
+/// switch of `C_T` (`|ϕ| = π/4`, i.e. α = 45°: `C_T` is C¹ there).
 ///
-/// One pass of 48 samples brackets the sign changes of `φ̇`, `ϕ` and `ϕ̇`; each is
-/// refined by the Illinois false-position method to round-off. The `|ϕ| = π/4`
-/// crossings are then sought between consecutive extrema of `ϕ` (where `ϕ` is
-/// monotone, so each has at most one), which also finds the close pairs that a
+/// The flip (`ϕ = 0`) is not a kink of this model: the normal force
+/// `−3.4·½ρA_w (n·d) U n` (`sin α = |n·d|`, direction `−sign(n·d) n`) is smooth through
+/// it and `C_T = 0` near it, so it is not cut (the quadrature's refinement check and
+/// `kinks_are_where_the_integrand_bends` in the tests show it).
+///
+/// One pass of 48 samples brackets the sign changes of `φ̇` and `ϕ̇`; each is refined
+/// by Newton's method with the analytic derivative, safeguarded by bisection. The
+/// `|ϕ| = π/4` crossings are then sought between consecutive extrema of `ϕ` (where
+/// `ϕ` is monotone, so each has at most one), which also finds the close pairs that a
 /// nearly tangent excursion past 45° makes and plain sampling would miss.
 pub fn kinks(period: f64, p: &WingParams) -> Vec<f64> {
     kinks_of(period, std::slice::from_ref(p))
 }
 
-/// [`kinks`] of several wings at once, sharing the sampled basis functions.
+/// [`kinks`] of several wings at once (sharing the sampled trigonometry).
 pub fn kinks_of(period: f64, wings: &[WingParams]) -> Vec<f64> {
+    let mut out = Kinks::default();
+    kinks_into(period, wings, &mut out);
+    out.as_slice().to_vec()
+}
+
+/// A fixed-capacity list of phases: the kink search allocates nothing.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Kinks {
+    len: usize,
+    /// A root did not fit (never seen; the mean wrench then refuses to answer).
+    overflow: bool,
+    at: [f64; Self::CAP],
+}
+
+impl Default for Kinks {
+    fn default() -> Self {
+        Self {
+            len: 0,
+            overflow: false,
+            at: [0.0; Self::CAP],
+        }
+    }
+}
+
+impl Kinks {
+    /// Room for far more than the kinematics of (5.8)–(5.13) can make (`φ̇` and `ϕ̇`
+    /// are low-degree polynomials in `sin πs`, `cos πs`: a handful of roots per wing);
+    /// a root beyond it sets `overflow`.
+    const CAP: usize = 48;
+
+    pub(crate) fn push(&mut self, s: f64) {
+        if self.len < Self::CAP {
+            self.at[self.len] = s;
+            self.len += 1;
+        } else {
+            self.overflow = true;
+        }
+    }
+
+    pub(crate) fn as_slice(&self) -> &[f64] {
+        &self.at[..self.len]
+    }
+}
+
+/// Appends the kinks of the wings (at most two) to `out`.
+pub(crate) fn kinks_into(period: f64, wings: &[WingParams], out: &mut Kinks) {
     const N: usize = 48;
-    let mut out = Vec::new();
-    let mut extrema: Vec<Vec<f64>> = vec![vec![0.0]; wings.len()];
-    let mut prev: Vec<super::kinematics::WingState> = {
-        let b0 = basis(0.0, period);
-        wings.iter().map(|p| wing_state_at(&b0, p)).collect()
-    };
+    let mut extrema = [Kinks::default(); 2];
+    let mut prev = [(0.0, 0.0); 2];
+    for (j, p) in wings.iter().take(2).enumerate() {
+        extrema[j].push(0.0);
+        let j0 = jet_from((0.0, 1.0), period, p);
+        prev[j] = (j0.stroke_rate.0, j0.rotation_rate.0);
+    }
     let mut a = 0.0;
     for k in 1..=N {
         let b = k as f64 / N as f64;
-        let bb = basis(b * period, period);
-        for (j, p) in wings.iter().enumerate() {
-            let (wa, wb) = (prev[j], wing_state_at(&bb, p));
-            let pairs = [
-                (wa.stroke_rate, wb.stroke_rate),
-                (wa.rotation, wb.rotation),
-                (wa.rotation_rate, wb.rotation_rate),
-            ];
-            for (which, (fa, fb)) in pairs.into_iter().enumerate() {
-                let f = |s: f64| {
-                    let w = wing_state(s * period, period, p);
-                    [w.stroke_rate, w.rotation, w.rotation_rate][which]
-                };
-                let root = if fa * fb < 0.0 {
-                    Some(illinois(f, a, b, fa, fb))
-                } else if fb == 0.0 && k < N {
-                    Some(b)
-                } else {
-                    None
-                };
-                if let Some(r) = root {
-                    if which == 2 {
-                        extrema[j].push(r);
-                    } else {
-                        out.push(r);
-                    }
-                }
+        let trig = half_turn(b);
+        for (j, p) in wings.iter().take(2).enumerate() {
+            let jb = jet_from(trig, period, p);
+            let (fa_s, fa_r) = prev[j];
+            let (fb_s, fb_r) = (jb.stroke_rate.0, jb.rotation_rate.0);
+            if fa_s * fb_s < 0.0 {
+                out.push(newton_in(|s| jet(s, period, p).stroke_rate, a, b, fa_s));
+            } else if fb_s == 0.0 && k < N {
+                out.push(b);
             }
-            prev[j] = wb;
+            if fa_r * fb_r < 0.0 {
+                extrema[j].push(newton_in(|s| jet(s, period, p).rotation_rate, a, b, fa_r));
+            } else if fb_r == 0.0 && k < N {
+                extrema[j].push(b);
+            }
+            prev[j] = (fb_s, fb_r);
         }
         a = b;
     }
-    for (j, p) in wings.iter().enumerate() {
-        let phi = |s: f64| wing_state(s * period, period, p).rotation;
+    for (j, p) in wings.iter().take(2).enumerate() {
         extrema[j].push(1.0);
-        for w in extrema[j].windows(2) {
+        if extrema[j].overflow {
+            out.overflow = true;
+        }
+        let ex = extrema[j].as_slice();
+        let mut phi_lo = jet(ex[0], period, p).rotation.0;
+        for w in ex.windows(2) {
             let (lo, hi) = (w[0], w[1]);
+            let phi_hi = jet(hi, period, p).rotation.0;
             for level in [PI / 4.0, -PI / 4.0] {
-                let (flo, fhi) = (phi(lo) - level, phi(hi) - level);
+                let (flo, fhi) = (phi_lo - level, phi_hi - level);
                 if flo * fhi < 0.0 {
-                    out.push(illinois(|s| phi(s) - level, lo, hi, flo, fhi));
+                    let f = |s: f64| {
+                        let (v, d) = jet(s, period, p).rotation;
+                        (v - level, d)
+                    };
+                    out.push(newton_in(f, lo, hi, flo));
                 }
             }
+            phi_lo = phi_hi;
         }
     }
-    out
+    if wings.len() > 2 {
+        kinks_into(period, &wings[2..], out);
+    }
 }
 
-/// A root of `f` in `[a, b]` with `f(a)·f(b) < 0`, by the Illinois variant of regula falsi.
-fn illinois(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 {
-    let mut side = 0;
-    for _ in 0..60 {
-        let c = (a * fb - b * fa) / (fb - fa);
-        if !(c > a.min(b) && c < a.max(b)) || (b - a).abs() <= 4.0 * f64::EPSILON {
-            // The root sits on an end of the bracket (to round-off): take that end.
-            return if fa.abs() < fb.abs() { a } else { b };
+/// The root of `f` (value, derivative) in `[a, b]`, where `f` changes sign and `f(a) = fa`:
+/// Newton's method from the bisection point, falling back to bisection whenever a
+/// step leaves the bracket, to `|Δs| ≤ 1e-15` (a kink misplaced by δ moves the mean by
+/// `O(δ²)`, so this is far below round-off). A step landing within 1e-12 outside the
+/// bracket is pulled onto its end: roots on a sample point (e.g. the reversal at
+/// `s = 1/2`, or `ϕ̇ = 0` at `s = 1/4` when `β = 0`) sit on an end to round-off.
+fn newton_in(f: impl Fn(f64) -> (f64, f64), mut a: f64, mut b: f64, fa: f64) -> f64 {
+    const SLACK: f64 = 1e-12;
+    let neg_at_a = fa < 0.0;
+    let mut x = 0.5 * (a + b);
+    for _ in 0..64 {
+        let (fx, dfx) = f(x);
+        if fx == 0.0 {
+            return x;
         }
-        let fc = f(c);
-        if fc == 0.0 {
-            return c;
-        }
-        if fc * fb < 0.0 {
-            a = b;
-            fa = fb;
-            b = c;
-            fb = fc;
-            side = 0;
+        // Keep [a, b] a bracket.
+        if (fx < 0.0) == neg_at_a {
+            a = x;
         } else {
-            b = c;
-            fb = fc;
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
+            b = x;
         }
-        if (b - a).abs() <= 4.0 * f64::EPSILON * b.abs().max(1e-3) {
-            return b;
+        let newton = x - fx / dfx;
+        let next = if newton >= a - SLACK && newton <= b + SLACK {
+            newton.clamp(a, b)
+        } else {
+            // Also taken when the step is not finite (dfx = 0).
+            0.5 * (a + b)
+        };
+        if (next - x).abs() <= 1e-15 || b - a <= 4.0 * f64::EPSILON {
+            return next;
         }
+        x = next;
     }
-    b
+    x
 }
 
 /// Fewest Gauss–Legendre nodes on a piece, however short.
@@ -234,20 +308,35 @@ pub fn mean_wrench_with(
     let period = m.period();
     let (pr, pl) = split(v);
     // Phase 0 is a kink too: g_γ = g_β = (π/15) sin³(π·frac(t/T)) is only C² there.
-    let mut cuts: Vec<f64> = vec![0.0];
-    cuts.extend(kinks_of(period, &[pr, pl]));
-    // Cuts relative to the chosen start, in [0, 1).
-    let mut rel: Vec<f64> = cuts
-        .iter()
-        .map(|c| (c - start).rem_euclid(1.0))
-        .filter(|c| *c > 1e-13 && *c < 1.0 - 1e-13)
-        .collect();
-    rel.push(0.0);
-    rel.push(1.0);
-    rel.sort_by(f64::total_cmp);
-    rel.dedup_by(|a, b| (*a - *b).abs() < 1e-13);
+    let mut cuts = Kinks::default();
+    kinks_into(period, &[pr, pl], &mut cuts);
+    cuts.push(0.0);
+    if cuts.overflow {
+        return Err(NumericsError::InvalidArgument {
+            name: "v",
+            value: v.amax(),
+            reason: "the wing kinematics have more kinks than the quadrature can place",
+        });
+    }
+    // Cuts relative to the chosen start, in [0, 1), sorted, merged within 1e-13 and kept
+    // off the ends, between the ends 0 and 1 (fixed size: no allocation).
+    let mut sorted = [0.0; Kinks::CAP];
+    let n_cuts = cuts.as_slice().len();
+    for (r, c) in sorted.iter_mut().zip(cuts.as_slice()) {
+        *r = (c - start).rem_euclid(1.0);
+    }
+    sorted[..n_cuts].sort_unstable_by(f64::total_cmp);
+    let mut rel = [0.0; Kinks::CAP + 2];
+    let mut kept = 1;
+    for &c in &sorted[..n_cuts] {
+        if c > rel[kept - 1] + 1e-13 && c < 1.0 - 1e-13 {
+            rel[kept] = c;
+            kept += 1;
+        }
+    }
+    rel[kept] = 1.0;
+    let rel = &rel[..=kept];
     let rot = stroke_plane_rotation(m);
-    let zero = Vector3::zeros();
     let mut acc = SVector::<f64, 6>::zeros();
     let mut total = 0;
     for w in rel.windows(2) {
@@ -257,7 +346,7 @@ pub fn mean_wrench_with(
         let gl = GaussLegendre::cached(n);
         for (x, wt) in gl.nodes.iter().zip(&gl.weights) {
             let s = start + a + (b - a) * x;
-            acc += wrench_with(m, &rot, &pr, &pl, s * period, &zero) * ((b - a) * wt);
+            acc += wrench_at_rest(m, &rot, &pr, &pl, s * period) * ((b - a) * wt);
         }
     }
     if !acc.iter().all(|x| x.is_finite()) {
