@@ -3,9 +3,10 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use flapping_flight::mfi::actuator::{ActuatedHover, Thorax};
+use flapping_flight::mfi::body::flapping_integrator;
 use flapping_flight::mfi::control::{HoverLoop, HoverWeights, design_hover};
 use flapping_flight::mfi::{Morphology, map};
-use flapping_flight::numerics::integrate::{IntegratorOptions, Schedule, flow};
+use flapping_flight::numerics::integrate::{Schedule, flow};
 use nalgebra::SVector;
 use std::hint::black_box;
 
@@ -18,7 +19,7 @@ fn bench(c: &mut Criterion) {
         thorax: Thorax::blowfly(),
     };
     let sched = Schedule::of(&act).unwrap();
-    let o = IntegratorOptions::default();
+    let o = flapping_integrator();
     let mut x0 = SVector::<f64, 12>::zeros();
     x0[7] = 0.05;
     let s0 = act.on_steady_state(0.0, &x0);

@@ -3,9 +3,9 @@
 //! under 100 µs.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use flapping_flight::mfi::body::FlappingBody;
+use flapping_flight::mfi::body::{FlappingBody, flapping_integrator};
 use flapping_flight::mfi::{Morphology, map, wrench::mean_wrench};
-use flapping_flight::numerics::integrate::{IntegratorOptions, Schedule, flow};
+use flapping_flight::numerics::integrate::{Schedule, flow};
 use nalgebra::SVector;
 use std::hint::black_box;
 
@@ -22,7 +22,7 @@ fn benches(c: &mut Criterion) {
         morphology: m,
         v: SVector::zeros(),
     };
-    let o = IntegratorOptions::default();
+    let o = flapping_integrator();
     let sched = Schedule::of(&body).unwrap();
     c.bench_function("one wingbeat, open loop", |b| {
         b.iter(|| {

@@ -1,9 +1,9 @@
 //! Invariants of the flight model over random kinematics and states (fixed seed).
 
 use flapping_flight::mfi::Morphology;
-use flapping_flight::mfi::body::{euler_to_body_rate, rotation, vee};
 use flapping_flight::mfi::aero::{Side, wing_force_at_rest, wing_force_vector};
-use flapping_flight::mfi::kinematics::{WingState, split, wing_state};
+use flapping_flight::mfi::body::{euler_to_body_rate, rotation, vee};
+use flapping_flight::mfi::kinematics::{WingParams, WingState, split, wing_state};
 use flapping_flight::mfi::wrench::{kinks, mean_wrench, mean_wrench_with, wrench_at};
 use nalgebra::{Matrix3, SVector, Vector3};
 use proptest::prelude::*;
@@ -141,6 +141,46 @@ proptest! {
                 let (k1, k2) = j0(k);
                 prop_assert!(k1 > 0.1 || k2 > 0.05, "kink at {k}: {k1} {k2}");
             }
+        }
+    }
+
+    /// The kinks found without sampling (closed-form reversals, the cubic's extrema of ϕ)
+    /// are those a dense scan finds: every sign change of φ̇ and of |ϕ| − π/4 on 20,000
+    /// points, for parameters well outside the unit box (γ up to 10 adds two reversals).
+    #[test]
+    fn kinks_match_a_dense_scan(g in -10.0f64..10.0, b in -4.0f64..4.0, r in -1.0f64..1.0) {
+        let m = Morphology::blowfly();
+        let t = m.period();
+        let p = WingParams { gamma: g, beta: b, rho: r };
+        let mut found = kinks(t, &p);
+        found.sort_by(f64::total_cmp);
+        found.dedup_by(|x, y| (*x - *y).abs() < 1e-12);
+        let n = 20_000;
+        let f = |s: f64| {
+            let w = wing_state(s * t, t, &p);
+            [w.stroke_rate, w.rotation.abs() - std::f64::consts::FRAC_PI_4]
+        };
+        let mut scan = Vec::new();
+        let mut prev = f(0.0);
+        for k in 1..n {
+            let s = k as f64 / n as f64;
+            let cur = f(s);
+            for i in 0..2 {
+                if prev[i] * cur[i] < 0.0 {
+                    scan.push(s);
+                }
+            }
+            prev = cur;
+        }
+        // Each scanned sign change has a found kink within one scan step, and vice versa
+        // (except pairs closer than the scan step, which the scan cannot see).
+        for s in &scan {
+            prop_assert!(found.iter().any(|k| (k - s).abs() <= 1.0 / n as f64), "scan {s} not in {found:?}");
+        }
+        for k in &found {
+            let near = scan.iter().any(|s| (k - s).abs() <= 1.0 / n as f64);
+            let pair = found.iter().any(|j| j != k && (j - k).abs() <= 2.0 / n as f64);
+            prop_assert!(near || pair, "kink {k} not in the scan {scan:?}");
         }
     }
 

@@ -10,7 +10,7 @@
 //! The feedforward (5.30) `V = q(t) + Q(t)v = J(g̈ + (ω₀/Q)ġ + ω₀²g)` with `g = g(v, t)`
 //! makes the kinematics the actuators' steady state `h_T(v, t)` (Lemma 4.4.1).
 
-use super::body::{rigid_body_rhs_with, rotation};
+use super::body::{EulerTrig, rigid_body_rhs_with};
 use super::control::HoverLoop;
 use super::kinematics::{WingParams, WingState, split, wing_accelerations, wing_state};
 use super::morphology::Morphology;
@@ -102,8 +102,8 @@ impl VectorField<20> for ActuatedHover {
     fn eval(&self, t: f64, s: &SVector<f64, 20>) -> SVector<f64, 20> {
         let m: &Morphology = &self.hover.morphology;
         let x = SVector::<f64, 12>::from_fn(|i, _| s[i]);
-        let euler = Vector3::new(x[6], x[7], x[8]);
-        let r = rotation(&euler);
+        let trig = EulerTrig::new(&Vector3::new(x[6], x[7], x[8]));
+        let r = trig.rotation();
         let v_body = r.transpose() * Vector3::new(x[3], x[4], x[5]);
         let right = WingState {
             stroke: s[12],
@@ -118,7 +118,7 @@ impl VectorField<20> for ActuatedHover {
             rotation_rate: s[19],
         };
         let w = wrench_from_states(m, &right, &left, &v_body);
-        let dx = rigid_body_rhs_with(m, &x, &w, &r);
+        let dx = rigid_body_rhs_with(m, &x, &w, &trig, &r);
         let tq = self.torques(t, &x);
         let mut out = SVector::<f64, 20>::zeros();
         out.fixed_rows_mut::<12>(0).copy_from(&dx);

@@ -95,10 +95,10 @@ pub fn wing_axes(
     stroke_sign: f64,
 ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
     let s = side.sign();
-    let (sp, cp) = w.stroke.sin_cos();
+    let (sp, cp) = libm::sincos(w.stroke);
     let e_r = Vector3::new(stroke_sign * sp, s * cp, 0.0);
     let e_phi = Vector3::new(stroke_sign * cp, -s * sp, 0.0);
-    let (sr, cr) = w.rotation.sin_cos();
+    let (sr, cr) = libm::sincos(w.rotation);
     let chord = e_phi * (-sr) + Vector3::new(0.0, 0.0, cr);
     (e_r, e_phi, chord)
 }
@@ -124,10 +124,14 @@ pub fn wing_force_vector(
 /// tangential force is `sign(φ̇) sign(sin ϕ) q C_T U² c`. Same numbers as the general
 /// path (the property test `at_rest_force_is_the_general_force` holds them together),
 /// without its projection, square root and division.
-pub fn wing_force_at_rest(m: &Morphology, side: Side, w: &WingState) -> (Vector3<f64>, Vector3<f64>) {
+pub fn wing_force_at_rest(
+    m: &Morphology,
+    side: Side,
+    w: &WingState,
+) -> (Vector3<f64>, Vector3<f64>) {
     let (sg, k) = (side.sign(), m.stroke_sign);
-    let (sp, cp) = w.stroke.sin_cos();
-    let (sr, cr) = w.rotation.sin_cos();
+    let (sp, cp) = libm::sincos(w.stroke);
+    let (sr, cr) = libm::sincos(w.rotation);
     let r_cp = m.r2_hat * m.wing_length;
     let cop = Vector3::new(k * sp, sg * cp, 0.0) * r_cp;
     let speed = r_cp * w.stroke_rate.abs();
@@ -135,14 +139,19 @@ pub fn wing_force_at_rest(m: &Morphology, side: Side, w: &WingState) -> (Vector3
     let normal = Vector3::new(-sg * cr * cp, k * cr * sp, -k * sg * sr);
     let ks = k * sg;
     let kappa = if -ks * cr >= 0.0 { 1.0 } else { -1.0 };
-    let along_n = q * speed
+    let along_n = q
+        * speed
         * (3.4 * ks * cr * r_cp * w.stroke_rate
             - kappa * m.c_rot() * m.c_hat * m.max_chord() * w.rotation_rate);
     let mut force = normal * along_n;
     // C_T ≠ 0 iff |cos α| = |sin ϕ| ≥ cos 45°; cos 2α' = 2 sin²ϕ − 1.
     if sr * sr >= 0.5 {
         let ct = 0.4 * (2.0 * sr * sr - 1.0).powi(2);
-        let sign = if (w.stroke_rate >= 0.0) == (sr >= 0.0) { 1.0 } else { -1.0 };
+        let sign = if (w.stroke_rate >= 0.0) == (sr >= 0.0) {
+            1.0
+        } else {
+            -1.0
+        };
         let chord = Vector3::new(-sr * k * cp, sr * sg * sp, cr);
         force += chord * (sign * q * ct * speed * speed);
     }

@@ -14,31 +14,93 @@
 use super::morphology::Morphology;
 use super::wrench::wrench_at;
 use crate::model::{PeriodicField, VectorField};
+use crate::numerics::integrate::IntegratorOptions;
+use crate::numerics::periodic_orbit::ShootingOptions;
 use nalgebra::{Matrix3, SVector, Vector3};
+
+/// The sines and cosines of the Euler angles, computed once per right-hand side
+/// and shared by `R`, `W`, `Ẇ` and `W⁻¹`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EulerTrig {
+    sf: f64,
+    cf: f64,
+    st: f64,
+    ct: f64,
+    sp: f64,
+    cp: f64,
+}
+
+impl EulerTrig {
+    pub fn new(euler: &Vector3<f64>) -> Self {
+        let (sf, cf) = libm::sincos(euler[0]);
+        let (st, ct) = libm::sincos(euler[1]);
+        let (sp, cp) = libm::sincos(euler[2]);
+        Self {
+            sf,
+            cf,
+            st,
+            ct,
+            sp,
+            cp,
+        }
+    }
+
+    /// `R(Θ) = R_z(ψ) R_y(θ) R_x(φ)`, (5.2).
+    pub fn rotation(&self) -> Matrix3<f64> {
+        let (sf, cf, st, ct) = (self.sf, self.cf, self.st, self.ct);
+        let (sp, cp) = (self.sp, self.cp);
+        Matrix3::new(
+            ct * cp,
+            sf * st * cp - cf * sp,
+            cf * st * cp + sf * sp,
+            ct * sp,
+            sf * st * sp + cf * cp,
+            cf * st * sp - sf * cp,
+            -st,
+            sf * ct,
+            cf * ct,
+        )
+    }
+
+    /// `W(Θ)` with `ω^b = W Θ̇` (corrected, E6).
+    pub fn body_rate(&self) -> Matrix3<f64> {
+        let Self { sf, cf, st, ct, .. } = *self;
+        Matrix3::new(1.0, 0.0, -st, 0.0, cf, sf * ct, 0.0, -sf, cf * ct)
+    }
+
+    /// `Ẇ(Θ, Θ̇)`.
+    pub fn body_rate_dot(&self, rate: &Vector3<f64>) -> Matrix3<f64> {
+        let Self { sf, cf, st, ct, .. } = *self;
+        let (fd, td) = (rate[0], rate[1]);
+        Matrix3::new(
+            0.0,
+            0.0,
+            -ct * td,
+            0.0,
+            -sf * fd,
+            cf * ct * fd - sf * st * td,
+            0.0,
+            -cf * fd,
+            -sf * ct * fd - cf * st * td,
+        )
+    }
+
+    /// `W(Θ)⁻¹` in closed form (ZYX: singular at `θ = ±π/2`).
+    pub fn euler_rate(&self) -> Matrix3<f64> {
+        let Self { sf, cf, st, ct, .. } = *self;
+        let (tt, sec) = (st / ct, 1.0 / ct);
+        Matrix3::new(1.0, sf * tt, cf * tt, 0.0, cf, -sf, 0.0, sf * sec, cf * sec)
+    }
+}
 
 /// `R(Θ) = R_z(ψ) R_y(θ) R_x(φ)`, as printed in (5.2).
 pub fn rotation(euler: &Vector3<f64>) -> Matrix3<f64> {
-    let (sf, cf) = euler[0].sin_cos();
-    let (st, ct) = euler[1].sin_cos();
-    let (sp, cp) = euler[2].sin_cos();
-    Matrix3::new(
-        ct * cp,
-        sf * st * cp - cf * sp,
-        cf * st * cp + sf * sp,
-        ct * sp,
-        sf * st * sp + cf * cp,
-        cf * st * sp - sf * cp,
-        -st,
-        sf * ct,
-        cf * ct,
-    )
+    EulerTrig::new(euler).rotation()
 }
 
 /// `W(Θ)` with `ω^b = W Θ̇` (corrected).
 pub fn euler_to_body_rate(euler: &Vector3<f64>) -> Matrix3<f64> {
-    let (sf, cf) = euler[0].sin_cos();
-    let (st, ct) = euler[1].sin_cos();
-    Matrix3::new(1.0, 0.0, -st, 0.0, cf, sf * ct, 0.0, -sf, cf * ct)
+    EulerTrig::new(euler).body_rate()
 }
 
 /// `W(Θ)` exactly as printed in (5.2) (with `ψ` where `φ` belongs).
@@ -50,20 +112,7 @@ pub fn euler_to_body_rate_printed(euler: &Vector3<f64>) -> Matrix3<f64> {
 
 /// `Ẇ(Θ, Θ̇)`.
 pub fn euler_to_body_rate_dot(euler: &Vector3<f64>, rate: &Vector3<f64>) -> Matrix3<f64> {
-    let (sf, cf) = euler[0].sin_cos();
-    let (st, ct) = euler[1].sin_cos();
-    let (fd, td) = (rate[0], rate[1]);
-    Matrix3::new(
-        0.0,
-        0.0,
-        -ct * td,
-        0.0,
-        -sf * fd,
-        cf * ct * fd - sf * st * td,
-        0.0,
-        -cf * fd,
-        -sf * ct * fd - cf * st * td,
-    )
+    EulerTrig::new(euler).body_rate_dot(rate)
 }
 
 /// `ω̂ → ω` (the vee map).
@@ -73,10 +122,7 @@ pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
 
 /// `W(Θ)⁻¹` in closed form (ZYX: singular at `θ = ±π/2`).
 pub fn body_rate_to_euler(euler: &Vector3<f64>) -> Matrix3<f64> {
-    let (sf, cf) = euler[0].sin_cos();
-    let (st, ct) = euler[1].sin_cos();
-    let (tt, sec) = (st / ct, 1.0 / ct);
-    Matrix3::new(1.0, sf * tt, cf * tt, 0.0, cf, -sf, 0.0, sf * sec, cf * sec)
+    EulerTrig::new(euler).euler_rate()
 }
 
 /// The 12-state rigid body driven by a body-frame wrench, (5.1).
@@ -85,27 +131,27 @@ pub fn rigid_body_rhs(
     x: &SVector<f64, 12>,
     wrench: &SVector<f64, 6>,
 ) -> SVector<f64, 12> {
-    let euler = Vector3::new(x[6], x[7], x[8]);
-    rigid_body_rhs_with(m, x, wrench, &rotation(&euler))
+    let trig = EulerTrig::new(&Vector3::new(x[6], x[7], x[8]));
+    rigid_body_rhs_with(m, x, wrench, &trig, &trig.rotation())
 }
 
-/// As [`rigid_body_rhs`] with `R(Θ)` already computed.
+/// As [`rigid_body_rhs`] with the Euler trigonometry and `R(Θ)` already computed.
 pub fn rigid_body_rhs_with(
     m: &Morphology,
     x: &SVector<f64, 12>,
     wrench: &SVector<f64, 6>,
+    trig: &EulerTrig,
     r: &Matrix3<f64>,
 ) -> SVector<f64, 12> {
     let vel = Vector3::new(x[3], x[4], x[5]);
-    let euler = Vector3::new(x[6], x[7], x[8]);
     let rate = Vector3::new(x[9], x[10], x[11]);
     let f = Vector3::new(wrench[0], wrench[1], wrench[2]);
     let tau = Vector3::new(wrench[3], wrench[4], wrench[5]);
     let acc =
         -vel * (m.body_damping / m.mass) + Vector3::new(0.0, 0.0, -m.gravity) + r * f / m.mass;
     let inertia = Matrix3::from_diagonal(&Vector3::from(m.inertia));
-    let w = euler_to_body_rate(&euler);
-    let wd = euler_to_body_rate_dot(&euler, &rate);
+    let w = trig.body_rate();
+    let wd = trig.body_rate_dot(&rate);
     let omega = w * rate;
     let rhs = tau - omega.cross(&(inertia * omega)) - inertia * wd * rate;
     // (IW)⁻¹ = W⁻¹ I⁻¹ (I diagonal); W⁻¹ is singular at θ = ±π/2, where the
@@ -115,7 +161,7 @@ pub fn rigid_body_rhs_with(
         rhs[1] / m.inertia[1],
         rhs[2] / m.inertia[2],
     );
-    let ddot = body_rate_to_euler(&euler) * i_inv_rhs;
+    let ddot = trig.euler_rate() * i_inv_rhs;
     let mut out = SVector::<f64, 12>::zeros();
     out.fixed_rows_mut::<3>(0).copy_from(&vel);
     out.fixed_rows_mut::<3>(3).copy_from(&acc);
@@ -133,11 +179,40 @@ pub fn flapping_rhs(
     t: f64,
     x: &SVector<f64, 12>,
 ) -> SVector<f64, 12> {
-    let euler = Vector3::new(x[6], x[7], x[8]);
-    let r = rotation(&euler);
+    let trig = EulerTrig::new(&Vector3::new(x[6], x[7], x[8]));
+    let r = trig.rotation();
     let v_body = r.transpose() * Vector3::new(x[3], x[4], x[5]);
     let w = wrench_at(m, v, t, &v_body);
-    rigid_body_rhs_with(m, x, &w, &r)
+    rigid_body_rhs_with(m, x, &w, &trig, &r)
+}
+
+/// Integrator options for the exact flapping models (5.4), open or closed loop:
+/// Dop853 with `rtol = 1e-8`, `atol = 1e-10`.
+///
+/// Why looser than the crate's default (1e-10, 1e-12): the wing forces have kinks that
+/// move with the body's velocity (3.10) — the corner of `U` at a reversal and the `C_T`
+/// switch — which no fixed schedule can place, so the global error of a wingbeat
+/// plateaus (near 1e-6 of the state) whatever the tolerance. Tightening from 1e-8 to
+/// 1e-10 costs 805 instead of 477 evaluations per wingbeat and gains less than a factor
+/// 10 in accuracy, where a smooth problem would gain ~100: `eq-5.4/integrator-plateau`
+/// measures both and fails if the plateau goes away.
+pub fn flapping_integrator() -> IntegratorOptions {
+    IntegratorOptions {
+        rtol: 1e-8,
+        atol: 1e-10,
+        ..IntegratorOptions::default()
+    }
+}
+
+/// Shooting options for the exact flapping models: [`flapping_integrator`] and a
+/// fixed-point tolerance of 1e-7, ten times above its `rtol` (the period map is
+/// resolved no better than that).
+pub fn flapping_shooting() -> ShootingOptions {
+    ShootingOptions {
+        tol: 1e-7,
+        integrator: flapping_integrator(),
+        ..ShootingOptions::default()
+    }
 }
 
 /// The open-loop flapping insect: instantaneous wing forces (with the body's velocity,

@@ -67,7 +67,7 @@ pub struct Basis {
 /// `sin 2πs = 2ab`, `cos 2πs = 1 − 2a²`, `g_γ = (π/15)a³`, `ġ_γ = (π/15)(3π/T)a²b`.
 pub fn basis(t: f64, period: f64) -> Basis {
     let s = phase(t / period);
-    let (a, b) = (PI * s).sin_cos();
+    let (a, b) = libm::sincos(PI * s);
     let k = PI / 15.0;
     Basis {
         sn: 2.0 * a * b,
@@ -101,7 +101,7 @@ fn phase(s: f64) -> f64 {
 
 /// `(sin πs, cos πs)` at `s = frac(s)`: what [`jet_from`] shares between wings.
 pub(crate) fn half_turn(s: f64) -> (f64, f64) {
-    (PI * phase(s)).sin_cos()
+    libm::sincos(PI * phase(s))
 }
 
 /// [`Jet`] of a wing at phase `s`, period `T`.

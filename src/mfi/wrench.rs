@@ -2,7 +2,7 @@
 //! transform, and its mean over one wingbeat, eq. (5.7).
 
 use super::aero::{Side, wing_force_at_rest, wing_force_vector};
-use super::kinematics::{WingParams, basis, half_turn, jet, jet_from, split, wing_state_at};
+use super::kinematics::{WingParams, basis, jet, split, wing_state_at};
 use super::morphology::Morphology;
 use crate::error::NumericsError;
 use crate::numerics::quadrature::GaussLegendre;
@@ -39,52 +39,51 @@ fn wrench_of(
     t: f64,
     v_body: &Vector3<f64>,
 ) -> SVector<f64, 6> {
-    wrench_with(m, &stroke_plane_rotation(m), pr, pl, t, v_body)
-}
-
-fn wrench_with(
-    m: &Morphology,
-    rot: &Matrix3<f64>,
-    pr: &WingParams,
-    pl: &WingParams,
-    t: f64,
-    v_body: &Vector3<f64>,
-) -> SVector<f64, 6> {
-    let origin = Vector3::from(m.stroke_plane_origin);
+    let rot = stroke_plane_rotation(m);
     let v_sp = rot.transpose() * v_body;
-    let period = m.period();
-    let mut f = Vector3::zeros();
-    let mut tau = Vector3::zeros();
-    let b = basis(t, period);
-    for (side, p) in [(Side::Right, pr), (Side::Left, pl)] {
-        let w = wing_state_at(&b, p);
-        let (force, cop) = wing_force_vector(m, side, &w, &v_sp);
-        let fb = rot * force;
-        f += fb;
-        tau += (origin + rot * cop).cross(&fb);
+    let b = basis(t, m.period());
+    let (wr, wl) = (wing_state_at(&b, pr), wing_state_at(&b, pl));
+    let stroke_plane = stroke_plane_wrench([
+        wing_force_vector(m, Side::Right, &wr, &v_sp),
+        wing_force_vector(m, Side::Left, &wl, &v_sp),
+    ]);
+    to_body(m, &rot, &stroke_plane)
+}
+
+/// The wrench of both wings about the hinge origin, stroke-plane frame:
+/// `(Σ f, Σ cop × f)` from each wing's (force, centre of pressure).
+fn stroke_plane_wrench(wings: [(Vector3<f64>, Vector3<f64>); 2]) -> SVector<f64, 6> {
+    let mut out = SVector::<f64, 6>::zeros();
+    for (f, cop) in wings {
+        let tau = cop.cross(&f);
+        out += SVector::<f64, 6>::new(f[0], f[1], f[2], tau[0], tau[1], tau[2]);
     }
+    out
+}
+
+/// Stroke-plane wrench about the hinge → body wrench about the centre of mass:
+/// `f_b = R f`, `τ_b = p_cb × R f + R τ` (the fixed transform of §3.3.2). Linear, so a
+/// mean over the wingbeat may be taken before it.
+fn to_body(m: &Morphology, rot: &Matrix3<f64>, w: &SVector<f64, 6>) -> SVector<f64, 6> {
+    let origin = Vector3::from(m.stroke_plane_origin);
+    let f = rot * Vector3::new(w[0], w[1], w[2]);
+    let tau = origin.cross(&f) + rot * Vector3::new(w[3], w[4], w[5]);
     SVector::<f64, 6>::new(f[0], f[1], f[2], tau[0], tau[1], tau[2])
 }
 
-/// [`wrench_with`] with the body at rest, by [`wing_force_at_rest`]: the mean wrench's integrand.
-fn wrench_at_rest(
+/// The stroke-plane wrench about the hinge with the body at rest, by
+/// [`wing_force_at_rest`]: the mean wrench's integrand, before [`to_body`].
+fn stroke_plane_wrench_at_rest(
     m: &Morphology,
-    rot: &Matrix3<f64>,
     pr: &WingParams,
     pl: &WingParams,
     t: f64,
 ) -> SVector<f64, 6> {
-    let origin = Vector3::from(m.stroke_plane_origin);
     let b = basis(t, m.period());
-    let mut f = Vector3::zeros();
-    let mut tau = Vector3::zeros();
-    for (side, p) in [(Side::Right, pr), (Side::Left, pl)] {
-        let (force, cop) = wing_force_at_rest(m, side, &wing_state_at(&b, p));
-        let fb = rot * force;
-        f += fb;
-        tau += (origin + rot * cop).cross(&fb);
-    }
-    SVector::<f64, 6>::new(f[0], f[1], f[2], tau[0], tau[1], tau[2])
+    stroke_plane_wrench([
+        wing_force_at_rest(m, Side::Right, &wing_state_at(&b, pr)),
+        wing_force_at_rest(m, Side::Left, &wing_state_at(&b, pl)),
+    ])
 }
 
 /// The wrench from the wings' actual angles and rates (right, left), e.g. as the
@@ -96,17 +95,12 @@ pub fn wrench_from_states(
     v_body: &Vector3<f64>,
 ) -> SVector<f64, 6> {
     let rot = stroke_plane_rotation(m);
-    let origin = Vector3::from(m.stroke_plane_origin);
     let v_sp = rot.transpose() * v_body;
-    let mut f = Vector3::zeros();
-    let mut tau = Vector3::zeros();
-    for (side, w) in [(Side::Right, right), (Side::Left, left)] {
-        let (force, cop) = wing_force_vector(m, side, w, &v_sp);
-        let fb = rot * force;
-        f += fb;
-        tau += (origin + rot * cop).cross(&fb);
-    }
-    SVector::<f64, 6>::new(f[0], f[1], f[2], tau[0], tau[1], tau[2])
+    let stroke_plane = stroke_plane_wrench([
+        wing_force_vector(m, Side::Right, right, &v_sp),
+        wing_force_vector(m, Side::Left, left, &v_sp),
+    ]);
+    to_body(m, &rot, &stroke_plane)
 }
 
 /// Phases in (0, 1) where the integrand has a kink, for one wing: stroke reversals
@@ -118,16 +112,20 @@ pub fn wrench_from_states(
 /// it and `C_T = 0` near it, so it is not cut (the quadrature's refinement check and
 /// `kinks_are_where_the_integrand_bends` in the tests show it).
 ///
-/// One pass of 48 samples brackets the sign changes of `φ̇` and `ϕ̇`; each is refined
-/// by Newton's method with the analytic derivative, safeguarded by bisection. The
-/// `|ϕ| = π/4` crossings are then sought between consecutive extrema of `ϕ` (where
-/// `ϕ` is monotone, so each has at most one), which also finds the close pairs that a
-/// nearly tangent excursion past 45° makes and plain sampling would miss.
+/// No sampling: with `a = sin πs`, `u = cos πs` (monotone in `s` on `[0, 1]`),
+/// - `φ̇ = (π²/T) a u (γa/5 − 4/3)`: reversals at `s = 1/2`, and at `a = 20/(3γ)` when
+///   `γ > 20/3` (far outside the unit box);
+/// - `ϕ̇ = (π²/T) P(u)`, `P(u) = u² − 1/2 + (β/5)(u − u³)`: a cubic, whose roots in
+///   `(−1, 1)` are bracketed between its critical points (closed form) and refined in
+///   `s` by Newton's method with the analytic derivative, safeguarded by bisection;
+/// - the `|ϕ| = π/4` crossings are sought between consecutive extrema of `ϕ` (the roots
+///   of `ϕ̇`, where `ϕ` is monotone, so each has at most one), which also finds the close
+///   pairs a nearly tangent excursion past 45° makes.
 pub fn kinks(period: f64, p: &WingParams) -> Vec<f64> {
     kinks_of(period, std::slice::from_ref(p))
 }
 
-/// [`kinks`] of several wings at once (sharing the sampled trigonometry).
+/// [`kinks`] of several wings at once.
 pub fn kinks_of(period: f64, wings: &[WingParams]) -> Vec<f64> {
     let mut out = Kinks::default();
     kinks_into(period, wings, &mut out);
@@ -154,9 +152,9 @@ impl Default for Kinks {
 }
 
 impl Kinks {
-    /// Room for far more than the kinematics of (5.8)–(5.13) can make (`φ̇` and `ϕ̇`
-    /// are low-degree polynomials in `sin πs`, `cos πs`: a handful of roots per wing);
-    /// a root beyond it sets `overflow`.
+    /// Room for twice what the kinematics of (5.8)–(5.13) can make: per wing at most 3
+    /// reversals and 8 crossings of ±45° (ϕ has at most 4 monotone pieces, the cubic's
+    /// 3 roots); a root beyond it sets `overflow`.
     const CAP: usize = 48;
 
     pub(crate) fn push(&mut self, s: f64) {
@@ -173,44 +171,18 @@ impl Kinks {
     }
 }
 
-/// Appends the kinks of the wings (at most two) to `out`.
+/// Appends the kinks of the wings to `out`.
 pub(crate) fn kinks_into(period: f64, wings: &[WingParams], out: &mut Kinks) {
-    const N: usize = 48;
-    let mut extrema = [Kinks::default(); 2];
-    let mut prev = [(0.0, 0.0); 2];
-    for (j, p) in wings.iter().take(2).enumerate() {
-        extrema[j].push(0.0);
-        let j0 = jet_from((0.0, 1.0), period, p);
-        prev[j] = (j0.stroke_rate.0, j0.rotation_rate.0);
-    }
-    let mut a = 0.0;
-    for k in 1..=N {
-        let b = k as f64 / N as f64;
-        let trig = half_turn(b);
-        for (j, p) in wings.iter().take(2).enumerate() {
-            let jb = jet_from(trig, period, p);
-            let (fa_s, fa_r) = prev[j];
-            let (fb_s, fb_r) = (jb.stroke_rate.0, jb.rotation_rate.0);
-            if fa_s * fb_s < 0.0 {
-                out.push(newton_in(|s| jet(s, period, p).stroke_rate, a, b, fa_s));
-            } else if fb_s == 0.0 && k < N {
-                out.push(b);
-            }
-            if fa_r * fb_r < 0.0 {
-                extrema[j].push(newton_in(|s| jet(s, period, p).rotation_rate, a, b, fa_r));
-            } else if fb_r == 0.0 && k < N {
-                extrema[j].push(b);
-            }
-            prev[j] = (fb_s, fb_r);
+    for p in wings {
+        // Reversals: the zeros of φ̇ ∝ a·u·(γa/5 − 4/3) inside (0, 1).
+        out.push(0.5);
+        if p.gamma > 20.0 / 3.0 {
+            let s1 = (20.0 / (3.0 * p.gamma)).asin() / PI;
+            out.push(s1);
+            out.push(1.0 - s1);
         }
-        a = b;
-    }
-    for (j, p) in wings.iter().take(2).enumerate() {
-        extrema[j].push(1.0);
-        if extrema[j].overflow {
-            out.overflow = true;
-        }
-        let ex = extrema[j].as_slice();
+        let extrema = rotation_extrema(period, p);
+        let ex = extrema.as_slice();
         let mut phi_lo = jet(ex[0], period, p).rotation.0;
         for w in ex.windows(2) {
             let (lo, hi) = (w[0], w[1]);
@@ -228,9 +200,56 @@ pub(crate) fn kinks_into(period: f64, wings: &[WingParams], out: &mut Kinks) {
             phi_lo = phi_hi;
         }
     }
-    if wings.len() > 2 {
-        kinks_into(period, &wings[2..], out);
+}
+
+/// `0`, the zeros of `ϕ̇` in `(0, 1)` in increasing order, and `1`.
+///
+/// `ϕ̇ = (π²/T) P(cos πs)` with `P(u) = −c u³ + u² + c u − 1/2`, `c = β/5`;
+/// `P(±1) = 1/2 > 0`. `P′(u) = −3c u² + 2u + c` has the real roots
+/// `(1 ∓ √(1 + 3c²))/(3c)` (or `0` when `c = 0`), which split `[−1, 1]` into pieces
+/// where `P` is monotone: each holds at most one zero.
+fn rotation_extrema(period: f64, p: &WingParams) -> Kinks {
+    let c = p.beta / 5.0;
+    let poly = |u: f64| ((-c * u + 1.0) * u + c) * u - 0.5;
+    // Critical points in (−1, 1), in decreasing u (increasing s).
+    let mut cuts = [1.0, 1.0, 1.0, -1.0];
+    let mut n = 1;
+    let crit = if c == 0.0 {
+        [0.0, f64::NAN]
+    } else {
+        let r = (1.0 + 3.0 * c * c).sqrt();
+        // The root 1 − r is computed as −3c²/(1 + r) to avoid cancellation.
+        let (u1, u2) = ((1.0 + r) / (3.0 * c), -c / (1.0 + r));
+        if u1 > u2 { [u1, u2] } else { [u2, u1] }
+    };
+    for u in crit {
+        if u > -1.0 && u < 1.0 {
+            cuts[n] = u;
+            n += 1;
+        }
     }
+    cuts[n] = -1.0;
+    let mut out = Kinks::default();
+    out.push(0.0);
+    let s_of = |u: f64| u.clamp(-1.0, 1.0).acos() / PI;
+    for w in cuts[..=n].windows(2) {
+        let (u_hi, u_lo) = (w[0], w[1]);
+        let (p_hi, p_lo) = (poly(u_hi), poly(u_lo));
+        if p_hi * p_lo < 0.0 {
+            // In s, the bracket runs from u_hi (smaller s) to u_lo; ϕ̇ has P's signs.
+            let (a, b) = (s_of(u_hi), s_of(u_lo));
+            let fa = jet(a, period, p).rotation_rate.0;
+            let root = if fa * p_hi > 0.0 {
+                newton_in(|s| jet(s, period, p).rotation_rate, a, b, fa)
+            } else {
+                // The end sits on the root to round-off.
+                a
+            };
+            out.push(root);
+        }
+    }
+    out.push(1.0);
+    out
 }
 
 /// The root of `f` (value, derivative) in `[a, b]`, where `f` changes sign and `f(a) = fa`:
@@ -336,7 +355,6 @@ pub fn mean_wrench_with(
     }
     rel[kept] = 1.0;
     let rel = &rel[..=kept];
-    let rot = stroke_plane_rotation(m);
     let mut acc = SVector::<f64, 6>::zeros();
     let mut total = 0;
     for w in rel.windows(2) {
@@ -346,9 +364,10 @@ pub fn mean_wrench_with(
         let gl = GaussLegendre::cached(n);
         for (x, wt) in gl.nodes.iter().zip(&gl.weights) {
             let s = start + a + (b - a) * x;
-            acc += wrench_at_rest(m, &rot, &pr, &pl, s * period) * ((b - a) * wt);
+            acc += stroke_plane_wrench_at_rest(m, &pr, &pl, s * period) * ((b - a) * wt);
         }
     }
+    let acc = to_body(m, &stroke_plane_rotation(m), &acc);
     if !acc.iter().all(|x| x.is_finite()) {
         return Err(NumericsError::InvalidArgument {
             name: "mean wrench",

@@ -7,7 +7,7 @@
 
 use crate::error::Error;
 use crate::evidence::Evidence;
-use crate::mfi::body::AveragedBody;
+use crate::mfi::body::{AveragedBody, flapping_integrator, flapping_shooting};
 use crate::mfi::control::{
     HoverLoop, HoverWeights, controllability_rank, design_hover, hover_linearization,
 };
@@ -15,8 +15,8 @@ use crate::mfi::map::{SEED, fit_map};
 use crate::mfi::morphology::Morphology;
 use crate::mfi::wrench::mean_wrench;
 use crate::model::VectorField;
-use crate::numerics::integrate::{IntegratorOptions, Schedule, flow};
-use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
+use crate::numerics::integrate::{Schedule, flow};
+use crate::numerics::periodic_orbit::find_periodic_orbit;
 use nalgebra::{SVector, Vector3};
 
 /// The perturbed starts of the hover tests: position offsets of a few mm, attitude of several degrees.
@@ -81,7 +81,7 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
     for f in freqs {
         let (m, d) = hover_design_at(f)?;
         let lp = HoverLoop::new(m, d.k);
-        let o = find_periodic_orbit(&lp, &SVector::zeros(), &ShootingOptions::default())?;
+        let o = find_periodic_orbit(&lp, &SVector::zeros(), &flapping_shooting())?;
         let mean = o.mean();
         periods.push(1.0 / f);
         sup.push(o.amplitude());
@@ -124,7 +124,7 @@ fn holds_hover(f: f64) -> Result<(bool, f64, f64), Error> {
     let (m, d) = hover_design_at(f)?;
     let ratio = 2.0 * std::f64::consts::PI * f / d.bandwidth();
     let lp = HoverLoop::new(m, d.k);
-    let o = IntegratorOptions::default();
+    let o = flapping_integrator();
     let sched = Schedule::of(&lp)?;
     let mut x = SVector::<f64, 12>::zeros();
     x[7] = 3f64.to_radians();
@@ -206,13 +206,13 @@ pub fn thorax_hover() -> Result<Evidence, Error> {
         let d = design_hover(&m, &fit.w, &w)?;
         let hover = HoverLoop::new(m, d.k);
         let act = ActuatedHover { hover, thorax };
-        let free = find_periodic_orbit(&hover, &SVector::zeros(), &ShootingOptions::default())?;
+        let free = find_periodic_orbit(&hover, &SVector::zeros(), &flapping_shooting())?;
         // Settle for 2 s from a perturbed start, then shoot.
         let mut x0 = SVector::<f64, 12>::zeros();
         x0[0] = 3e-3;
         x0[7] = 5f64.to_radians();
         let mut st = act.on_steady_state(0.0, &x0);
-        let o = IntegratorOptions::default();
+        let o = flapping_integrator();
         let sched = Schedule::of(&act)?;
         let mut tmax = 0.0f64;
         for k in 0..300 {
@@ -223,7 +223,7 @@ pub fn thorax_hover() -> Result<Evidence, Error> {
                 tmax = tmax.max(q.abs());
             }
         }
-        let orbit = find_periodic_orbit(&act, &st, &ShootingOptions::default())?;
+        let orbit = find_periodic_orbit(&act, &st, &flapping_shooting())?;
         let tag = format!("bandwidth {:.0} rad/s", d.bandwidth());
         let mean = orbit.mean();
         e = e
@@ -282,7 +282,7 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
         heading: target,
         ..HoverLoop::new(m, d.k)
     };
-    let o = IntegratorOptions::default();
+    let o = flapping_integrator();
     let sched = Schedule::of(&lp)?;
     let mut x = SVector::<f64, 12>::zeros();
     let mut vmax = 0.0f64;
@@ -298,7 +298,7 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
             t90 = t1;
         }
     }
-    let orbit = find_periodic_orbit(&lp, &x, &ShootingOptions::default())?;
+    let orbit = find_periodic_orbit(&lp, &x, &flapping_shooting())?;
     let mean = orbit.mean();
     Ok(Evidence::new(
         "sec-5.2/yaw-on-the-spot",
@@ -383,7 +383,7 @@ pub fn cruise() -> Result<Vec<Evidence>, Error> {
             trim,
             k,
         };
-        let o = IntegratorOptions::default();
+        let o = flapping_integrator();
         let sched = Schedule::of(&lp)?;
         let mut z = SVector::<f64, 9>::zeros();
         let mut peak = 0.0f64;
@@ -392,7 +392,7 @@ pub fn cruise() -> Result<Vec<Evidence>, Error> {
             z = flow(&lp, &sched, t0, &z, t1, &o)?;
             peak = peak.max(lp.unclipped_command(&z).amax());
         }
-        let orbit = find_periodic_orbit(&lp, &z, &ShootingOptions::default())?;
+        let orbit = find_periodic_orbit(&lp, &z, &flapping_shooting())?;
         let mean = orbit.mean();
         let tag = format!("v*=({vx}, {vz})");
         e = e
@@ -433,7 +433,7 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
     let design = design_hover(&m, &fit.w, &weights)?;
     let wingbeat = 2.0 * std::f64::consts::PI * m.wingbeat_frequency;
     let lp = HoverLoop::new(m, design.k);
-    let o = IntegratorOptions::default();
+    let o = flapping_integrator();
     let sched = Schedule::of(&lp)?;
     let period = m.period();
     let (mut vmax, mut final_err) = (0.0f64, 0.0f64);
@@ -478,7 +478,7 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
         .reading("Bryson weights: 1 cm, 0.1 m/s, 20°, 10 rad/s, |v| ≤ 0.5; v = −K_h x updated continuously"),
     );
     // The periodic orbit near hover.
-    let sh = ShootingOptions::default();
+    let sh = flapping_shooting();
     let orbit = find_periodic_orbit(&lp, &finals[0], &sh)?;
     let mean = orbit.mean();
     let spread = finals[1..]
@@ -498,7 +498,7 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
     .figure("z ripple, m", orbit.ripple(2))
     .figure("mean position offset |p̄|, m", Vector3::new(mean[0], mean[1], mean[2]).norm())
     .figure("mean pitch offset, deg", mean[7].to_degrees())
-    .figure_with_floor("max distance between orbits from the three starts", spread, 1e-8)
+    .figure_with_floor("max distance between orbits from the three starts", spread, 1e-6)
     .figure("max |p| after 2 s over the starts, m", final_err)
     .figure("max |p − p̄_averaged| over the first 0.4 s, m", dist);
     e = e
@@ -513,9 +513,9 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
             orbit.ripple(7).to_degrees() < 1.0,
         )
         .require(
-            "one orbit from all starts (to 1e-8)",
-            "uniqueness, shooting tol 1e-10",
-            spread <= 1e-8,
+            "one orbit from all starts (to 2·tol·(1 + ‖x‖∞)/(1 − ρ))",
+            "uniqueness: a fixed point with residual r of a map contracting by ρ is within r/(1 − ρ) of the true one; shooting tol 1e-7",
+            spread <= 2.0 * sh.tol * (1.0 + orbit.x0.amax()) / (1.0 - orbit.spectral_radius()),
         )
         .require(
             "orbit within 1 mm and 1° of hover on average",

@@ -10,7 +10,8 @@ use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::mfi::aero::{Side, c_n, c_t, wing_axes, wing_force};
 use crate::mfi::body::{
-    AveragedBody, FlappingBody, euler_to_body_rate, euler_to_body_rate_printed, rotation, vee,
+    AveragedBody, FlappingBody, euler_to_body_rate, euler_to_body_rate_printed,
+    flapping_integrator, rotation, vee,
 };
 use crate::mfi::kinematics::{WingParams, wing_state};
 use crate::mfi::map::{
@@ -455,7 +456,7 @@ pub fn open_loop() -> Result<Evidence, Error> {
         morphology: m,
         mean_wrench: mean_wrench(&m, &v)?.wrench,
     };
-    let o = IntegratorOptions::default();
+    let o = flapping_integrator();
     let beats = 15.0;
     let times: Vec<f64> = (0..=(beats as usize * 64))
         .map(|k| k as f64 * m.period() / 64.0)
@@ -488,6 +489,86 @@ pub fn open_loop() -> Result<Evidence, Error> {
     .require("the averaged state stays at 0 to 1e-9", "hover is an equilibrium of (5.6) at v = 0", avg_drift <= 1e-9)
     .require("the exact state moves by > 1e-6 m", "the wing forces are periodic, not constant", drift > 1e-6 && ripple_z > 0.0)
     .reading("instantaneous wing forces include the body's velocity (3.10); body at rest, level, at t = 0"))
+}
+
+/// Why the exact flapping models integrate at `rtol = 1e-8` ([`flapping_integrator`]):
+/// one wingbeat of the open loop from rest, and one of the hover loop from a
+/// perturbed start, against a reference at `rtol = 1e-13`.
+pub fn integrator_plateau() -> Result<Evidence, Error> {
+    use crate::mfi::control::{HoverLoop, HoverWeights, design_hover};
+    use crate::numerics::integrate::flow;
+    let m = Morphology::blowfly();
+    let open = FlappingBody {
+        morphology: m,
+        v: SVector::zeros(),
+    };
+    let fit = fit_map(&m, 200, SEED)?;
+    let design = design_hover(&m, &fit.w, &HoverWeights::default())?;
+    let hover = HoverLoop::new(m, design.k);
+    let mut x_pert = SVector::<f64, 12>::zeros();
+    x_pert[0] = 2e-3;
+    x_pert[7] = 5f64.to_radians();
+    let reference = IntegratorOptions {
+        rtol: 1e-13,
+        atol: 1e-16,
+        ..IntegratorOptions::default()
+    };
+    let tight = IntegratorOptions::default();
+    let used = flapping_integrator();
+    let mut e = Evidence::new(
+        "eq-5.4/integrator-plateau",
+        "the exact flapping model's global error over a wingbeat plateaus: the kinks that move with the body's velocity (3.10) limit it, so the flapping models integrate at rtol 1e-8 instead of 1e-10",
+    );
+    let mut worst_ratio = 0.0f64;
+    let mut worst_used = 0.0f64;
+    let runs: [(
+        &str,
+        &dyn Fn(&IntegratorOptions) -> Result<SVector<f64, 12>, Error>,
+    ); 2] = [
+        ("open loop from rest", &|o| {
+            Ok(flow(
+                &open,
+                &Schedule::of(&open)?,
+                0.0,
+                &SVector::zeros(),
+                m.period(),
+                o,
+            )?)
+        }),
+        ("hover loop, 2 mm / 5° start", &|o| {
+            Ok(flow(
+                &hover,
+                &Schedule::of(&hover)?,
+                0.0,
+                &x_pert,
+                m.period(),
+                o,
+            )?)
+        }),
+    ];
+    for (name, run) in runs {
+        let x_ref = run(&reference)?;
+        let scale = x_ref.amax().max(1e-30);
+        let err_tight = (run(&tight)? - x_ref).amax() / scale;
+        let err_used = (run(&used)? - x_ref).amax() / scale;
+        worst_ratio = worst_ratio.max(err_used / err_tight.max(1e-300));
+        worst_used = worst_used.max(err_used);
+        e = e
+            .figure(&format!("relative error, rtol 1e-10 ({name})"), err_tight)
+            .figure(&format!("relative error, rtol 1e-8 ({name})"), err_used);
+    }
+    Ok(e
+        .require(
+            "100× looser tolerance costs < 10× in error",
+            "a smooth problem's global error scales with the tolerance (~100×); less means the kinks, not the tolerance, set the error",
+            worst_ratio < 10.0,
+        )
+        .require(
+            "relative error ≤ 1e-5 per wingbeat at rtol 1e-8",
+            "far below the O(T) effects measured (ripples ~1e-2 of the state)",
+            worst_used <= 1e-5,
+        )
+        .reading("error in the sup norm of the state after one wingbeat, relative to the state's largest component; reference Dop853 at rtol 1e-13, atol 1e-16"))
 }
 
 impl FlappingBody {
@@ -584,5 +665,6 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
     out.push(sensitivity()?);
     out.push(accelerations()?);
     out.push(open_loop()?);
+    out.push(integrator_plateau()?);
     Ok(out)
 }
