@@ -36,7 +36,8 @@ enum Command {
     List,
     /// Write the data behind a thesis figure as CSV (e.g. `figure 5.3 --out fig53.csv`).
     Figure {
-        /// Figure number: 5.3 (predicted vs exact mean wrench, 200 samples).
+        /// Figure number: 5.3 (predicted vs exact mean wrench, 200 samples) or 5.9 (the
+        /// PWM wing's map (5.52), fitted and printed, vs exact).
         number: String,
         #[arg(long, value_name = "FILE")]
         out: std::path::PathBuf,
@@ -138,6 +139,36 @@ fn figure(number: &str) -> Result<String, String> {
             }
             Ok(s)
         }
-        other => Err(format!("no data for figure `{other}` (available: 5.3)")),
+        "5.9" => {
+            use flapping_flight::mfi::pwm::{PwmInsect, fit_pwm_map, printed_map};
+            let ins = PwmInsect::blowfly().map_err(|e| e.to_string())?;
+            let fit = fit_pwm_map(&ins, 200, map::SEED).map_err(|e| e.to_string())?;
+            let printed = printed_map();
+            let mut s = String::from("sample,component,predicted_fitted,predicted_printed,exact\n");
+            let names = [
+                "f_x/f0",
+                "f_y/f0",
+                "f_z/f0",
+                "tau_x/tau0",
+                "tau_y/tau0",
+                "tau_z/tau0",
+            ];
+            for (k, (dv, exact, pred)) in fit.samples.iter().enumerate() {
+                let (e, p) = (ins.normalize(exact), ins.normalize(pred));
+                // (5.52) as printed: w₀ = (0, 0, 1, 0, 0, 0) in units, plus W(v − v₀).
+                let q = printed * dv
+                    + nalgebra::SVector::<f64, 6>::from([0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
+                for i in 0..6 {
+                    s.push_str(&format!(
+                        "{k},{},{:.6e},{:.6e},{:.6e}\n",
+                        names[i], p[i], q[i], e[i]
+                    ));
+                }
+            }
+            Ok(s)
+        }
+        other => Err(format!(
+            "no data for figure `{other}` (available: 5.3, 5.9)"
+        )),
     }
 }

@@ -95,3 +95,22 @@ fn figure_5_3_writes_the_scatter_as_csv() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
 }
+
+#[test]
+fn figure_5_9_writes_the_pwm_scatter_as_csv() {
+    let path = std::env::temp_dir().join(format!("ff-fig59-{}.csv", std::process::id()));
+    let out = bin()
+        .args(["figure", "5.9", "--out"])
+        .arg(&path)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(text.lines().count(), 1 + 200 * 6);
+    assert!(text.starts_with("sample,component,predicted_fitted,predicted_printed,exact"));
+    let _ = std::fs::remove_file(&path);
+}

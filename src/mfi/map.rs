@@ -43,6 +43,12 @@ pub fn fit_map_on(m: &Morphology, vs: &[SVector<f64, 6>]) -> Result<MapFit, Erro
     for v in vs {
         ws.push(mean_wrench(m, v)?.wrench);
     }
+    fit_pairs(vs, &ws)
+}
+
+/// The affine least-squares fit `w ≈ w₀ + W v` of given pairs `(v, w)`, with its quality.
+/// A rank-deficient design is an error.
+pub fn fit_pairs(vs: &[SVector<f64, 6>], ws: &[SVector<f64, 6>]) -> Result<MapFit, Error> {
     let xs = DMatrix::from_fn(vs.len(), 6, |i, j| vs[i][j]);
     let ys = DMatrix::from_fn(vs.len(), 6, |i, j| ws[i][j]);
     let fit = fit_affine(&xs, &ys)?;
@@ -50,7 +56,7 @@ pub fn fit_map_on(m: &Morphology, vs: &[SVector<f64, 6>]) -> Result<MapFit, Erro
     let w = SMatrix::<f64, 6, 6>::from_fn(|i, j| fit.gain[(i, j)]);
     let samples = vs
         .iter()
-        .zip(&ws)
+        .zip(ws)
         .map(|(v, e)| (*v, *e, w0 + w * v))
         .collect();
     let mut r2 = [0.0; 6];

@@ -36,6 +36,34 @@ pub struct Sawtooth {
     pub arm: f64,
 }
 
+/// The wrench (5.36)–(5.37) of two 1-DOF wings at α = 45° from their `(φ, φ̇)` (left,
+/// right), force constant `A` (5.35) and arm `r̂₂R`; the right wing's `cos φ_r` mended (E12).
+/// Shared by the sawtooth wing and the PWM-driven wing (§5.4.2).
+pub fn one_dof_wrench(
+    a: f64,
+    arm: f64,
+    (pl, dl): (f64, f64),
+    (pr, dr): (f64, f64),
+) -> SVector<f64, 6> {
+    let (ql, qr) = (dl.abs() * dl, dr.abs() * dr);
+    let (sl, cl) = libm::sincos(pl);
+    let (sr, cr) = libm::sincos(pr);
+    let f = [-ql * cl - qr * cr, ql * sl - qr * sr, dl * dl + dr * dr];
+    let tau = [
+        dl * dl * cl - dr * dr * cr,
+        -dl * dl * sl - dr * dr * sr,
+        ql - qr,
+    ];
+    SVector::<f64, 6>::new(
+        a * f[0],
+        a * f[1],
+        a * f[2],
+        a * arm * tau[0],
+        a * arm * tau[1],
+        a * arm * tau[2],
+    )
+}
+
 /// `sin x / x`, 1 at 0.
 pub fn sinc(x: f64) -> f64 {
     if x.abs() < 1e-8 {
@@ -80,27 +108,11 @@ impl Sawtooth {
 
     /// The instantaneous wrench (5.36)–(5.37), right wing's `cos φ_r` mended.
     pub fn wrench(&self, left: &SawParams, right: &SawParams, t: f64) -> SVector<f64, 6> {
-        let (pl, dl) = self.stroke(left, t);
-        let (pr, dr) = self.stroke(right, t);
-        let a = self.force_constant;
-        let (ql, qr) = (dl.abs() * dl, dr.abs() * dr);
-        let f = [
-            -ql * pl.cos() - qr * pr.cos(),
-            ql * pl.sin() - qr * pr.sin(),
-            dl * dl + dr * dr,
-        ];
-        let tau = [
-            dl * dl * pl.cos() - dr * dr * pr.cos(),
-            -dl * dl * pl.sin() - dr * dr * pr.sin(),
-            ql - qr,
-        ];
-        SVector::<f64, 6>::new(
-            a * f[0],
-            a * f[1],
-            a * f[2],
-            a * self.arm * tau[0],
-            a * self.arm * tau[1],
-            a * self.arm * tau[2],
+        one_dof_wrench(
+            self.force_constant,
+            self.arm,
+            self.stroke(left, t),
+            self.stroke(right, t),
         )
     }
 

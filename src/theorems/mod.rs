@@ -21,6 +21,7 @@ pub mod flight_control;
 pub mod generic;
 pub mod lemma_4_2_1;
 pub mod mfi_model;
+pub mod pwm;
 pub mod sawtooth;
 pub mod thm_4_3_1;
 pub mod thm_4_4_1;
@@ -83,6 +84,10 @@ pub fn chapter5() -> Vec<Group> {
         Group {
             name: "Sawtooth wing (section 5.4.1)",
             run: sawtooth::checks,
+        },
+        Group {
+            name: "PWM-driven wing (section 5.4.2)",
+            run: pwm::checks,
         },
     ]
 }

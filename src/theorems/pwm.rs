@@ -1,0 +1,315 @@
+//! §5.4.2: the PWM-driven 1-DOF wing. The actuator's steady state (Table 5.1, (5.51))
+//! three ways, the empirical map (5.52) with the scatter of Figure 5.9, and hover with
+//! PWM inputs (5.53) on the exact model with actuator dynamics.
+
+use crate::error::Error;
+use crate::evidence::Evidence;
+use crate::mfi::control::{HoverWeights, design_hover};
+use crate::mfi::map::SEED;
+use crate::mfi::pwm::{PwmHover, PwmInsect, PwmParams, fit_pwm_map, jacobian_at_v0, printed_map};
+use crate::model::from_fn::PeriodicFn;
+use crate::numerics::integrate::IntegratorOptions;
+use crate::numerics::periodic_orbit::{ShootingOptions, eigenvalues, find_periodic_orbit, solve};
+use crate::theorems::generic::order_evidence;
+use nalgebra::{SMatrix, SVector};
+
+/// A PWM waveform off the nominal one, to test the series where it has every harmonic.
+const TEST: PwmParams = PwmParams {
+    duty: 0.4,
+    amplitude: 0.1,
+    offset: 0.05,
+};
+
+/// The steady state of (5.45) under (5.48): closed form, shooting, Fourier series.
+pub fn steady_state() -> Result<Vec<Evidence>, Error> {
+    let ins = PwmInsect::blowfly()?;
+    let p = TEST;
+    let ss = ins.steady_state(&p)?;
+    let t = ins.period();
+    // Shooting on the actuator alone, switching at dT.
+    let act = ins.actuator;
+    let field = PeriodicFn::new(t, move |tt: f64, x: &SVector<f64, 2>| {
+        let (a, b) = act.rhs(x[0], x[1], ins.voltage(&p, tt));
+        SVector::<f64, 2>::new(a, b)
+    })?
+    .with_breakpoints(&[p.duty])?;
+    let orbit = find_periodic_orbit(&field, &SVector::zeros(), &ShootingOptions::default())?;
+    let scale = ss.x0.abs();
+    let shoot_dev = ((orbit.x0 - ss.x0).component_div(&scale)).amax();
+    // The series against the closed form on 1000 points.
+    let ns = [5.0, 10.0, 20.0, 40.0, 80.0, 160.0, 320.0];
+    // 1000 points plus the switches, where ḣ has its corners.
+    let mut grid: Vec<f64> = (0..1000).map(|k| k as f64 / 1000.0 * t).collect();
+    grid.extend([0.0, p.duty * t]);
+    let (mut eh, mut ed, mut within) = (Vec::new(), Vec::new(), true);
+    for n in ns {
+        let n = n as usize;
+        let (mut a, mut b) = (0.0f64, 0.0f64);
+        // The error peaks within ~T/(7N) of a switch: sample ±2T/N around each at T/(64N).
+        let mut local = grid.clone();
+        for c in [0.0, p.duty * t] {
+            local.extend((-128..=128).map(|j| c + j as f64 * t / (64.0 * n as f64)));
+        }
+        for &tt in &local {
+            let d = ss.at(tt) - ins.fourier(&p, n, tt, false);
+            a = a.max(d[0].abs());
+            b = b.max(d[1].abs());
+        }
+        let (bh, bd) = ins.fourier_tail_bounds(&p, n);
+        within &= a <= bh && b <= bd;
+        eh.push(a);
+        ed.push(b);
+    }
+    let printed = |n: usize| {
+        grid.iter()
+            .map(|&tt| (ss.at(tt)[1] - ins.fourier(&p, n, tt, true)[1]).abs())
+            .fold(0.0, f64::max)
+    };
+    let (printed_dev, printed_40) = (printed(320), printed(40));
+    let peak_rate = grid
+        .iter()
+        .map(|&tt| ss.at(tt)[1].abs())
+        .fold(0.0, f64::max);
+    // (5.45) as printed drives φ̈ with K·V: its DC gain is K/ω₀², (5.46)'s is K.
+    let dc_printed = act.gain / act.omega0.powi(2);
+    let dc_transfer = act.transfer(0.0).re;
+    let e = Evidence::new(
+        "table-5.1/steady-state",
+        "the periodic stroke under the PWM voltage (5.48): closed form (piecewise exponentials), shooting and the Fourier series of Table 5.1/(5.51) agree; the series converges as N⁻² for h and N⁻¹ for ḣ",
+    )
+    .figure("duty d, ν, δ of the test waveform", p.duty)
+    .figure("closed form vs shooting, max relative deviation", shoot_dev)
+    .figure("max Floquet multiplier of the actuator alone", orbit.spectral_radius())
+    .figure("printed ḣ column (ω₀ for nω₀), N = 320: max |ḣ error| / max |ḣ|", printed_dev / peak_rate)
+    .figure("DC gain of (5.45) as printed, rad/V", dc_printed)
+    .figure("DC gain of F(s) (5.46) and Table 5.1, rad/V", dc_transfer)
+    .require("closed form = shooting to 1e-8", "shooting tol 1e-10, integrator rtol 1e-10", shoot_dev <= 1e-8)
+    .require(
+        "series error within the tail bound for every N",
+        "|aₙ||F(jnω₀)| ≤ 4V_aK/(πn(n² − 1)), summed exactly",
+        within,
+    )
+    .require(
+        "printed ḣ: error above the tail bound and not shrinking from N = 40 to 320",
+        "a truncation error falls 8× over that range: an erratum must be seen (E13)",
+        printed_dev > ins.fourier_tail_bounds(&p, 320).1 && printed_dev > 0.5 * printed_40,
+    )
+    .require(
+        "DC gains differ by ω₀²",
+        "(5.45) vs (5.46): an erratum must be seen (E13)",
+        (dc_transfer / dc_printed - act.omega0.powi(2)).abs() <= 1e-6 * act.omega0.powi(2),
+    );
+    let main = e.erratum("E13").reading(
+        "(5.45) read with Kω₀²V (the transfer function (5.46) and Table 5.1 agree on DC gain K); aₙ = 4V_a sin(πdn)/(πn) is a signed amplitude; K = 1 rad/V, V₀ sets a 120° stroke",
+    );
+    let series = |id: &str, claim: &str, what: &str, vals: &[f64], p: f64, src: &str| {
+        order_evidence(Evidence::new(id, claim), "N", what, &ns, vals, p, src)
+    };
+    Ok(vec![
+        main,
+        series(
+            "table-5.1/series-order-h",
+            "the series (5.51) for h converges as N⁻² (coefficients fall as n⁻³)",
+            "sup|h − h_N|",
+            &eh,
+            -2.0,
+            "coefficients ~ n⁻³: tail ~ N⁻²",
+        )?,
+        series(
+            "table-5.1/series-order-hdot",
+            "the corrected series for ḣ converges as N⁻¹ (coefficients fall as n⁻²)",
+            "sup|ḣ − ḣ_N|",
+            &ed,
+            -1.0,
+            "coefficients ~ n⁻²: tail ~ N⁻¹",
+        )?,
+    ])
+}
+
+/// The mean wrench over the steady state: refining the rule.
+pub fn mean_wrench_convergence() -> Result<Evidence, Error> {
+    let ins = PwmInsect::blowfly()?;
+    let v = SVector::<f64, 6>::from([0.6, 0.45, 0.1, -0.1, 0.05, 0.1]);
+    let n =
+        |k| -> Result<SVector<f64, 6>, Error> { Ok(ins.normalize(&ins.mean_wrench_with(&v, k)?)) };
+    let (a, b, c) = (n(12)?, n(16)?, n(48)?);
+    let d12 = (a - c).amax();
+    let d16 = (b - c).amax();
+    Ok(Evidence::new(
+        "table-5.1/mean-wrench-convergence",
+        "the PWM wing's mean wrench by Gauss–Legendre between the switches and reversals converges: 16 nodes per piece agree with 48 to round-off",
+    )
+    .figure_with_floor("12 vs 48 nodes, max |Δ| in f₀, τ₀", d12, 1e-12)
+    .figure_with_floor("16 vs 48 nodes, max |Δ| in f₀, τ₀", d16, 1e-12)
+    .require("16 vs 48 ≤ 1e-10", "issue #3's quadrature standard (1e-10 relative)", d16 <= 1e-10)
+    .figure("balanced force constant A, N·s²", ins.force_constant)
+    .figure("implied wing area (C = 3.5), mm²", ins.implied_wing_area() * 1e6)
+    .figure("V₀ for a 120° stroke (K = 1 rad/V), V", ins.v0)
+    .reading("v = (0.6, 0.45, 0.1, −0.1, 0.05, 0.1); A balances f̄_z(v₀) = mg"))
+}
+
+/// (5.52): the fitted map against the print, with the exact Jacobian beside it.
+pub fn map() -> Result<Evidence, Error> {
+    let ins = PwmInsect::blowfly()?;
+    let fit = fit_pwm_map(&ins, 200, SEED)?;
+    let j = jacobian_at_v0(&ins)?;
+    let (f0, t0) = (ins.morphology.f0(), ins.tau0());
+    let unit = |i: usize| if i < 3 { f0 } else { t0 };
+    let jn = SMatrix::<f64, 6, 6>::from_fn(|i, k| j[(i, k)] / unit(i));
+    let wn = SMatrix::<f64, 6, 6>::from_fn(|i, k| fit.w[(i, k)] / unit(i));
+    let pm = printed_map();
+    let names = ["f_x", "f_y", "f_z", "τ_x", "τ_y", "τ_z"];
+    let cols = ["d_l", "d_r", "ν_l", "ν_r", "δ_l", "δ_r"];
+    let mut e = Evidence::new(
+        "eq-5.52/pwm-map",
+        "the mean-wrench map of the PWM wing (5.52): the printed sparsity pattern, f_z/ν = f₀, and f_x, τ_z authority an order of magnitude below the sawtooth map's (a ≈ 0.9); signs and sizes against the print",
+    );
+    // Pattern: every printed non-zero is ≥ 5 % of its row's largest Jacobian entry, every
+    // printed zero ≤ 20 % (rows with a controllable entry; f_y has none in the print).
+    let (mut pattern, mut sign_mismatch) = (true, Vec::new());
+    for i in [0usize, 2, 3, 4, 5] {
+        let row_max = (0..6).map(|k| jn[(i, k)].abs()).fold(0.0, f64::max);
+        for k in 0..6 {
+            let x = jn[(i, k)];
+            if pm[(i, k)] != 0.0 {
+                pattern &= x.abs() >= 0.05 * row_max;
+                e = e.figure(
+                    format!("{}/{}: exact, fitted, printed", names[i], cols[k]),
+                    x,
+                );
+                e = e.figure(format!("{}/{} fitted", names[i], cols[k]), wn[(i, k)]);
+                e = e.figure(format!("{}/{} printed", names[i], cols[k]), pm[(i, k)]);
+                if x.signum() != pm[(i, k)].signum() {
+                    sign_mismatch.push(format!("{}/{}", names[i], cols[k]));
+                }
+            } else {
+                pattern &= x.abs() <= 0.2 * row_max;
+            }
+        }
+    }
+    let fy_max = (0..6).map(|k| jn[(1, k)].abs()).fold(0.0, f64::max);
+    for (i, n) in names.iter().enumerate() {
+        e = e.figure(format!("R² {n}"), fit.r_squared[i]);
+    }
+    let fz_exact = (jn[(2, 2)] - 1.0).abs().max((jn[(2, 3)] - 1.0).abs());
+    let authority = jn[(0, 0)].abs().max(jn[(5, 0)].abs());
+    Ok(e
+        .figure("largest |f_y| entry (f₀)", fy_max)
+        .figure("printed signs not reproduced", sign_mismatch.len() as f64)
+        .require("the printed sparsity pattern", "(5.52): zeros much smaller than the row's largest entries", pattern)
+        .require("f_z/ν = f₀ per wing to 1e-6", "f_z ∝ (1 + ν)² per wing: ∂/∂ν = 2·f₀/2 (derived)", fz_exact <= 1e-6)
+        .require(
+            "|f_x/d|, |τ_z/d| ≤ 0.2 (sawtooth: 0.81, 1.0)",
+            "§5.4.2: almost an order of magnitude smaller than map (5.43)",
+            authority <= 0.2,
+        )
+        .require(
+            "some printed entries differ in sign",
+            "an erratum must be seen (E14)",
+            !sign_mismatch.is_empty(),
+        )
+        .erratum("E14")
+        .reading(format!(
+            "signs differing from the print: {}; fitted on 200 samples (seed 517) in ‖v − v₀‖∞ ≤ 0.2, exact Jacobian by central differences (h = 1e-4); units f₀ = mg, τ₀ = mg r̂₂R; `figure 5.9 --out f.csv` writes the scatter",
+            sign_mismatch.join(", ")
+        )))
+}
+
+/// Hover with PWM inputs on the exact model with actuator dynamics (5.53).
+pub fn hover() -> Result<Evidence, Error> {
+    let ins = PwmInsect::blowfly()?;
+    let fit = fit_pwm_map(&ins, 200, SEED)?;
+    let weights = HoverWeights {
+        input: 0.1,
+        ..HoverWeights::default()
+    };
+    let design = design_hover(&ins.morphology, &fit.w, &weights)?;
+    let lp = PwmHover {
+        insect: ins,
+        k: design.k,
+    };
+    let o = IntegratorOptions::default();
+    let mut x = SVector::<f64, 12>::zeros();
+    x[0] = 2e-3;
+    x[7] = 5f64.to_radians();
+    let mut s = lp.start(&x)?;
+    let beats = 300; // 2 s
+    let mut vmax = 0.0f64;
+    for k in 0..beats {
+        vmax = vmax.max(lp.unclipped_command(&s).amax());
+        s = lp.wingbeat(k, &s, &o)?;
+    }
+    let after = s.fixed_rows::<3>(0).norm();
+    // The fixed point of the wingbeat map (the periodic orbit of the held loop), by
+    // Newton with a central-difference Jacobian, and its multipliers.
+    let map = |z: &SVector<f64, 16>| lp.wingbeat(0, z, &o);
+    let mut z = s;
+    let mut jac = SMatrix::<f64, 16, 16>::zeros();
+    let mut residual = f64::INFINITY;
+    for _ in 0..8 {
+        let r = map(&z)? - z;
+        residual = r.amax() / (1.0 + z.amax());
+        for c in 0..16 {
+            let h = 1e-6 * (1.0 + z[c].abs());
+            let mut e = SVector::<f64, 16>::zeros();
+            e[c] = h;
+            jac.set_column(c, &((map(&(z + e))? - map(&(z - e))?) / (2.0 * h)));
+        }
+        if residual <= 1e-9 {
+            break;
+        }
+        let step = solve(&(jac - SMatrix::<f64, 16, 16>::identity()), &(-r)).ok_or(
+            crate::error::NumericsError::Singular {
+                context: "PWM hover fixed point",
+                rank: 15,
+                need: 16,
+            },
+        )?;
+        z += step;
+    }
+    let rho = eigenvalues(&jac)
+        .iter()
+        .map(|l| l.norm())
+        .fold(0.0, f64::max);
+    // Pitch ripple over the orbit's wingbeat.
+    let body = crate::mfi::pwm::PwmBody {
+        insect: ins,
+        v: lp.command(&z),
+    };
+    let times: Vec<f64> = (0..=64).map(|k| k as f64 / 64.0 * ins.period()).collect();
+    let xs = crate::numerics::integrate::sample(
+        &body,
+        &crate::numerics::integrate::Schedule::of(&body)?,
+        0.0,
+        &z,
+        &times,
+        &o,
+    )?;
+    let pitch: Vec<f64> = xs.iter().map(|x| x[7]).collect();
+    let ripple = pitch.iter().copied().fold(f64::MIN, f64::max)
+        - pitch.iter().copied().fold(f64::MAX, f64::min);
+    let bw = design.bandwidth();
+    let act_rate = ins.actuator.omega0 / (2.0 * ins.actuator.q);
+    Ok(Evidence::new(
+        "eq-5.53/pwm-hover",
+        "hover with PWM inputs: v = v₀ + K x from the fitted map (5.52), held over each wingbeat, stabilizes the exact model with actuator dynamics (5.45) when the control bandwidth is well below the actuator's (Lemma 4.4.1)",
+    )
+    .figure("closed-loop bandwidth, rad/s", bw)
+    .figure("actuator decay rate ω₀/2Q, 1/s", act_rate)
+    .figure("max |μ| of the wingbeat map at the orbit", rho)
+    .figure("fixed-point residual (relative)", residual)
+    .figure("|p| after 2 s from 2 mm / 5°, m", after)
+    .figure("orbit |p|, m", z.fixed_rows::<3>(0).norm())
+    .figure("orbit pitch ripple, deg", ripple.to_degrees())
+    .figure("max ‖K x‖∞ before the ±0.2 clip", vmax)
+    .require("|μ| < 1", "exponential stability of the orbit (Floquet)", rho < 1.0)
+    .require("fixed point found to 1e-9", "Newton on the wingbeat map: 10 × the integrator's rtol 1e-10", residual <= 1e-9)
+    .require("bandwidth ≤ actuator rate / 3", "Lemma 4.4.1: separated timescales", bw <= act_rate / 3.0)
+    .reading("Bryson weights of the hover design with |v − v₀| ≤ 0.1; actuators start on the steady state of v₀; v computed at t = kT from the body state and held for the wingbeat"))
+}
+
+pub fn checks() -> Result<Vec<Evidence>, Error> {
+    let mut out = steady_state()?;
+    out.extend([mean_wrench_convergence()?, map()?, hover()?]);
+    Ok(out)
+}
