@@ -173,10 +173,7 @@ pub fn map() -> Result<Evidence, Error> {
             let x = jn[(i, k)];
             if pm[(i, k)] != 0.0 {
                 pattern &= x.abs() >= 0.05 * row_max;
-                e = e.figure(
-                    format!("{}/{}: exact, fitted, printed", names[i], cols[k]),
-                    x,
-                );
+                e = e.figure(format!("{}/{} exact", names[i], cols[k]), x);
                 e = e.figure(format!("{}/{} fitted", names[i], cols[k]), wn[(i, k)]);
                 e = e.figure(format!("{}/{} printed", names[i], cols[k]), pm[(i, k)]);
                 if x.signum() != pm[(i, k)].signum() {
