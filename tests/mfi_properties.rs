@@ -274,3 +274,26 @@ fn the_fruit_fly_is_balanced_too() {
     approx::assert_relative_eq!(w[2], m.f0(), max_relative = 1e-9);
     assert!(m.wing_area < Morphology::blowfly().wing_area / 5.0);
 }
+
+#[test]
+fn turn_trim_balances_and_refuses_an_infeasible_turn() {
+    use flapping_flight::mfi::map::{SEED, fit_map};
+    use flapping_flight::mfi::turn::turn_trim;
+    let m = Morphology::blowfly();
+    let fit = fit_map(&m, 200, SEED).unwrap();
+    let trim = turn_trim(&m, &fit.w0, &fit.w, 0.5, 2.0).unwrap();
+    // Banks into the turn (Ω > 0: centripetal force toward +y needs φ < 0 in ZYX).
+    assert!(trim.bank < 0.0 && trim.pitch > 0.0);
+    // R(Θ) ẑ |F| is the required world force (bV, mΩV, mg).
+    let r = rotation(&Vector3::new(trim.bank, trim.pitch, 0.0));
+    let f = r * Vector3::new(0.0, 0.0, trim.thrust);
+    let want = Vector3::new(m.body_damping * 0.5, m.mass * 2.0 * 0.5, m.f0());
+    assert!(
+        (f - want).amax() <= 1e-15 * m.f0().max(1.0),
+        "{f:?} vs {want:?}"
+    );
+    // A tight, fast turn needs far more than the map gives: a typed error.
+    let e = turn_trim(&m, &fit.w0, &fit.w, 3.0, 20.0).unwrap_err();
+    assert!(e.to_string().contains("infeasible"), "{e}");
+    assert!(turn_trim(&m, &fit.w0, &fit.w, f64::NAN, 1.0).is_err());
+}

@@ -7,6 +7,9 @@
 //! | [`aero`] | quasi-steady aerodynamics (3.1)–(3.12) |
 //! | [`wrench`] | body-frame wrench (3.15)–(3.17), mean wrench (5.7) |
 //! | [`body`] | rigid-body dynamics (3.13), (3.18), (5.1)–(5.2) |
+//! | [`control`] | hover, cruise (5.19)–(5.26) |
+//! | [`turn`] | the banked turn (§5.2) |
+//! | [`actuator`] | thorax actuators (3.21), (5.27)–(5.31) |
 //! | [`sawtooth`] | the 1-DOF sawtooth wing (5.32)–(5.42) |
 //! | [`pwm`] | the PWM-driven 1-DOF wing (5.45)–(5.53) |
 //! | [`map`] | the affine mean-wrench map (5.16), its fit and the 5-DOF claim (5.18) |
@@ -20,6 +23,7 @@ pub mod map;
 pub mod morphology;
 pub mod pwm;
 pub mod sawtooth;
+pub mod turn;
 pub mod wrench;
 
 pub use morphology::Morphology;

@@ -315,6 +315,72 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
     .require("position held within 1 mm", "hover about the start point", Vector3::new(mean[0], mean[1], mean[2]).norm() < 1e-3))
 }
 
+/// The banked turn (§5.2): trim, LQR about it in the heading frame, the exact loop.
+pub fn banked_turn() -> Result<Evidence, Error> {
+    use crate::mfi::control::design_cruise;
+    use crate::mfi::turn::{TurnLoop, turn_linearization, turn_trim};
+    let m = Morphology::blowfly();
+    let fit = fit_map(&m, 200, SEED)?;
+    let (speed, rate) = (0.5, 2.0);
+    let trim = turn_trim(&m, &fit.w0, &fit.w, speed, rate)?;
+    // The trim balances the averaged model in the heading frame (residual of dz/dt).
+    let (a, b) = turn_linearization(&m, &fit.w0, &fit.w, &trim);
+    let (k, lqr) = design_cruise(&a, &b, &HoverWeights::default())?;
+    let lp = TurnLoop {
+        morphology: m,
+        trim,
+        k,
+    };
+    let o = flapping_integrator();
+    let sched = Schedule::of(&lp)?;
+    // Enter the turn from straight, level flight at the same speed.
+    let mut z = SVector::<f64, 9>::zeros();
+    z[0] = speed;
+    let mut peak = 0.0f64;
+    for i in 0..300 {
+        let (t0, t1) = (i as f64 * m.period(), (i + 1) as f64 * m.period());
+        z = flow(&lp, &sched, t0, &z, t1, &o)?;
+        peak = peak.max(lp.unclipped_command(&z).amax());
+    }
+    let orbit = find_periodic_orbit(&lp, &z, &flapping_shooting())?;
+    let mean = orbit.mean();
+    let mean_speed = mean[0].hypot(mean[1]);
+    // On a periodic orbit of the heading frame ψ̃ is periodic: the mean yaw rate is Ω exactly,
+    // and the path is a circle of radius (mean horizontal speed)/Ω.
+    let radius = mean_speed / rate;
+    Ok(Evidence::new(
+        "sec-5.2/banked-turn",
+        "steering by banking while translating: the LQR designed about a coordinated-turn trim of the averaged model (heading frame) flies the exact insect, entering from straight flight, onto a stable periodic orbit that turns at the commanded rate on a circle",
+    )
+    .figure("commanded speed, m/s", speed)
+    .figure("commanded turn rate, rad/s", rate)
+    .figure("trim bank angle, deg", trim.bank.to_degrees())
+    .figure("trim pitch, deg", trim.pitch.to_degrees())
+    .figure("trim |F|/mg", trim.thrust / m.f0())
+    .figure("‖v_trim‖∞", trim.v.amax())
+    .figure("closed-loop bandwidth (averaged), rad/s", lqr.closed_loop.iter().map(|l| l.norm()).fold(0.0, f64::max))
+    .figure("max |μ|", orbit.spectral_radius())
+    .figure("mean bank on the orbit, deg", mean[3].to_degrees())
+    .figure("mean heading lag ψ̃, deg", mean[5].to_degrees())
+    .figure("mean horizontal speed, m/s", mean_speed)
+    .figure("turn radius flown, m", radius)
+    .figure("turn radius commanded, m", trim.radius())
+    .figure("mean vertical speed, m/s", mean[2])
+    .figure("peak unclipped ‖v‖∞", peak)
+    .require("|μ| < 1", "Theorem 4.3.1 about the turn trim (T-periodic in the heading frame)", orbit.spectral_radius() < 1.0)
+    .require(
+        "banks into the turn: mean bank within 50 % of the trim's, same sign",
+        "the trim's bank carries the centripetal force; tolerance measured, like eq-5.26/cruise",
+        mean[3] * trim.bank > 0.0 && (mean[3] - trim.bank).abs() <= 0.5 * trim.bank.abs(),
+    )
+    .require(
+        "radius within 50 % of V/Ω, altitude held (|v_z| < 0.05 m/s), heading lag < 10°",
+        "the design model lacks the body-velocity term (3.10), as in cruise (≈ 20 % slow); tolerance measured",
+        (radius - trim.radius()).abs() <= 0.5 * trim.radius() && mean[2].abs() < 0.05 && mean[5].abs() < 10f64.to_radians(),
+    )
+    .reading("errors in the frame turning at Ω (yaw symmetry makes the loop T-periodic there); v clipped to the unit box; Bryson weights of the cruise design"))
+}
+
 /// Cruise (5.24)–(5.26): trim, linearization against the printed blocks, the exact loop.
 pub fn cruise() -> Result<Vec<Evidence>, Error> {
     use crate::mfi::control::{CruiseLoop, cruise_linearization, cruise_trim, design_cruise};
@@ -529,5 +595,6 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
     out.push(breaking_point()?);
     out.push(thorax_hover()?);
     out.extend(cruise()?);
+    out.push(banked_turn()?);
     Ok(out)
 }

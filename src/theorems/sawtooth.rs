@@ -27,7 +27,7 @@ fn wings(v: &nalgebra::SVector<f64, 6>) -> (SawParams, SawParams) {
 /// (5.40)–(5.41) against central differences of the quadrature mean, and (5.42)'s
 /// right inverse `B†` with `BB† = I`.
 pub fn linearization() -> Result<Vec<Evidence>, Error> {
-    use nalgebra::{DMatrix, SMatrix, SVector};
+    use nalgebra::{DMatrix, DVector, SMatrix, SVector};
     let m = Morphology::blowfly();
     let s = Sawtooth::balanced(&m)?;
     let v0 = SVector::<f64, 6>::from([0.5, 0.5, 0.0, 0.0, 0.0, 0.0]);
@@ -119,7 +119,82 @@ pub fn linearization() -> Result<Vec<Evidence>, Error> {
     .require("BB† = I to 1e-14", "round-off", bbd <= 1e-14)
     .require("BᵀB is singular (rank 5)", "an erratum must be seen", btb_rank == 5)
     .erratum("E12");
-    Ok(vec![e, e2])
+    // (5.43)–(5.44): v = v₀ + B†w gives w̄ = w̄(v₀) + (f₀w₁, 0, f₀w₂, τ₀w₃, τ₀w₄, τ₀w₅) + O(|w|²)
+    // when B is the Jacobian's rows in units (f₀, f₀, τ₀, τ₀, τ₀); the printed B leaves O(|w|).
+    let rows = [0usize, 2, 3, 4, 5];
+    let units = [f0, f0, tau0, tau0, tau0];
+    let corrected = DMatrix::from_fn(5, 6, |i, c| j[(rows[i], c)] / units[i]);
+    // The printed B is in the order ν = (ρ_l, κ_l, γ_l, ρ_r, κ_r, γ_r); v's index of each.
+    let nu_to_v = [0usize, 2, 4, 1, 3, 5];
+    let printed = DMatrix::from_fn(5, 6, |i, c| {
+        let k = nu_to_v.iter().position(|&x| x == c).unwrap_or(0);
+        b[(i, k)]
+    });
+    let w0 = mean(&v0);
+    let mut rng = ChaCha8Rng::seed_from_u64(5_43);
+    let dirs: Vec<DVector<f64>> = (0..5)
+        .map(|_| {
+            let u = DVector::from_fn(5, |_, _| rng.random_range(-1.0..1.0));
+            let n = u.norm();
+            u / n
+        })
+        .collect();
+    let scales: Vec<f64> = (0..7).map(|k| 0.1 / 2f64.powi(k)).collect();
+    let residuals = |bm: &DMatrix<f64>| -> Vec<f64> {
+        let pinv = bm.transpose()
+            * (bm * bm.transpose())
+                .try_inverse()
+                .unwrap_or_else(|| DMatrix::from_element(5, 5, f64::NAN));
+        scales
+            .iter()
+            .map(|&sc| {
+                dirs.iter()
+                    .map(|u| {
+                        let w = u * sc;
+                        let dv = &pinv * &w;
+                        let v = v0 + SVector::<f64, 6>::from_iterator(dv.iter().copied());
+                        let pred = w0
+                            + SVector::<f64, 6>::from([
+                                f0 * w[0],
+                                0.0,
+                                f0 * w[1],
+                                tau0 * w[2],
+                                tau0 * w[3],
+                                tau0 * w[4],
+                            ]);
+                        let d = mean(&v) - pred;
+                        (0..6)
+                            .map(|i| (d[i] / if i < 3 { f0 } else { tau0 }).abs())
+                            .fold(0.0, f64::max)
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .collect()
+    };
+    let (rc, rp) = (residuals(&corrected), residuals(&printed));
+    let fit_p = crate::numerics::convergence::fit_power_law(&scales, &rp)?;
+    let e3 = crate::theorems::generic::order_evidence(
+        Evidence::new(
+            "eq-5.43/virtual-inputs",
+            "with B from the measured linearization, v = v₀ + B†w realizes the maps (5.43)–(5.44) — f̄ = f₀(w₁, 0, 1 + w₂), τ̄ = τ₀(w₃, w₄, w₅) — up to O(|w|²); with the printed B (5.42) the error is O(|w|)",
+        ),
+        "|w|",
+        "max |w̄(v₀ + B†w) − ŵ(w)| in f₀, τ₀",
+        &scales,
+        &rc,
+        2.0,
+        "a linear map with the exact Jacobian leaves the quadratic remainder",
+    )?
+    .figure("fitted order with the printed B", fit_p.order)
+    .figure("error with the printed B, |w| = 0.1", rp[0])
+    .require(
+        "printed B: |order − 1| ≤ 0.1",
+        "the printed coefficients (sinc(A₀/4), signs) miss the linear term: an erratum must be seen (E12)",
+        (fit_p.order - 1.0).abs() <= 0.1,
+    )
+    .erratum("E12")
+    .reading("5 seeded random unit directions in w, |w| from 0.1 down by halves; f₀ = 32AA₀²/T², τ₀ = 32ARr̂₂A₀³/T² as (5.41) defines them");
+    Ok(vec![e, e2, e3])
 }
 
 pub fn checks() -> Result<Vec<Evidence>, Error> {

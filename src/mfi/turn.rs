@@ -1,0 +1,207 @@
+//! The banked turn (§5.2, steering "by performing a banking maneuver while
+//! translating"): a steady coordinated turn of the averaged model, its linearization,
+//! and the exact flapping loop, in the frame that turns with the commanded heading.
+//!
+//! **Frame.** Yaw is a symmetry of (5.1) and of the wing forces (gravity and the linear
+//! damping are isotropic in the horizontal plane), so in the heading frame rotating at
+//! the commanded rate `Ω` the turn is a steady state. State `z = (ṽ, Θ̃, Θ̇)`: the world
+//! velocity in the heading frame, the Euler angles with `ψ̃ = ψ − Ωt`, and the Euler
+//! rates. With `x(z)` the body state at heading `ψ̃` and velocity `ṽ`,
+//! `dṽ/dt = p̈(x) − Ω ẑ × ṽ`, `dΘ̃/dt = Θ̇ − Ω ẑ`, `dΘ̇/dt = Θ̈(x)`.
+//!
+//! **Trim** (the thesis gives no formulas; derived here like (5.24)). At speed `V`
+//! along the heading, `ṗ = (V, 0, 0)`, the world force must be
+//! `F = m Ω ẑ × ṗ + b ṗ + mg ẑ = (bV, mΩV, mg)`, supplied along the body's z axis:
+//! `R(Θ)ẑ = (cos φ sin θ, −sin φ, cos φ cos θ) = F/|F|` gives the bank `φ = −asin(mΩV/|F|)`
+//! and pitch `θ = atan(bV/mg)`; the Euler rates are `(0, 0, Ω)`, so the body rate
+//! `ω = W(Θ)(0, 0, Ω)` is constant and the torque must be `ω × Iω`. The kinematic
+//! parameters are the minimum-norm solution of the affine map's rows
+//! `(f_x, f_z, τ) = (0, |F|, ω × Iω)` (the lateral force is not controllable, (5.18)).
+
+use super::body::{flapping_rhs, rigid_body_rhs};
+use super::control::CruiseTrim;
+use super::morphology::Morphology;
+use crate::error::{Error, ModelError, NumericsError};
+use crate::model::{PeriodicField, VectorField};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector, Vector3};
+
+/// A steady banked turn of the averaged model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurnTrim {
+    /// Speed along the heading, m/s.
+    pub speed: f64,
+    /// Commanded turn rate `Ω`, rad/s (positive: counter-clockwise seen from above).
+    pub rate: f64,
+    /// Bank (roll) angle, rad.
+    pub bank: f64,
+    /// Pitch, rad.
+    pub pitch: f64,
+    /// `|F|`, N.
+    pub thrust: f64,
+    /// Kinematic parameters of the trim (minimum norm on the affine map).
+    pub v: SVector<f64, 6>,
+}
+
+impl TurnTrim {
+    /// The trim state `z* = ((V, 0, 0), (φ_b, θ, 0), (0, 0, Ω))`.
+    pub fn state(&self) -> SVector<f64, 9> {
+        SVector::<f64, 9>::from([
+            self.speed, 0.0, 0.0, self.bank, self.pitch, 0.0, 0.0, 0.0, self.rate,
+        ])
+    }
+
+    /// The turn radius `V/Ω`, m.
+    pub fn radius(&self) -> f64 {
+        self.speed / self.rate
+    }
+
+    /// The same trim read as a straight cruise (for code shared with (5.24)).
+    pub fn as_cruise(&self) -> CruiseTrim {
+        CruiseTrim {
+            velocity: Vector3::new(self.speed, 0.0, 0.0),
+            pitch: self.pitch,
+            thrust: self.thrust,
+            v: self.v,
+        }
+    }
+}
+
+/// The turn trim on the affine map `w₀ + Wv` (module docs). A trim needing `‖v‖∞ > 1`
+/// is refused, as in [`super::control::cruise_trim`].
+pub fn turn_trim(
+    m: &Morphology,
+    w0: &SVector<f64, 6>,
+    w: &SMatrix<f64, 6, 6>,
+    speed: f64,
+    rate: f64,
+) -> Result<TurnTrim, Error> {
+    let speed = crate::error::finite("speed", speed)?;
+    let rate = crate::error::finite("rate", rate)?;
+    let f = Vector3::new(m.body_damping * speed, m.mass * rate * speed, m.f0());
+    let thrust = f.norm();
+    let bank = -(f[1] / thrust).asin();
+    let pitch = f[0].atan2(f[2]);
+    let euler = Vector3::new(bank, pitch, 0.0);
+    let omega = super::body::euler_to_body_rate(&euler) * Vector3::new(0.0, 0.0, rate);
+    let inertia = Vector3::from(m.inertia);
+    let tau = omega.cross(&inertia.component_mul(&omega));
+    let rows = [0usize, 2, 3, 4, 5];
+    let target = [0.0, thrust, tau[0], tau[1], tau[2]];
+    let a = DMatrix::from_fn(5, 6, |i, j| w[(rows[i], j)]);
+    let rhs = DVector::from_fn(5, |i, _| target[i] - w0[rows[i]]);
+    let pinv = a
+        .pseudo_inverse(1e-12)
+        .map_err(|_| NumericsError::Singular {
+            context: "turn trim",
+            rank: 0,
+            need: 5,
+        })?;
+    let v = SVector::<f64, 6>::from_iterator((pinv * rhs).iter().copied());
+    if v.amax() > 1.0 {
+        return Err(ModelError::InvalidParameter {
+            name: "commanded turn",
+            value: rate * speed,
+            reason: "infeasible trim: needs kinematic parameters outside ‖v‖∞ ≤ 1",
+        }
+        .into());
+    }
+    Ok(TurnTrim {
+        speed,
+        rate,
+        bank,
+        pitch,
+        thrust,
+        v,
+    })
+}
+
+/// The body state of heading-frame state `z`.
+fn body_state(z: &SVector<f64, 9>) -> SVector<f64, 12> {
+    let mut x = SVector::<f64, 12>::zeros();
+    x.fixed_rows_mut::<9>(3).copy_from(z);
+    x
+}
+
+/// `dz/dt` from the body's `ẋ` (module docs).
+fn heading_frame(z: &SVector<f64, 9>, dx: &SVector<f64, 12>, rate: f64) -> SVector<f64, 9> {
+    let mut out = SVector::<f64, 9>::from_fn(|i, _| dx[3 + i]);
+    // −Ω ẑ × ṽ = Ω(v_y, −v_x, 0).
+    out[0] += rate * z[1];
+    out[1] -= rate * z[0];
+    out[5] -= rate;
+    out
+}
+
+/// The averaged design model about the turn trim, by central differences (step 1e-7)
+/// of the heading-frame averaged dynamics with the affine map; state `z − z*`.
+pub fn turn_linearization(
+    m: &Morphology,
+    w0: &SVector<f64, 6>,
+    w: &SMatrix<f64, 6, 6>,
+    trim: &TurnTrim,
+) -> (SMatrix<f64, 9, 9>, SMatrix<f64, 9, 6>) {
+    let f = |dz: &SVector<f64, 9>, v: &SVector<f64, 6>| {
+        let z = trim.state() + dz;
+        let x = body_state(&z);
+        heading_frame(&z, &rigid_body_rhs(m, &x, &(w0 + w * v)), trim.rate)
+    };
+    let h = 1e-7;
+    let mut a = SMatrix::<f64, 9, 9>::zeros();
+    let mut b = SMatrix::<f64, 9, 6>::zeros();
+    let z0 = SVector::<f64, 9>::zeros();
+    for j in 0..9 {
+        let mut e = SVector::<f64, 9>::zeros();
+        e[j] = h;
+        a.set_column(j, &((f(&e, &trim.v) - f(&(-e), &trim.v)) / (2.0 * h)));
+    }
+    for j in 0..6 {
+        let mut e = SVector::<f64, 6>::zeros();
+        e[j] = h;
+        b.set_column(
+            j,
+            &((f(&z0, &(trim.v + e)) - f(&z0, &(trim.v - e))) / (2.0 * h)),
+        );
+    }
+    (a, b)
+}
+
+/// The exact flapping insect in the turn, `v = v_trim − K(z − z*)` clipped to the unit
+/// box, in the heading frame (so the loop is `T`-periodic).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurnLoop {
+    pub morphology: Morphology,
+    pub trim: TurnTrim,
+    pub k: SMatrix<f64, 6, 9>,
+}
+
+impl TurnLoop {
+    /// The command before saturation.
+    pub fn unclipped_command(&self, z: &SVector<f64, 9>) -> SVector<f64, 6> {
+        let mut dz = z - self.trim.state();
+        // Heading error wrapped into (−π, π].
+        dz[5] = (dz[5] + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+            - std::f64::consts::PI;
+        self.trim.v - self.k * dz
+    }
+
+    /// The flown parameters, clipped to `‖v‖∞ ≤ 1`.
+    pub fn command(&self, z: &SVector<f64, 9>) -> SVector<f64, 6> {
+        self.unclipped_command(z).map(|c| c.clamp(-1.0, 1.0))
+    }
+}
+
+impl VectorField<9> for TurnLoop {
+    fn eval(&self, t: f64, z: &SVector<f64, 9>) -> SVector<f64, 9> {
+        let dx = flapping_rhs(&self.morphology, &self.command(z), t, &body_state(z));
+        heading_frame(z, &dx, self.trim.rate)
+    }
+}
+
+impl PeriodicField<9> for TurnLoop {
+    fn period(&self) -> f64 {
+        self.morphology.period()
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        vec![0.25, 0.5, 0.75]
+    }
+}
