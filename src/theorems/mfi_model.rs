@@ -472,6 +472,12 @@ pub fn open_loop() -> Result<Evidence, Error> {
         .map(|x| Vector3::new(x[0], x[1], x[2]).norm())
         .unwrap_or(f64::NAN);
     let avg_drift = ys.iter().map(|y| y.amax()).fold(0.0, f64::max);
+    // (5.1) with the printed f_g^b = Rᵀ(0, 0, +mg): the same balanced lift plus an upward weight.
+    let printed_gravity = {
+        use crate::model::VectorField;
+        let d = avg.eval(0.0, &x0);
+        (d[5] + 2.0 * m.gravity) / m.gravity
+    };
     let mut max_acc = 0.0f64;
     for (t, x) in times.iter().zip(&xs) {
         max_acc = max_acc.max(exact.eval_acc(*t, x));
@@ -488,6 +494,9 @@ pub fn open_loop() -> Result<Evidence, Error> {
     .figure("exact: max instantaneous |acceleration|/g", max_acc / m.gravity)
     .require("the averaged state stays at 0 to 1e-9", "hover is an equilibrium of (5.6) at v = 0", avg_drift <= 1e-9)
     .require("the exact state moves by > 1e-6 m", "the wing forces are periodic, not constant", drift > 1e-6 && ripple_z > 0.0)
+    .figure("averaged z̈/g with the printed gravity f_g = Rᵀ(0, 0, +mg)", printed_gravity)
+    .require("the printed gravity sign cannot hover (z̈ = 2g)", "an erratum must be seen (E8)", (printed_gravity - 2.0).abs() < 1e-9)
+    .erratum("E8")
     .reading("instantaneous wing forces include the body's velocity (3.10); body at rest, level, at t = 0"))
 }
 
