@@ -42,3 +42,34 @@ fn hover_gain_and_closed_loop_eigenvalues_golden() {
         insta::assert_yaml_snapshot!("eq_5_22_hover_gain", (k, eig));
     });
 }
+
+#[test]
+fn hover_orbit_floquet_multipliers_golden() {
+    // The exact hover loop's orbit (Figure 5.5): its twelve Floquet multipliers by modulus
+    // (3 digits; below 1e-3 shown as a floor: the fast modes decay within a wingbeat),
+    // beside e^{λT} of the averaged closed loop's eigenvalues, which Theorem 4.3.1 says
+    // they approach as T → 0.
+    use flapping_flight::mfi::body::flapping_shooting;
+    use flapping_flight::mfi::control::HoverLoop;
+    use flapping_flight::numerics::periodic_orbit::find_periodic_orbit;
+    let m = Morphology::blowfly();
+    let fit = map::fit_map(&m, 200, map::SEED).unwrap();
+    let d = design_hover(&m, &fit.w, &HoverWeights::default()).unwrap();
+    let lp = HoverLoop::new(m, d.k);
+    let orbit = find_periodic_orbit(&lp, &nalgebra::SVector::zeros(), &flapping_shooting()).unwrap();
+    let sorted = |mut v: Vec<f64>| {
+        v.sort_by(|a, b| b.total_cmp(a));
+        v.into_iter().map(|x| round_sig(x, 3, 1e-3)).collect::<Vec<_>>()
+    };
+    let exact = sorted(orbit.multipliers.iter().map(|z| z.norm()).collect());
+    let averaged = sorted(
+        d.lqr
+            .closed_loop
+            .iter()
+            .map(|l| (l.re * m.period()).exp())
+            .collect(),
+    );
+    insta::with_settings!({snapshot_path => "../golden", prepend_module_to_snapshot => false, omit_expression => true}, {
+        insta::assert_yaml_snapshot!("fig_5_5_floquet_multipliers", (exact, averaged));
+    });
+}
