@@ -56,10 +56,13 @@ fn hover_orbit_floquet_multipliers_golden() {
     let fit = map::fit_map(&m, 200, map::SEED).unwrap();
     let d = design_hover(&m, &fit.w, &HoverWeights::default()).unwrap();
     let lp = HoverLoop::new(m, d.k);
-    let orbit = find_periodic_orbit(&lp, &nalgebra::SVector::zeros(), &flapping_shooting()).unwrap();
+    let orbit =
+        find_periodic_orbit(&lp, &nalgebra::SVector::zeros(), &flapping_shooting()).unwrap();
     let sorted = |mut v: Vec<f64>| {
         v.sort_by(|a, b| b.total_cmp(a));
-        v.into_iter().map(|x| round_sig(x, 3, 1e-3)).collect::<Vec<_>>()
+        v.into_iter()
+            .map(|x| round_sig(x, 3, 1e-3))
+            .collect::<Vec<_>>()
     };
     let exact = sorted(orbit.multipliers.iter().map(|z| z.norm()).collect());
     let averaged = sorted(

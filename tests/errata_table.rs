@@ -45,8 +45,14 @@ fn every_cited_erratum_has_an_entry_and_every_entry_is_cited() {
     let c = cited();
     let missing: Vec<_> = c.difference(&ids).collect();
     let uncited: Vec<_> = ids.difference(&c).collect();
-    assert!(missing.is_empty(), "cited but not in docs/errata.md: {missing:?}");
-    assert!(uncited.is_empty(), "in docs/errata.md but cited by no check: {uncited:?}");
+    assert!(
+        missing.is_empty(),
+        "cited but not in docs/errata.md: {missing:?}"
+    );
+    assert!(
+        uncited.is_empty(),
+        "in docs/errata.md but cited by no check: {uncited:?}"
+    );
     insta::with_settings!({
         snapshot_path => "../golden",
         prepend_module_to_snapshot => false,

@@ -64,16 +64,12 @@ pub struct ActuatedHover {
 impl ActuatedHover {
     /// The four torques at time `t` and body state `x`.
     pub fn torques(&self, t: f64, x: &SVector<f64, 12>) -> [f64; 4] {
-        let period = self.hover.morphology.period();
-        let (pr, pl) = split(&self.hover.command(x));
-        let mut out = [0.0; 4];
-        for (k, p) in [pr, pl].iter().enumerate() {
-            let w = wing_state(t, period, p);
-            let (sdd, rdd) = wing_accelerations(t, period, p);
-            out[k] = self.thorax.torque(w.stroke, w.stroke_rate, sdd);
-            out[2 + k] = self.thorax.torque(w.rotation, w.rotation_rate, rdd);
-        }
-        out
+        feedforward(
+            &self.thorax,
+            self.hover.morphology.period(),
+            &self.hover.command(x),
+            t,
+        )
     }
 
     /// The state with the actuators on their steady state for the body state `x` at `t`.
@@ -100,33 +96,83 @@ impl ActuatedHover {
 
 impl VectorField<20> for ActuatedHover {
     fn eval(&self, t: f64, s: &SVector<f64, 20>) -> SVector<f64, 20> {
-        let m: &Morphology = &self.hover.morphology;
         let x = SVector::<f64, 12>::from_fn(|i, _| s[i]);
-        let trig = EulerTrig::new(&Vector3::new(x[6], x[7], x[8]));
-        let r = trig.rotation();
-        let v_body = r.transpose() * Vector3::new(x[3], x[4], x[5]);
-        let right = WingState {
-            stroke: s[12],
-            stroke_rate: s[16],
-            rotation: s[14],
-            rotation_rate: s[18],
-        };
-        let left = WingState {
-            stroke: s[13],
-            stroke_rate: s[17],
-            rotation: s[15],
-            rotation_rate: s[19],
-        };
-        let w = wrench_from_states(m, &right, &left, &v_body);
-        let dx = rigid_body_rhs_with(m, &x, &w, &trig, &r);
-        let tq = self.torques(t, &x);
-        let mut out = SVector::<f64, 20>::zeros();
-        out.fixed_rows_mut::<12>(0).copy_from(&dx);
-        for i in 0..4 {
-            out[12 + i] = s[16 + i];
-            out[16 + i] = self.thorax.acceleration(s[12 + i], s[16 + i], tq[i]);
-        }
-        out
+        actuated_rhs(
+            &self.hover.morphology,
+            &self.thorax,
+            &self.torques(t, &x),
+            s,
+        )
+    }
+}
+
+/// The rigid body under the wrench of the actuators' angles and rates, and the
+/// actuators under the torques `tq`: state `(x, u, u̇)` as in [`ActuatedHover`].
+fn actuated_rhs(
+    m: &Morphology,
+    thorax: &Thorax,
+    tq: &[f64; 4],
+    s: &SVector<f64, 20>,
+) -> SVector<f64, 20> {
+    let x = SVector::<f64, 12>::from_fn(|i, _| s[i]);
+    let trig = EulerTrig::new(&Vector3::new(x[6], x[7], x[8]));
+    let r = trig.rotation();
+    let v_body = r.transpose() * Vector3::new(x[3], x[4], x[5]);
+    let right = WingState {
+        stroke: s[12],
+        stroke_rate: s[16],
+        rotation: s[14],
+        rotation_rate: s[18],
+    };
+    let left = WingState {
+        stroke: s[13],
+        stroke_rate: s[17],
+        rotation: s[15],
+        rotation_rate: s[19],
+    };
+    let w = wrench_from_states(m, &right, &left, &v_body);
+    let dx = rigid_body_rhs_with(m, &x, &w, &trig, &r);
+    let mut out = SVector::<f64, 20>::zeros();
+    out.fixed_rows_mut::<12>(0).copy_from(&dx);
+    for i in 0..4 {
+        out[12 + i] = s[16 + i];
+        out[16 + i] = thorax.acceleration(s[12 + i], s[16 + i], tq[i]);
+    }
+    out
+}
+
+/// The feedforward torques (5.31) of kinematic parameters `v` at time `t`.
+fn feedforward(thorax: &Thorax, period: f64, v: &SVector<f64, 6>, t: f64) -> [f64; 4] {
+    let (pr, pl) = split(v);
+    let mut out = [0.0; 4];
+    for (k, p) in [pr, pl].iter().enumerate() {
+        let w = wing_state(t, period, p);
+        let (sdd, rdd) = wing_accelerations(t, period, p);
+        out[k] = thorax.torque(w.stroke, w.stroke_rate, sdd);
+        out[2 + k] = thorax.torque(w.rotation, w.rotation_rate, rdd);
+    }
+    out
+}
+
+/// The actuated insect with the kinematic parameters `v` held (one wingbeat of the
+/// wingbeat-by-wingbeat loop): torques (5.31) of `g(v, t)` for the fixed `v`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActuatedHeld {
+    pub morphology: Morphology,
+    pub thorax: Thorax,
+    pub v: SVector<f64, 6>,
+}
+
+impl VectorField<20> for ActuatedHeld {
+    fn eval(&self, t: f64, s: &SVector<f64, 20>) -> SVector<f64, 20> {
+        let tq = feedforward(&self.thorax, self.morphology.period(), &self.v, t);
+        actuated_rhs(&self.morphology, &self.thorax, &tq, s)
+    }
+}
+
+impl PeriodicField<20> for ActuatedHeld {
+    fn period(&self) -> f64 {
+        self.morphology.period()
     }
 }
 

@@ -37,3 +37,46 @@ pub fn equilibrium<const N: usize, F: VectorField<N>>(
         residual: f.eval(0.0, &x).amax(),
     })
 }
+
+/// A fixed point of a map `P` (e.g. one period of a sampled-data loop) near `guess`:
+/// Newton on `P(x) − x` with a central-difference Jacobian (step `1e-6(1 + |x_j|)`),
+/// until `‖P(x) − x‖∞ ≤ tol(1 + ‖x‖∞)`. Returns the point, `∂P/∂x` there (its
+/// eigenvalues are the loop's multipliers) and the final relative residual.
+pub fn fixed_point<const N: usize, E>(
+    map: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+    guess: &SVector<f64, N>,
+    tol: f64,
+) -> Result<(SVector<f64, N>, nalgebra::SMatrix<f64, N, N>, f64), E>
+where
+    E: From<NumericsError>,
+{
+    let mut x = *guess;
+    let mut jac = nalgebra::SMatrix::<f64, N, N>::zeros();
+    for _ in 0..12 {
+        let r = map(&x)? - x;
+        let residual = r.amax() / (1.0 + x.amax());
+        for c in 0..N {
+            let h = 1e-6 * (1.0 + x[c].abs());
+            let mut e = SVector::<f64, N>::zeros();
+            e[c] = h;
+            jac.set_column(c, &((map(&(x + e))? - map(&(x - e))?) / (2.0 * h)));
+        }
+        if residual <= tol {
+            return Ok((x, jac, residual));
+        }
+        let step = solve(&(jac - nalgebra::SMatrix::<f64, N, N>::identity()), &(-r)).ok_or(
+            NumericsError::Singular {
+                context: "Newton for a fixed point (P′ − I singular)",
+                rank: N.saturating_sub(1),
+                need: N,
+            },
+        )?;
+        x += step;
+    }
+    let residual = (map(&x)? - x).amax() / (1.0 + x.amax());
+    Err(NumericsError::NewtonDidNotConverge {
+        iterations: 12,
+        residual,
+    }
+    .into())
+}

@@ -315,6 +315,102 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
     .require("position held within 1 mm", "hover about the start point", Vector3::new(mean[0], mean[1], mean[2]).norm() < 1e-3))
 }
 
+/// Why the actuated loop's orbit sits centimetres off hover: the within-wingbeat ripple
+/// of `v = −K x` (the state ripples at the wingbeat) is what the actuators filter. With
+/// `v` held over each wingbeat (computed at its start), the ripple is gone from the
+/// command and the actuated and actuator-free loops should sit at the same place.
+pub fn thorax_held_v() -> Result<Evidence, Error> {
+    use crate::mfi::actuator::{ActuatedHeld, ActuatedHover, Thorax};
+    use crate::mfi::body::FlappingBody;
+    use crate::numerics::integrate::sample;
+    use crate::numerics::newton::fixed_point;
+    let m = Morphology::blowfly();
+    let fit = fit_map(&m, 200, SEED)?;
+    let d = design_hover(&m, &fit.w, &HoverWeights::default())?;
+    let hover = HoverLoop::new(m, d.k);
+    let thorax = Thorax::blowfly();
+    let o = flapping_integrator();
+    let t = m.period();
+    let free = |x: &SVector<f64, 12>| -> Result<FlappingBody, Error> {
+        Ok(FlappingBody {
+            morphology: m,
+            v: hover.command(x),
+        })
+    };
+    let act = |s: &SVector<f64, 20>| ActuatedHeld {
+        morphology: m,
+        thorax,
+        v: hover.command(&SVector::<f64, 12>::from_fn(|i, _| s[i])),
+    };
+    let free_map = |x: &SVector<f64, 12>| -> Result<SVector<f64, 12>, Error> {
+        let b = free(x)?;
+        Ok(flow(&b, &Schedule::of(&b)?, 0.0, x, t, &o)?)
+    };
+    let act_map = |s: &SVector<f64, 20>| -> Result<SVector<f64, 20>, Error> {
+        let b = act(s);
+        Ok(flow(&b, &Schedule::of(&b)?, 0.0, s, t, &o)?)
+    };
+    let mut x0 = SVector::<f64, 12>::zeros();
+    x0[0] = 3e-3;
+    x0[7] = 5f64.to_radians();
+    let continuous = ActuatedHover { hover, thorax };
+    let (mut x, mut st) = (x0, continuous.on_steady_state(0.0, &x0));
+    for _ in 0..300 {
+        x = free_map(&x)?;
+        st = act_map(&st)?;
+    }
+    let (xf, jf, _) = fixed_point(free_map, &x, 1e-7)?;
+    let (sf, ja, _) = fixed_point(act_map, &st, 1e-7)?;
+    let times: Vec<f64> = (0..=64).map(|k| k as f64 / 64.0 * t).collect();
+    let mean_p = |xs: &[Vec<f64>]| {
+        let n = xs.len() - 1;
+        Vector3::from_fn(|i, _| xs[..n].iter().map(|x| x[i]).sum::<f64>() / n as f64).norm()
+    };
+    let fb = free(&xf)?;
+    let pf: Vec<Vec<f64>> = sample(&fb, &Schedule::of(&fb)?, 0.0, &xf, &times, &o)?
+        .iter()
+        .map(|x| x.iter().copied().collect())
+        .collect();
+    let ab = act(&sf);
+    let pa: Vec<Vec<f64>> = sample(&ab, &Schedule::of(&ab)?, 0.0, &sf, &times, &o)?
+        .iter()
+        .map(|x| x.iter().copied().collect())
+        .collect();
+    let (held_free, held_act) = (mean_p(&pf), mean_p(&pa));
+    let rho = |j: &dyn Fn() -> Vec<nalgebra::Complex<f64>>| {
+        j().iter().map(|l| l.norm()).fold(0.0, f64::max)
+    };
+    let rf = rho(&|| crate::numerics::periodic_orbit::eigenvalues(&jf));
+    let ra = rho(&|| crate::numerics::periodic_orbit::eigenvalues(&ja));
+    // The continuous-v loops (as in lemma-4.4.1/thorax-hover).
+    let cont_free = find_periodic_orbit(&hover, &SVector::zeros(), &flapping_shooting())?.mean();
+    let cont_act = find_periodic_orbit(
+        &continuous,
+        &continuous.on_steady_state(0.0, &SVector::zeros()),
+        &flapping_shooting(),
+    )?
+    .mean();
+    let norm3 = |v: &[f64]| Vector3::new(v[0], v[1], v[2]).norm();
+    let (cf, ca) = (norm3(cont_free.as_slice()), norm3(cont_act.as_slice()));
+    Ok(Evidence::new(
+        "lemma-4.4.1/thorax-held-v",
+        "the actuated hover orbit's offset comes from the within-wingbeat ripple of v = −Kx, which the actuators filter: with v held over each wingbeat the actuated and actuator-free orbits sit at the same place",
+    )
+    .figure("continuous v: mean |p| actuator-free, m", cf)
+    .figure("continuous v: mean |p| with actuators, m", ca)
+    .figure("held v: mean |p| actuator-free, m", held_free)
+    .figure("held v: mean |p| with actuators, m", held_act)
+    .figure("held v: max |μ| actuator-free (wingbeat map)", rf)
+    .figure("held v: max |μ| with actuators (wingbeat map)", ra)
+    .require("held v: both orbits stable", "multipliers of the wingbeat map inside the unit circle", rf < 1.0 && ra < 1.0)
+    .require(
+        "held v: offsets within 1 mm of each other, while continuous v separates them by > 1 cm",
+        "the mechanism: actuators filter only what varies within a wingbeat (Lemma 4.4.1's frozen-v steady state)",
+        (held_act - held_free).abs() < 1e-3 && (ca - cf).abs() > 1e-2,
+    )
+    .reading("v computed from the body state at the start of each wingbeat and held; actuators start on the steady state; fixed points of the wingbeat map by Newton (tol 1e-7 = 10 × rtol)"))
+}
+
 /// The banked turn (§5.2): trim, LQR about it in the heading frame, the exact loop.
 pub fn banked_turn() -> Result<Evidence, Error> {
     use crate::mfi::control::design_cruise;
@@ -594,6 +690,7 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
     out.push(yaw_on_the_spot()?);
     out.push(breaking_point()?);
     out.push(thorax_hover()?);
+    out.push(thorax_held_v()?);
     out.extend(cruise()?);
     out.push(banked_turn()?);
     Ok(out)

@@ -9,7 +9,8 @@ use crate::mfi::map::SEED;
 use crate::mfi::pwm::{PwmHover, PwmInsect, PwmParams, fit_pwm_map, jacobian_at_v0, printed_map};
 use crate::model::from_fn::PeriodicFn;
 use crate::numerics::integrate::IntegratorOptions;
-use crate::numerics::periodic_orbit::{ShootingOptions, eigenvalues, find_periodic_orbit, solve};
+use crate::numerics::newton::fixed_point;
+use crate::numerics::periodic_orbit::{ShootingOptions, eigenvalues, find_periodic_orbit};
 use crate::theorems::generic::order_evidence;
 use nalgebra::{SMatrix, SVector};
 
@@ -239,31 +240,7 @@ pub fn hover() -> Result<Evidence, Error> {
     let after = s.fixed_rows::<3>(0).norm();
     // The fixed point of the wingbeat map (the periodic orbit of the held loop), by
     // Newton with a central-difference Jacobian, and its multipliers.
-    let map = |z: &SVector<f64, 16>| lp.wingbeat(0, z, &o);
-    let mut z = s;
-    let mut jac = SMatrix::<f64, 16, 16>::zeros();
-    let mut residual = f64::INFINITY;
-    for _ in 0..8 {
-        let r = map(&z)? - z;
-        residual = r.amax() / (1.0 + z.amax());
-        for c in 0..16 {
-            let h = 1e-6 * (1.0 + z[c].abs());
-            let mut e = SVector::<f64, 16>::zeros();
-            e[c] = h;
-            jac.set_column(c, &((map(&(z + e))? - map(&(z - e))?) / (2.0 * h)));
-        }
-        if residual <= 1e-9 {
-            break;
-        }
-        let step = solve(&(jac - SMatrix::<f64, 16, 16>::identity()), &(-r)).ok_or(
-            crate::error::NumericsError::Singular {
-                context: "PWM hover fixed point",
-                rank: 15,
-                need: 16,
-            },
-        )?;
-        z += step;
-    }
+    let (z, jac, residual) = fixed_point(|z: &SVector<f64, 16>| lp.wingbeat(0, z, &o), &s, 1e-9)?;
     let rho = eigenvalues(&jac)
         .iter()
         .map(|l| l.norm())
