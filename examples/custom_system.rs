@@ -14,6 +14,8 @@ use flapping_flight::theorems::generic::{AveragingStudy, run_study};
 use nalgebra::Vector2;
 use std::f64::consts::PI;
 
+// The return type spells out what a user gives: a periodic field built from a closure.
+#[allow(clippy::type_complexity)]
 fn field(
     period: f64,
 ) -> Result<PeriodicFn<impl Fn(f64, &Vector2<f64>) -> Vector2<f64>>, flapping_flight::Error> {

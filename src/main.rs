@@ -95,11 +95,11 @@ fn main() -> ExitCode {
             for e in &errors {
                 eprintln!("error: {e}");
             }
-            if let Some(path) = json {
-                if let Err(e) = std::fs::write(&path, report::json(&records)) {
-                    eprintln!("error: cannot write `{}`: {e}", path.display());
-                    return ExitCode::from(2);
-                }
+            if let Some(path) = json
+                && let Err(e) = std::fs::write(&path, report::json(&records))
+            {
+                eprintln!("error: cannot write `{}`: {e}", path.display());
+                return ExitCode::from(2);
             }
             if errors.is_empty() && records.iter().all(|e| e.passed()) {
                 ExitCode::SUCCESS

@@ -123,7 +123,7 @@ impl Sawtooth {
         right: &SawParams,
         nodes: usize,
     ) -> SVector<f64, 6> {
-        let mut cuts = vec![0.0, left.rho, right.rho, 1.0];
+        let mut cuts = [0.0, left.rho, right.rho, 1.0];
         cuts.sort_by(f64::total_cmp);
         let gl = GaussLegendre::cached(nodes);
         let mut acc = SVector::<f64, 6>::zeros();

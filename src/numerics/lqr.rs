@@ -235,7 +235,8 @@ pub fn lqr(
     let acl = a - b * &k;
     let closed_loop: Vec<Complex<f64>> = acl.complex_eigenvalues().iter().copied().collect();
     let relative_residual = riccati_residual(a, &s, &q, &x);
-    if closed_loop.iter().any(|l| !(l.re < 0.0)) {
+    // `!(re < 0)` on purpose: a NaN eigenvalue is not Hurwitz either.
+    if closed_loop.iter().any(|l| l.re.is_nan() || l.re >= 0.0) {
         return Err(NumericsError::NotConverged {
             what: "CARE: closed loop not Hurwitz",
             change: relative_residual,

@@ -53,7 +53,8 @@ pub fn fit_affine(xs: &DMatrix<f64>, ys: &DMatrix<f64>) -> Result<AffineFit, Num
     let smax = svd.singular_values.max();
     let smin = svd.singular_values.min();
     let cond = if smax > 0.0 { smin / smax } else { 0.0 };
-    if !(cond > 1e-12) {
+    // A NaN condition (NaN data) is singular too.
+    if cond.is_nan() || cond <= 1e-12 {
         let rank = svd
             .singular_values
             .iter()

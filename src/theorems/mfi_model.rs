@@ -296,8 +296,8 @@ pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
     .figure("w₀_z/f₀ (fit)", fit.w0[2] / m.f0())
     .figure("w̄(0)_z/f₀ (exact)", w0[2] / m.f0());
     let mut controlled_ok = true;
-    for i in 0..6 {
-        e = e.figure(format!("R² {}", names[i]), fit.r_squared[i]);
+    for (i, name) in names.iter().enumerate() {
+        e = e.figure(format!("R² {name}"), fit.r_squared[i]);
         let unit = if i < 3 { m.f0() } else { m.tau0() };
         e = e.figure(
             format!("max residual {}/unit", names[i]),
@@ -530,10 +530,8 @@ pub fn integrator_plateau() -> Result<Evidence, Error> {
     );
     let mut worst_ratio = 0.0f64;
     let mut worst_used = 0.0f64;
-    let runs: [(
-        &str,
-        &dyn Fn(&IntegratorOptions) -> Result<SVector<f64, 12>, Error>,
-    ); 2] = [
+    type Run<'a> = &'a dyn Fn(&IntegratorOptions) -> Result<SVector<f64, 12>, Error>;
+    let runs: [(&str, Run); 2] = [
         ("open loop from rest", &|o| {
             Ok(flow(
                 &open,
@@ -563,8 +561,8 @@ pub fn integrator_plateau() -> Result<Evidence, Error> {
         worst_ratio = worst_ratio.max(err_used / err_tight.max(1e-300));
         worst_used = worst_used.max(err_used);
         e = e
-            .figure(&format!("relative error, rtol 1e-10 ({name})"), err_tight)
-            .figure(&format!("relative error, rtol 1e-8 ({name})"), err_used);
+            .figure(format!("relative error, rtol 1e-10 ({name})"), err_tight)
+            .figure(format!("relative error, rtol 1e-8 ({name})"), err_used);
     }
     Ok(e
         .require(
