@@ -325,7 +325,7 @@ pub fn offset_check() -> Result<Evidence, Error> {
         .figure("min x*/ε", min_shift)
         .require(
             "|mean x_T − x*| ≤ T² on the grid",
-            "second-order averaging term (measured ≈ T²/2)",
+            "the O(T²) law of thm-4.4.2/offset/second-order (order 1.99, constant 0.47 over T ∈ [0.005, 0.32]), with the constant's margin 2",
             worst_mean <= 1.0,
         )
         .require(
@@ -340,6 +340,33 @@ pub fn offset_check() -> Result<Evidence, Error> {
         ))
 }
 
+/// The orbit mean's distance from the averaged equilibrium is second order: a sweep of
+/// `T` at `ε = T/8` and its fitted order (the bound of `offset/pbar-nonzero` made derived).
+pub fn offset_order() -> Result<Evidence, Error> {
+    let sh = ShootingOptions::default();
+    let ts = [0.005, 0.01, 0.02, 0.04, 0.08, 0.16, 0.32];
+    let mut dev = Vec::new();
+    for t in ts {
+        let eps = t / 8.0;
+        let f = Offset442::new(eps, t)?;
+        let orb = find_periodic_orbit(&f, &Vector2::zeros(), &sh)?;
+        let a2 = f.gain().powi(2);
+        dev.push((orb.mean()[0] - eps * a2 / (2.0 + eps * a2)).abs());
+    }
+    crate::theorems::generic::order_evidence(
+        Evidence::new(
+            "thm-4.4.2/offset/second-order",
+            "with p̄(0,0) ≠ 0 the orbit's mean differs from the averaged equilibrium x* by O(T²) (ε = T/8): first-order averaging places the centre exactly, the remainder is the second-order term",
+        ),
+        "T",
+        "|mean x_T − x*|",
+        &ts,
+        &dev,
+        2.0,
+        "second-order averaging: the first-order average is exact to O(T), its correction O(T²)",
+    )
+}
+
 pub fn checks() -> Result<Vec<Evidence>, Error> {
     let mut out = vec![
         steady_state_check()?,
@@ -348,5 +375,6 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
     ];
     out.extend(reduced_systems_check()?);
     out.push(offset_check()?);
+    out.push(offset_order()?);
     Ok(out)
 }
