@@ -75,7 +75,7 @@ fn hover_design_at(f: f64) -> Result<(Morphology, crate::mfi::control::HoverDesi
 /// at each frequency with the same weights).
 pub fn hover_order_in_period() -> Result<Evidence, Error> {
     use crate::numerics::convergence::fit_power_law;
-    let freqs = [100.0, 150.0, 225.0, 300.0, 450.0, 600.0];
+    let freqs = [60.0, 75.0, 100.0, 150.0, 225.0, 300.0, 450.0, 600.0];
     let (mut periods, mut sup, mut att, mut rate_rip, mut rho) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new(), 0.0f64);
     for f in freqs {
@@ -97,10 +97,20 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
     let f_sup = fit_power_law(&periods, &sup)?;
     let f_att = fit_power_law(&periods, &att)?;
     let f_rate = fit_power_law(&periods, &rate_rip)?;
+    // Where the law ends: at 50 Hz the orbit's own command saturates (unclipped ‖v‖∞ > 1).
+    let (m50, d50) = hover_design_at(50.0)?;
+    let lp50 = HoverLoop::new(m50, d50.k);
+    let o50 = find_periodic_orbit(&lp50, &SVector::zeros(), &flapping_shooting())?;
+    let line50 = f_sup.constant * (1.0f64 / 50.0).powf(f_sup.order);
+    let sat50 = o50
+        .samples
+        .iter()
+        .map(|x| lp50.unclipped_command(x).amax())
+        .fold(0.0, f64::max);
     let e = super::generic::with_sweep_figures(
         Evidence::new(
             "fig-5.5/hover-order-in-T",
-            "the exact hover orbit's size sup‖x_T‖ shrinks like the wingbeat period T (Theorem 4.3.1), from 100 to 600 Hz",
+            "the exact hover orbit's size sup‖x_T‖ shrinks like the wingbeat period T (Theorem 4.3.1), from 60 to 600 Hz",
         ),
         "T",
         "sup‖x_T‖",
@@ -111,10 +121,12 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
     Ok(e.figure("fitted order of the mean attitude offset", f_att.order)
         .figure("fitted order of the angular-rate ripple", f_rate.order)
         .figure("max Floquet multiplier modulus over the sweep", rho)
+        .figure("50 Hz: sup‖x_T‖ over the fitted O(T) line", o50.amplitude() / line50)
+        .figure("50 Hz: peak unclipped ‖v‖∞ on the orbit", sat50)
         .require("|fitted order of sup‖x_T‖ − 1| ≤ 0.1", "Theorem 4.3.1: ‖x_T‖ ≤ kT", (f_sup.order - 1.0).abs() <= 0.1)
         .require("rms log residual ≤ 0.05", "a clean power law", f_sup.rms_log_residual <= 0.05)
         .require("|μ| < 1 at every frequency", "exponentially stable orbit", rho < 1.0)
-        .reading("span 6 in T (below 100 Hz Newton shooting from rest needs seconds per orbit, and below 45 Hz hover fails: sec-4.5/breaking-ratio); map refitted per frequency"))
+        .reading("span 10 in T; at 50 Hz the orbit saturates the command and leaves the O(T) line (figures), and below 41 Hz the orbit is lost (sec-4.5/breaking-ratio); map refitted and K_h redesigned per frequency"))
 }
 
 /// Does the exact hover loop, designed on the average at wingbeat frequency `f`, hold a
