@@ -233,7 +233,7 @@ impl PeriodicField<12> for FlappingBody {
     fn period(&self) -> f64 {
         self.morphology.period()
     }
-    /// The kinks of the wing forces (reversals, flips, the C_T switch) for this `v`,
+    /// The kinks of the wing forces (reversals and the C_T switch; see `wrench::kinks`) for this `v`,
     /// so the integrator steps to them instead of straddling them.
     fn breakpoints(&self) -> Vec<f64> {
         let (pr, pl) = super::kinematics::split(&self.v);

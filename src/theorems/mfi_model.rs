@@ -269,7 +269,7 @@ pub fn mean_wrench_convergence() -> Result<Evidence, Error> {
     let trap_change = (trap(256) - trap(512)).amax() / m.f0();
     Ok(Evidence::new(
         "eq-5.7/convergence",
-        "the mean wrench by Gauss–Legendre between the kinks (reversals, flips, the C_T switch) is converged: 48 → 96 nodes per period changes it by < 1e-10",
+        "the mean wrench by Gauss–Legendre between the kinks (reversals and the C_T switch; the flip is smooth and not cut) is converged: 48 → 96 nodes per period changes it by < 1e-10",
     )
     .figure_with_floor("max relative change 48 → 96 nodes per period (20 random v)", change, 1e-10)
     .figure_with_floor("max relative change when the period starts at phase 0.37", shift, 1e-10)
