@@ -1,4 +1,4 @@
-//! Typed errors, one enum per domain (numerics, models), joined in [`Error`].
+//! Typed errors, one enum per domain (numerics, models), joined in [`enum@Error`].
 //!
 //! Nothing in the crate panics or returns a silent NaN on bad input: every
 //! constructor validates, and every numerical routine reports where it failed.

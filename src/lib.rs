@@ -2,8 +2,9 @@
 //!
 //! A numerical verification harness for Luca Schenato's thesis *Analysis and
 //! Control of Flapping Flight: from Biological to Robotic Insects* (UC Berkeley,
-//! 2003): the averaging theorems of chapter 4 as executable checks, each
-//! producing an [`Evidence`](evidence::Evidence) record.
+//! 2003): the averaging theorems of chapter 4 and the flight-model and control
+//! claims of chapters 3 and 5 as executable checks, each producing an [`Evidence`]
+//! record.
 //!
 //! ## Module map (layers; each knows only those above it in this list)
 //! | module | layer | thesis |
@@ -11,6 +12,7 @@
 //! | [`model`] | models: traits, the chapter-4 catalogue, Brockett's systems | §4.1–4.4 |
 //! | [`numerics`] | integration, periodic quadrature, periodic orbits, order fits | — |
 //! | [`averaging`] | averaged fields, trajectories, the two-timescale steady state `h_T` | (4.10), (4.14), Thm 4.4.2 |
+//! | [`mfi`] | the flying insect: morphology, kinematics, aerodynamics, rigid body, mean-wrench maps, hover/cruise/turn control, thorax actuators, the sawtooth and PWM wings | ch. 3, §5.1–5.4 |
 //! | [`theorems`] | one function per theorem bullet → `Evidence` | Thm 4.2.1–4.4.2, Lemma 4.2.1, 4.4.1 |
 //! | [`evidence`], [`report`] | the records and their table/JSON forms | — |
 //!

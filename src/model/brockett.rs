@@ -1,4 +1,4 @@
-//! Systems for Brockett's necessary condition [12], with rigorous Jacobian bounds.
+//! Systems for Brockett's necessary condition (thesis ref. \[12\]), with rigorous Jacobian bounds.
 //!
 //! The condition: if `x' = f(x, u)`, `f(0, 0) = 0`, is stabilizable by a
 //! continuous static feedback, then the image `f(N)` of every neighbourhood `N`

@@ -1,4 +1,4 @@
-//! Brockett's necessary condition for continuous static feedback stabilization [12].
+//! Brockett's necessary condition for continuous static feedback stabilization (thesis ref. \[12\]).
 //!
 //! **Condition.** If `x' = f(x, u)`, `f ∈ C¹`, `f(0, 0) = 0`, has a continuous
 //! feedback `u = k(x)` making the origin asymptotically stable, then for every
