@@ -180,6 +180,31 @@ impl HoverLoop {
     pub fn unclipped_command(&self, x: &SVector<f64, 12>) -> SVector<f64, 6> {
         -(self.k * self.error(x))
     }
+
+    /// The other reading of (5.23): `v` computed from the state at the start of a wingbeat
+    /// and held over it (wingbeat-by-wingbeat, §3.2), instead of updated continuously.
+    /// One wingbeat `[0, T]` of that loop from `x` (the field is `T`-periodic, so every
+    /// wingbeat is this map). The two readings differ in the orbit's offset, not in its
+    /// stability (`lemma-4.4.1/thorax-held-v`).
+    pub fn held_wingbeat(
+        &self,
+        x: &SVector<f64, 12>,
+        o: &crate::numerics::integrate::IntegratorOptions,
+    ) -> Result<SVector<f64, 12>, crate::error::Error> {
+        use crate::numerics::integrate::{Schedule, flow};
+        let body = super::body::FlappingBody {
+            morphology: self.morphology,
+            v: self.command(x),
+        };
+        Ok(flow(
+            &body,
+            &Schedule::of(&body)?,
+            0.0,
+            x,
+            self.morphology.period(),
+            o,
+        )?)
+    }
 }
 
 impl VectorField<12> for HoverLoop {

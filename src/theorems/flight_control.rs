@@ -402,21 +402,16 @@ pub fn thorax_held_v() -> Result<Evidence, Error> {
     let thorax = Thorax::blowfly();
     let o = flapping_integrator();
     let t = m.period();
-    let free = |x: &SVector<f64, 12>| -> Result<FlappingBody, Error> {
-        Ok(FlappingBody {
-            morphology: m,
-            v: hover.command(x),
-        })
+    let free = |x: &SVector<f64, 12>| FlappingBody {
+        morphology: m,
+        v: hover.command(x),
     };
     let act = |s: &SVector<f64, 20>| ActuatedHeld {
         morphology: m,
         thorax,
         v: hover.command(&SVector::<f64, 12>::from_fn(|i, _| s[i])),
     };
-    let free_map = |x: &SVector<f64, 12>| -> Result<SVector<f64, 12>, Error> {
-        let b = free(x)?;
-        Ok(flow(&b, &Schedule::of(&b)?, 0.0, x, t, &o)?)
-    };
+    let free_map = |x: &SVector<f64, 12>| hover.held_wingbeat(x, &o);
     let act_map = |s: &SVector<f64, 20>| -> Result<SVector<f64, 20>, Error> {
         let b = act(s);
         Ok(flow(&b, &Schedule::of(&b)?, 0.0, s, t, &o)?)
@@ -437,7 +432,7 @@ pub fn thorax_held_v() -> Result<Evidence, Error> {
         let n = xs.len() - 1;
         Vector3::from_fn(|i, _| xs[..n].iter().map(|x| x[i]).sum::<f64>() / n as f64).norm()
     };
-    let fb = free(&xf)?;
+    let fb = free(&xf);
     let pf: Vec<Vec<f64>> = sample(&fb, &Schedule::of(&fb)?, 0.0, &xf, &times, &o)?
         .iter()
         .map(|x| x.iter().copied().collect())
@@ -454,7 +449,8 @@ pub fn thorax_held_v() -> Result<Evidence, Error> {
     let rf = rho(&|| crate::numerics::periodic_orbit::eigenvalues(&jf));
     let ra = rho(&|| crate::numerics::periodic_orbit::eigenvalues(&ja));
     // The continuous-v loops (as in lemma-4.4.1/thorax-hover).
-    let cont_free = find_periodic_orbit(&hover, &SVector::zeros(), &flapping_shooting())?.mean();
+    let cont_free_orbit = find_periodic_orbit(&hover, &SVector::zeros(), &flapping_shooting())?;
+    let cont_free = cont_free_orbit.mean();
     let cont_act = find_periodic_orbit(
         &continuous,
         &continuous.on_steady_state(0.0, &SVector::zeros()),
@@ -473,7 +469,13 @@ pub fn thorax_held_v() -> Result<Evidence, Error> {
     .figure("held v: mean |p| with actuators, m", held_act)
     .figure("held v: max |μ| actuator-free (wingbeat map)", rf)
     .figure("held v: max |μ| with actuators (wingbeat map)", ra)
+    .figure("continuous v: max |μ| actuator-free", cont_free_orbit.spectral_radius())
     .require("held v: both orbits stable", "multipliers of the wingbeat map inside the unit circle", rf < 1.0 && ra < 1.0)
+    .require(
+        "the two readings of v agree in stability: |μ| within 0.01",
+        "DESIGN: the readings differ in the orbit's offset, not its stability; 0.01 is a quarter of σT = 0.044 (σ the decay rate), the scale of an O(T) change in |μ| = e^{−σT}",
+        (rf - cont_free_orbit.spectral_radius()).abs() <= 0.01,
+    )
     .require(
         "held v: offsets within 1 mm of each other, while continuous v separates them by > 1 cm",
         "the mechanism: actuators filter only what varies within a wingbeat (Lemma 4.4.1's frozen-v steady state)",
