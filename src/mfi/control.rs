@@ -308,27 +308,12 @@ pub fn cruise_linearization(
         let d = super::body::rigid_body_rhs(m, &x, &(w0 + w * v));
         SVector::<f64, 9>::from_fn(|i, _| d[3 + i])
     };
-    let h = 1e-7;
-    let mut a = SMatrix::<f64, 9, 9>::zeros();
-    let mut b = SMatrix::<f64, 9, 6>::zeros();
+    use crate::numerics::differences::central_jacobian_of;
     let z0 = SVector::<f64, 9>::zeros();
-    for j in 0..9 {
-        let mut e = SVector::<f64, 9>::zeros();
-        e[j] = h;
-        a.set_column(
-            j,
-            &((f(&(z0 + e), &trim.v) - f(&(z0 - e), &trim.v)) / (2.0 * h)),
-        );
-    }
-    for j in 0..6 {
-        let mut e = SVector::<f64, 6>::zeros();
-        e[j] = h;
-        b.set_column(
-            j,
-            &((f(&z0, &(trim.v + e)) - f(&z0, &(trim.v - e))) / (2.0 * h)),
-        );
-    }
-    (a, b)
+    (
+        central_jacobian_of(|z| f(z, &trim.v), &z0, 1e-7),
+        central_jacobian_of(|v| f(&z0, v), &trim.v, 1e-7),
+    )
 }
 
 /// The exact flapping insect in cruise, `v = v_trim − K (z − z*)`, state `z = (ṗ, Θ, Θ̇)`

@@ -79,13 +79,11 @@ pub fn jacobian_at_zero(
 ) -> Result<(SVector<f64, 6>, SMatrix<f64, 6, 6>), NumericsError> {
     let h = 1e-3;
     let w0 = mean_wrench(m, &SVector::zeros())?.wrench;
-    let mut j = SMatrix::<f64, 6, 6>::zeros();
-    for c in 0..6 {
-        let mut e = SVector::<f64, 6>::zeros();
-        e[c] = h;
-        let col = (mean_wrench(m, &e)?.wrench - mean_wrench(m, &(-e))?.wrench) / (2.0 * h);
-        j.set_column(c, &col);
-    }
+    let j = crate::numerics::differences::central_jacobian(
+        |v| Ok::<_, NumericsError>(mean_wrench(m, v)?.wrench),
+        &SVector::zeros(),
+        h,
+    )?;
     Ok((w0, j))
 }
 

@@ -440,15 +440,7 @@ pub fn fit_pwm_map(ins: &PwmInsect, n: usize, seed: u64) -> Result<MapFit, crate
 pub fn jacobian_at_v0(
     ins: &PwmInsect,
 ) -> Result<nalgebra::SMatrix<f64, 6, 6>, crate::error::Error> {
-    let h = 1e-4;
-    let mut j = nalgebra::SMatrix::<f64, 6, 6>::zeros();
-    for k in 0..6 {
-        let mut e = SVector::<f64, 6>::zeros();
-        e[k] = h;
-        let d = (ins.mean_wrench(&(v0() + e))? - ins.mean_wrench(&(v0() - e))?) / (2.0 * h);
-        j.set_column(k, &d);
-    }
-    Ok(j)
+    crate::numerics::differences::central_jacobian(|v| ins.mean_wrench(v), &v0(), 1e-4)
 }
 
 /// Half-width of the box `‖v − v₀‖∞ ≤ 0.2` where (5.52) is fitted and trusted.

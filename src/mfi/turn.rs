@@ -132,6 +132,22 @@ fn heading_frame(z: &SVector<f64, 9>, dx: &SVector<f64, 12>, rate: f64) -> SVect
     out
 }
 
+/// The heading-frame averaged dynamics at the trim, `dz/dt(z*)` with the affine map: zero
+/// but for the map's small lateral force `f_y(v_trim)`, which the trim cannot cancel.
+pub fn turn_residual(
+    m: &Morphology,
+    w0: &SVector<f64, 6>,
+    w: &SMatrix<f64, 6, 6>,
+    trim: &TurnTrim,
+) -> SVector<f64, 9> {
+    let z = trim.state();
+    heading_frame(
+        &z,
+        &rigid_body_rhs(m, &body_state(&z), &(w0 + w * trim.v)),
+        trim.rate,
+    )
+}
+
 /// The averaged design model about the turn trim, by central differences (step 1e-7)
 /// of the heading-frame averaged dynamics with the affine map; state `z − z*`.
 pub fn turn_linearization(
@@ -145,24 +161,12 @@ pub fn turn_linearization(
         let x = body_state(&z);
         heading_frame(&z, &rigid_body_rhs(m, &x, &(w0 + w * v)), trim.rate)
     };
-    let h = 1e-7;
-    let mut a = SMatrix::<f64, 9, 9>::zeros();
-    let mut b = SMatrix::<f64, 9, 6>::zeros();
+    use crate::numerics::differences::central_jacobian_of;
     let z0 = SVector::<f64, 9>::zeros();
-    for j in 0..9 {
-        let mut e = SVector::<f64, 9>::zeros();
-        e[j] = h;
-        a.set_column(j, &((f(&e, &trim.v) - f(&(-e), &trim.v)) / (2.0 * h)));
-    }
-    for j in 0..6 {
-        let mut e = SVector::<f64, 6>::zeros();
-        e[j] = h;
-        b.set_column(
-            j,
-            &((f(&z0, &(trim.v + e)) - f(&z0, &(trim.v - e))) / (2.0 * h)),
-        );
-    }
-    (a, b)
+    (
+        central_jacobian_of(|dz| f(dz, &trim.v), &z0, 1e-7),
+        central_jacobian_of(|v| f(&z0, v), &trim.v, 1e-7),
+    )
 }
 
 /// The exact flapping insect in the turn, `v = v_trim − K(z − z*)` clipped to the unit

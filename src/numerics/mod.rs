@@ -7,9 +7,13 @@
 //! | [`periodic_orbit`] | Newton shooting, monodromy, Floquet multipliers, amplitude |
 //! | [`convergence`] | sweeps and log–log order fits |
 //! | [`compare`] | sup-norm distances between trajectories |
+//! | [`differences`] | central-difference Jacobians |
+//! | [`newton`] | equilibria and fixed points by Newton |
+//! | [`lstsq`], [`lqr`] | affine least squares; CARE and LQR |
 
 pub mod compare;
 pub mod convergence;
+pub mod differences;
 pub mod integrate;
 pub mod lqr;
 pub mod lstsq;

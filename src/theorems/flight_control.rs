@@ -487,12 +487,15 @@ pub fn thorax_held_v() -> Result<Evidence, Error> {
 /// The banked turn (§5.2): trim, LQR about it in the heading frame, the exact loop.
 pub fn banked_turn() -> Result<Evidence, Error> {
     use crate::mfi::control::design_cruise;
-    use crate::mfi::turn::{TurnLoop, turn_linearization, turn_trim};
+    use crate::mfi::turn::{TurnLoop, turn_linearization, turn_residual, turn_trim};
     let m = Morphology::blowfly();
     let fit = fit_map(&m, 200, SEED)?;
     let (speed, rate) = (0.5, 2.0);
     let trim = turn_trim(&m, &fit.w0, &fit.w, speed, rate)?;
-    // The trim balances the averaged model in the heading frame (residual of dz/dt).
+    // The trim balances the averaged model in the heading frame, but for the map's
+    // lateral force f_y(v_trim) (not controllable): |dz/dt(z*)| ≤ |f_y|/m + round-off.
+    let residual = turn_residual(&m, &fit.w0, &fit.w, &trim).amax();
+    let fy = (fit.w0 + fit.w * trim.v)[1].abs() / m.mass;
     let (a, b) = turn_linearization(&m, &fit.w0, &fit.w, &trim);
     let (k, lqr) = design_cruise(&a, &b, &HoverWeights::default())?;
     let lp = TurnLoop {
@@ -527,6 +530,9 @@ pub fn banked_turn() -> Result<Evidence, Error> {
     .figure("trim pitch, deg", trim.pitch.to_degrees())
     .figure("trim |F|/mg", trim.thrust / m.f0())
     .figure("‖v_trim‖∞", trim.v.amax())
+    .figure("max |dz/dt|, trim (averaged)", residual)
+    .figure("|f_y(v_trim)|/m, m/s²", fy)
+    .require("the trim balances up to the lateral force: max |dz/dt| ≤ |f_y|/m + 1e-9", "derived trim (module docs of mfi::turn); f_y is not controllable (5.18)", residual <= fy + 1e-9)
     .figure("closed-loop bandwidth (averaged), rad/s", lqr.closed_loop.iter().map(|l| l.norm()).fold(0.0, f64::max))
     .figure("max |μ|", orbit.spectral_radius())
     .figure("mean bank on the orbit, deg", mean[3].to_degrees())

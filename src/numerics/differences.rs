@@ -1,0 +1,53 @@
+//! Central differences: the Jacobian of a (possibly fallible) map at a point.
+
+use nalgebra::{SMatrix, SVector};
+
+/// `∂f/∂x` at `x` by central differences with step `h` in every coordinate:
+/// column `j` is `(f(x + h e_j) − f(x − h e_j))/(2h)`, truncation `h²/6·f‴`.
+/// The first error `f` returns is passed on.
+pub fn central_jacobian<const M: usize, const N: usize, E>(
+    f: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, M>, E>,
+    x: &SVector<f64, N>,
+    h: f64,
+) -> Result<SMatrix<f64, M, N>, E> {
+    let mut j = SMatrix::<f64, M, N>::zeros();
+    for c in 0..N {
+        let mut e = SVector::<f64, N>::zeros();
+        e[c] = h;
+        j.set_column(c, &((f(&(x + e))? - f(&(x - e))?) / (2.0 * h)));
+    }
+    Ok(j)
+}
+
+/// [`central_jacobian`] of an infallible map.
+pub fn central_jacobian_of<const M: usize, const N: usize>(
+    f: impl Fn(&SVector<f64, N>) -> SVector<f64, M>,
+    x: &SVector<f64, N>,
+    h: f64,
+) -> SMatrix<f64, M, N> {
+    match central_jacobian(|y| Ok::<_, std::convert::Infallible>(f(y)), x, h) {
+        Ok(j) => j,
+        Err(never) => match never {},
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    #[test]
+    fn jacobian_of_a_quadratic_is_exact_to_round_off() {
+        // f(x, y) = (x², xy): J = [[2x, 0], [y, x]]; central differences are exact on quadratics.
+        let f = |v: &Vector2<f64>| Vector2::new(v[0] * v[0], v[0] * v[1]);
+        let j = central_jacobian_of(f, &Vector2::new(1.5, -2.0), 1e-3);
+        let want = nalgebra::Matrix2::new(3.0, 0.0, -2.0, 1.5);
+        assert!((j - want).amax() < 1e-12, "{j}");
+        let e = central_jacobian(
+            |_: &Vector2<f64>| Err::<Vector2<f64>, _>("fails"),
+            &Vector2::zeros(),
+            1e-3,
+        );
+        assert_eq!(e.unwrap_err(), "fails");
+    }
+}
