@@ -186,6 +186,20 @@ pub fn map() -> Result<Evidence, Error> {
         }
     }
     let fy_max = (0..6).map(|k| jn[(1, k)].abs()).fold(0.0, f64::max);
+    // The other polarity (positive voltage driving the stroke the other way, K < 0): which
+    // printed signs would it reproduce?
+    let reversed = PwmInsect {
+        actuator: crate::mfi::pwm::PwmActuator {
+            gain: -ins.actuator.gain,
+            ..ins.actuator
+        },
+        ..ins
+    };
+    let jr = jacobian_at_v0(&reversed)?;
+    let reversed_mismatch = (0..6)
+        .flat_map(|i| (0..6).map(move |k| (i, k)))
+        .filter(|&(i, k)| pm[(i, k)] != 0.0 && jr[(i, k)].signum() != pm[(i, k)].signum())
+        .count();
     for (i, n) in names.iter().enumerate() {
         e = e.figure(format!("R² {n}"), fit.r_squared[i]);
     }
@@ -194,6 +208,7 @@ pub fn map() -> Result<Evidence, Error> {
     Ok(e
         .figure("largest |f_y| entry (f₀)", fy_max)
         .figure("printed signs not reproduced", sign_mismatch.len() as f64)
+        .figure("printed signs not reproduced, reversed polarity", reversed_mismatch as f64)
         .require("the printed sparsity pattern", "(5.52): zeros much smaller than the row's largest entries", pattern)
         .require("f_z/ν = f₀ per wing to 1e-6", "f_z ∝ (1 + ν)² per wing: ∂/∂ν = 2·f₀/2 (derived)", fz_exact <= 1e-6)
         .require(
@@ -202,9 +217,9 @@ pub fn map() -> Result<Evidence, Error> {
             authority <= 0.2,
         )
         .require(
-            "some printed entries differ in sign",
-            "an erratum must be seen (E14)",
-            !sign_mismatch.is_empty(),
+            "some printed entries differ in sign, under either polarity",
+            "an erratum must be seen (E14): no reading of the unstated polarity reproduces the print",
+            !sign_mismatch.is_empty() && reversed_mismatch > 0,
         )
         .erratum("E14")
         .reading(format!(
