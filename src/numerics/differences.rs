@@ -19,6 +19,23 @@ pub fn central_jacobian<const M: usize, const N: usize, E>(
     Ok(j)
 }
 
+/// [`central_jacobian`] with a step relative to each coordinate, `h_j = h(1 + |x_j|)`: for
+/// states whose components differ by orders of magnitude (mm positions, 400 rad/s rates).
+pub fn central_jacobian_rel<const M: usize, const N: usize, E>(
+    f: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, M>, E>,
+    x: &SVector<f64, N>,
+    h: f64,
+) -> Result<SMatrix<f64, M, N>, E> {
+    let mut j = SMatrix::<f64, M, N>::zeros();
+    for c in 0..N {
+        let hc = h * (1.0 + x[c].abs());
+        let mut e = SVector::<f64, N>::zeros();
+        e[c] = hc;
+        j.set_column(c, &((f(&(x + e))? - f(&(x - e))?) / (2.0 * hc)));
+    }
+    Ok(j)
+}
+
 /// [`central_jacobian`] of an infallible map.
 pub fn central_jacobian_of<const M: usize, const N: usize>(
     f: impl Fn(&SVector<f64, N>) -> SVector<f64, M>,

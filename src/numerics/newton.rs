@@ -40,8 +40,10 @@ pub fn equilibrium<const N: usize, F: VectorField<N>>(
 
 /// A fixed point of a map `P` (e.g. one period of a sampled-data loop) near `guess`:
 /// Newton on `P(x) − x` with a central-difference Jacobian (step `1e-6(1 + |x_j|)`),
-/// until `‖P(x) − x‖∞ ≤ tol(1 + ‖x‖∞)`. Returns the point, `∂P/∂x` there (its
-/// eigenvalues are the loop's multipliers) and the final relative residual.
+/// until `‖P(x) − x‖∞ ≤ tol(1 + ‖x‖∞)`. Returns the point, Newton's last `∂P/∂x` and the
+/// final relative residual. That Jacobian is good enough for Newton but carries the map's
+/// noise divided by the step (an integrator at rtol 1e-10 moves multipliers by ~5e-3):
+/// for multipliers, difference a tighter map ([`super::differences::central_jacobian_rel`]).
 pub fn fixed_point<const N: usize, E>(
     map: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
     guess: &SVector<f64, N>,
@@ -51,16 +53,10 @@ where
     E: From<NumericsError>,
 {
     let mut x = *guess;
-    let mut jac = nalgebra::SMatrix::<f64, N, N>::zeros();
     for _ in 0..12 {
         let r = map(&x)? - x;
         let residual = r.amax() / (1.0 + x.amax());
-        for c in 0..N {
-            let h = 1e-6 * (1.0 + x[c].abs());
-            let mut e = SVector::<f64, N>::zeros();
-            e[c] = h;
-            jac.set_column(c, &((map(&(x + e))? - map(&(x - e))?) / (2.0 * h)));
-        }
+        let jac = super::differences::central_jacobian_rel(&map, &x, 1e-6)?;
         if residual <= tol {
             return Ok((x, jac, residual));
         }
