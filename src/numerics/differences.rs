@@ -10,13 +10,7 @@ pub fn central_jacobian<const M: usize, const N: usize, E>(
     x: &SVector<f64, N>,
     h: f64,
 ) -> Result<SMatrix<f64, M, N>, E> {
-    let mut j = SMatrix::<f64, M, N>::zeros();
-    for c in 0..N {
-        let mut e = SVector::<f64, N>::zeros();
-        e[c] = h;
-        j.set_column(c, &((f(&(x + e))? - f(&(x - e))?) / (2.0 * h)));
-    }
-    Ok(j)
+    with_steps(f, x, |_| h)
 }
 
 /// [`central_jacobian`] with a step relative to each coordinate, `h_j = h(1 + |x_j|)`: for
@@ -26,12 +20,20 @@ pub fn central_jacobian_rel<const M: usize, const N: usize, E>(
     x: &SVector<f64, N>,
     h: f64,
 ) -> Result<SMatrix<f64, M, N>, E> {
+    with_steps(f, x, |xj| h * (1.0 + xj.abs()))
+}
+
+fn with_steps<const M: usize, const N: usize, E>(
+    f: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, M>, E>,
+    x: &SVector<f64, N>,
+    step: impl Fn(f64) -> f64,
+) -> Result<SMatrix<f64, M, N>, E> {
     let mut j = SMatrix::<f64, M, N>::zeros();
     for c in 0..N {
-        let hc = h * (1.0 + x[c].abs());
+        let h = step(x[c]);
         let mut e = SVector::<f64, N>::zeros();
-        e[c] = hc;
-        j.set_column(c, &((f(&(x + e))? - f(&(x - e))?) / (2.0 * hc)));
+        e[c] = h;
+        j.set_column(c, &((f(&(x + e))? - f(&(x - e))?) / (2.0 * h)));
     }
     Ok(j)
 }
