@@ -6,7 +6,8 @@ use std::fmt::Write;
 /// A figure of one point of a sweep (`"sup|x − x̄| at T=0.01"`): JSON and goldens keep
 /// them, the table shows the fit instead.
 fn is_sweep_point(name: &str) -> bool {
-    name.split_once(" at ").is_some_and(|(_, rest)| rest.contains('='))
+    name.split_once(" at ")
+        .is_some_and(|(_, rest)| rest.contains('='))
 }
 
 /// A plain-text table: id, verdict, claim, measured (key figures), bound.
