@@ -262,32 +262,51 @@ pub fn cruise_trim(
     }
     let pitch = (c * vx / up).atan();
     let thrust = (up * up + (c * vx).powi(2)).sqrt();
-    let rows = [0usize, 2, 3, 4, 5];
-    let target = [0.0, thrust, 0.0, 0.0, 0.0];
-    let a = DMatrix::from_fn(5, 6, |i, j| w[(rows[i], j)]);
-    let rhs = nalgebra::DVector::from_fn(5, |i, _| target[i] - w0[rows[i]]);
-    let pinv = a
-        .pseudo_inverse(1e-12)
-        .map_err(|_| NumericsError::Singular {
-            context: "cruise trim",
-            rank: 0,
-            need: 5,
-        })?;
-    let v = SVector::<f64, 6>::from_iterator((pinv * rhs).iter().copied());
-    if v.amax() > 1.0 {
-        return Err(ModelError::InvalidParameter {
-            name: "commanded velocity",
-            value: vx.hypot(vz),
-            reason: "infeasible trim: needs kinematic parameters outside ‖v‖∞ ≤ 1",
-        }
-        .into());
-    }
+    let v = trim_parameters(
+        w0,
+        w,
+        [0.0, thrust, 0.0, 0.0, 0.0],
+        "commanded velocity",
+        vx.hypot(vz),
+    )?;
     Ok(CruiseTrim {
         velocity: Vector3::new(vx, 0.0, vz),
         pitch,
         thrust,
         v,
     })
+}
+
+/// The kinematic parameters of a trim: the minimum-norm `v` with `(f_x, f_z, τ)` of the
+/// affine map equal to `target` (the lateral force is not controllable, (5.18)). A trim
+/// needing `‖v‖∞ > 1` is refused: the map is only trusted in the unit box.
+pub(crate) fn trim_parameters(
+    w0: &SVector<f64, 6>,
+    w: &SMatrix<f64, 6, 6>,
+    target: [f64; 5],
+    what: &'static str,
+    value: f64,
+) -> Result<SVector<f64, 6>, crate::error::Error> {
+    let rows = [0usize, 2, 3, 4, 5];
+    let a = DMatrix::from_fn(5, 6, |i, j| w[(rows[i], j)]);
+    let rhs = nalgebra::DVector::from_fn(5, |i, _| target[i] - w0[rows[i]]);
+    let pinv = a
+        .pseudo_inverse(1e-12)
+        .map_err(|_| NumericsError::Singular {
+            context: "trim",
+            rank: 0,
+            need: 5,
+        })?;
+    let v = SVector::<f64, 6>::from_iterator((pinv * rhs).iter().copied());
+    if v.amax() > 1.0 {
+        return Err(crate::error::ModelError::InvalidParameter {
+            name: what,
+            value,
+            reason: "infeasible trim: needs kinematic parameters outside ‖v‖∞ ≤ 1",
+        }
+        .into());
+    }
+    Ok(v)
 }
 
 /// The averaged design model about a cruise trim, state `z = (v − v*, Θ − Θ₀, Θ̇)`, by
@@ -298,68 +317,13 @@ pub fn cruise_linearization(
     w: &SMatrix<f64, 6, 6>,
     trim: &CruiseTrim,
 ) -> (SMatrix<f64, 9, 9>, SMatrix<f64, 9, 6>) {
-    let f = |z: &SVector<f64, 9>, v: &SVector<f64, 6>| -> SVector<f64, 9> {
-        let mut x = SVector::<f64, 12>::zeros();
-        for i in 0..3 {
-            x[3 + i] = trim.velocity[i] + z[i];
-            x[6 + i] = z[3 + i] + if i == 1 { trim.pitch } else { 0.0 };
-            x[9 + i] = z[6 + i];
-        }
-        let d = super::body::rigid_body_rhs(m, &x, &(w0 + w * v));
-        SVector::<f64, 9>::from_fn(|i, _| d[3 + i])
-    };
-    use crate::numerics::differences::central_jacobian_of;
-    let z0 = SVector::<f64, 9>::zeros();
-    (
-        central_jacobian_of(|z| f(z, &trim.v), &z0, 1e-7),
-        central_jacobian_of(|v| f(&z0, v), &trim.v, 1e-7),
-    )
+    // A straight cruise is the turn of rate 0 (the heading frame is then the world's).
+    super::turn::turn_linearization(m, w0, w, &super::turn::TurnTrim::from_cruise(trim))
 }
 
-/// The exact flapping insect in cruise, `v = v_trim − K (z − z*)`, state `z = (ṗ, Θ, Θ̇)`
-/// (the position does not enter the dynamics, so the loop is `T`-periodic in `z`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CruiseLoop {
-    pub morphology: Morphology,
-    pub trim: CruiseTrim,
-    pub k: SMatrix<f64, 6, 9>,
-}
-
-impl CruiseLoop {
-    /// The commanded kinematic parameters, clipped to the unit box `‖v‖∞ ≤ 1` (each
-    /// component saturates: the affine map is only trusted there, (5.17)).
-    pub fn command(&self, z: &SVector<f64, 9>) -> SVector<f64, 6> {
-        self.unclipped_command(z).map(|c| c.clamp(-1.0, 1.0))
-    }
-
-    /// The command before saturation (to report how far outside the box it asked).
-    pub fn unclipped_command(&self, z: &SVector<f64, 9>) -> SVector<f64, 6> {
-        let mut dz = *z;
-        for i in 0..3 {
-            dz[i] -= self.trim.velocity[i];
-        }
-        dz[4] -= self.trim.pitch;
-        self.trim.v - self.k * dz
-    }
-}
-
-impl VectorField<9> for CruiseLoop {
-    fn eval(&self, t: f64, z: &SVector<f64, 9>) -> SVector<f64, 9> {
-        let mut x = SVector::<f64, 12>::zeros();
-        x.fixed_rows_mut::<9>(3).copy_from(z);
-        let d = flapping_rhs(&self.morphology, &self.command(z), t, &x);
-        SVector::<f64, 9>::from_fn(|i, _| d[3 + i])
-    }
-}
-
-impl PeriodicField<9> for CruiseLoop {
-    fn period(&self) -> f64 {
-        self.morphology.period()
-    }
-    fn breakpoints(&self) -> Vec<f64> {
-        vec![0.25, 0.5, 0.75]
-    }
-}
+/// The exact flapping insect in cruise (5.26): [`super::turn::TurnLoop`] about
+/// [`super::turn::TurnTrim::from_cruise`] — the turn of rate 0, state `z = (ṗ, Θ, Θ̇)`.
+pub type CruiseLoop = super::turn::TurnLoop;
 
 /// LQR for the cruise model with Bryson weights (velocity, angle, rate, input).
 pub fn design_cruise(

@@ -21,15 +21,17 @@
 use super::body::{flapping_rhs, rigid_body_rhs};
 use super::control::CruiseTrim;
 use super::morphology::Morphology;
-use crate::error::{Error, ModelError, NumericsError};
+use crate::error::Error;
 use crate::model::{PeriodicField, VectorField};
-use nalgebra::{DMatrix, DVector, SMatrix, SVector, Vector3};
+use nalgebra::{SMatrix, SVector, Vector3};
 
 /// A steady banked turn of the averaged model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TurnTrim {
     /// Speed along the heading, m/s.
     pub speed: f64,
+    /// Vertical speed, m/s (0 for the level turn; a cruise trim may climb).
+    pub climb: f64,
     /// Commanded turn rate `Ω`, rad/s (positive: counter-clockwise seen from above).
     pub rate: f64,
     /// Bank (roll) angle, rad.
@@ -43,10 +45,10 @@ pub struct TurnTrim {
 }
 
 impl TurnTrim {
-    /// The trim state `z* = ((V, 0, 0), (φ_b, θ, 0), (0, 0, Ω))`.
+    /// The trim state `z* = ((V, 0, v_z), (φ_b, θ, 0), (0, 0, Ω))`.
     pub fn state(&self) -> SVector<f64, 9> {
         SVector::<f64, 9>::from([
-            self.speed, 0.0, 0.0, self.bank, self.pitch, 0.0, 0.0, 0.0, self.rate,
+            self.speed, 0.0, self.climb, self.bank, self.pitch, 0.0, 0.0, 0.0, self.rate,
         ])
     }
 
@@ -55,19 +57,23 @@ impl TurnTrim {
         self.speed / self.rate
     }
 
-    /// The same trim read as a straight cruise (for code shared with (5.24)).
-    pub fn as_cruise(&self) -> CruiseTrim {
-        CruiseTrim {
-            velocity: Vector3::new(self.speed, 0.0, 0.0),
-            pitch: self.pitch,
-            thrust: self.thrust,
-            v: self.v,
+    /// A straight cruise (5.24) as the turn of rate 0: its linearization and loop are
+    /// this module's with `Ω = 0` (the heading frame is then the world's).
+    pub fn from_cruise(c: &CruiseTrim) -> Self {
+        Self {
+            speed: c.velocity[0],
+            climb: c.velocity[2],
+            rate: 0.0,
+            bank: 0.0,
+            pitch: c.pitch,
+            thrust: c.thrust,
+            v: c.v,
         }
     }
 }
 
-/// The turn trim on the affine map `w₀ + Wv` (module docs). A trim needing `‖v‖∞ > 1`
-/// is refused, as in [`super::control::cruise_trim`].
+/// The level turn trim on the affine map `w₀ + Wv` (module docs). A trim needing
+/// `‖v‖∞ > 1` is refused, as in [`super::control::cruise_trim`].
 pub fn turn_trim(
     m: &Morphology,
     w0: &SVector<f64, 6>,
@@ -85,28 +91,16 @@ pub fn turn_trim(
     let omega = super::body::euler_to_body_rate(&euler) * Vector3::new(0.0, 0.0, rate);
     let inertia = Vector3::from(m.inertia);
     let tau = omega.cross(&inertia.component_mul(&omega));
-    let rows = [0usize, 2, 3, 4, 5];
-    let target = [0.0, thrust, tau[0], tau[1], tau[2]];
-    let a = DMatrix::from_fn(5, 6, |i, j| w[(rows[i], j)]);
-    let rhs = DVector::from_fn(5, |i, _| target[i] - w0[rows[i]]);
-    let pinv = a
-        .pseudo_inverse(1e-12)
-        .map_err(|_| NumericsError::Singular {
-            context: "turn trim",
-            rank: 0,
-            need: 5,
-        })?;
-    let v = SVector::<f64, 6>::from_iterator((pinv * rhs).iter().copied());
-    if v.amax() > 1.0 {
-        return Err(ModelError::InvalidParameter {
-            name: "commanded turn",
-            value: rate * speed,
-            reason: "infeasible trim: needs kinematic parameters outside ‖v‖∞ ≤ 1",
-        }
-        .into());
-    }
+    let v = super::control::trim_parameters(
+        w0,
+        w,
+        [0.0, thrust, tau[0], tau[1], tau[2]],
+        "commanded turn",
+        rate * speed,
+    )?;
     Ok(TurnTrim {
         speed,
+        climb: 0.0,
         rate,
         bank,
         pitch,
@@ -186,6 +180,25 @@ impl TurnLoop {
         dz[5] = (dz[5] + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
             - std::f64::consts::PI;
         self.trim.v - self.k * dz
+    }
+
+    /// `beats` wingbeats from `z0` at `t = 0`: the final state and the largest unclipped
+    /// `‖v‖∞` seen at the wingbeat ends (saturation reported, not hidden).
+    pub fn settle(
+        &self,
+        z0: &SVector<f64, 9>,
+        beats: usize,
+        o: &crate::numerics::integrate::IntegratorOptions,
+    ) -> Result<(SVector<f64, 9>, f64), Error> {
+        use crate::numerics::integrate::{Schedule, flow};
+        let sched = Schedule::of(self)?;
+        let t = self.morphology.period();
+        let (mut z, mut peak) = (*z0, 0.0f64);
+        for i in 0..beats {
+            z = flow(self, &sched, i as f64 * t, &z, (i + 1) as f64 * t, o)?;
+            peak = peak.max(self.unclipped_command(&z).amax());
+        }
+        Ok((z, peak))
     }
 
     /// The flown parameters, clipped to `‖v‖∞ ≤ 1`.

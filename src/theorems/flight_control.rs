@@ -503,17 +503,10 @@ pub fn banked_turn() -> Result<Evidence, Error> {
         trim,
         k,
     };
-    let o = flapping_integrator();
-    let sched = Schedule::of(&lp)?;
     // Enter the turn from straight, level flight at the same speed.
-    let mut z = SVector::<f64, 9>::zeros();
-    z[0] = speed;
-    let mut peak = 0.0f64;
-    for i in 0..300 {
-        let (t0, t1) = (i as f64 * m.period(), (i + 1) as f64 * m.period());
-        z = flow(&lp, &sched, t0, &z, t1, &o)?;
-        peak = peak.max(lp.unclipped_command(&z).amax());
-    }
+    let mut z0 = SVector::<f64, 9>::zeros();
+    z0[0] = speed;
+    let (z, peak) = lp.settle(&z0, 300, &flapping_integrator())?;
     let orbit = find_periodic_orbit(&lp, &z, &flapping_shooting())?;
     let mean = orbit.mean();
     let mean_speed = mean[0].hypot(mean[1]);
@@ -621,18 +614,10 @@ pub fn cruise() -> Result<Vec<Evidence>, Error> {
         let (k, _) = design_cruise(&a, &b, &HoverWeights::default())?;
         let lp = CruiseLoop {
             morphology: m,
-            trim,
+            trim: crate::mfi::turn::TurnTrim::from_cruise(&trim),
             k,
         };
-        let o = flapping_integrator();
-        let sched = Schedule::of(&lp)?;
-        let mut z = SVector::<f64, 9>::zeros();
-        let mut peak = 0.0f64;
-        for i in 0..300 {
-            let (t0, t1) = (i as f64 * m.period(), (i + 1) as f64 * m.period());
-            z = flow(&lp, &sched, t0, &z, t1, &o)?;
-            peak = peak.max(lp.unclipped_command(&z).amax());
-        }
+        let (z, peak) = lp.settle(&SVector::zeros(), 300, &flapping_integrator())?;
         let orbit = find_periodic_orbit(&lp, &z, &flapping_shooting())?;
         let mean = orbit.mean();
         let tag = format!("v*=({vx}, {vz})");
