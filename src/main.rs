@@ -110,6 +110,33 @@ fn main() -> ExitCode {
     }
 }
 
+/// Component names of a wrench in units of `f₀` and `τ₀`, the rows of the figure CSVs.
+const COMPONENTS: [&str; 6] = [
+    "f_x/f0",
+    "f_y/f0",
+    "f_z/f0",
+    "tau_x/tau0",
+    "tau_y/tau0",
+    "tau_z/tau0",
+];
+
+/// A scatter CSV: `header`, then one row per sample and component with the columns
+/// `columns(sample)` gives (already in units of `f₀`, `τ₀`).
+fn scatter_csv(header: &str, n: usize, columns: impl Fn(usize) -> Vec<[f64; 6]>) -> String {
+    let mut s = format!("{header}\n");
+    for k in 0..n {
+        let cols = columns(k);
+        for (i, name) in COMPONENTS.iter().enumerate() {
+            s.push_str(&format!("{k},{name}"));
+            for c in &cols {
+                s.push_str(&format!(",{:.6e}", c[i]));
+            }
+            s.push('\n');
+        }
+    }
+    s
+}
+
 /// CSV data of a thesis figure.
 fn figure(number: &str) -> Result<String, String> {
     use flapping_flight::mfi::{Morphology, map};
@@ -117,55 +144,35 @@ fn figure(number: &str) -> Result<String, String> {
         "5.3" => {
             let m = Morphology::blowfly();
             let fit = map::fit_map(&m, 200, map::SEED).map_err(|e| e.to_string())?;
-            let mut s = String::from("sample,component,predicted,exact\n");
-            let names = [
-                "f_x/f0",
-                "f_y/f0",
-                "f_z/f0",
-                "tau_x/tau0",
-                "tau_y/tau0",
-                "tau_z/tau0",
-            ];
-            for (k, (_, exact, pred)) in fit.samples.iter().enumerate() {
-                for i in 0..6 {
-                    let unit = if i < 3 { m.f0() } else { m.tau0() };
-                    s.push_str(&format!(
-                        "{k},{},{:.6e},{:.6e}\n",
-                        names[i],
-                        pred[i] / unit,
-                        exact[i] / unit
-                    ));
-                }
-            }
-            Ok(s)
+            let unit = |w: &nalgebra::SVector<f64, 6>| {
+                std::array::from_fn(|i| w[i] / if i < 3 { m.f0() } else { m.tau0() })
+            };
+            Ok(scatter_csv(
+                "sample,component,predicted,exact",
+                fit.samples.len(),
+                |k| {
+                    let (_, exact, pred) = &fit.samples[k];
+                    vec![unit(pred), unit(exact)]
+                },
+            ))
         }
         "5.9" => {
             use flapping_flight::mfi::pwm::{PwmInsect, fit_pwm_map, printed_map};
             let ins = PwmInsect::blowfly().map_err(|e| e.to_string())?;
             let fit = fit_pwm_map(&ins, 200, map::SEED).map_err(|e| e.to_string())?;
             let printed = printed_map();
-            let mut s = String::from("sample,component,predicted_fitted,predicted_printed,exact\n");
-            let names = [
-                "f_x/f0",
-                "f_y/f0",
-                "f_z/f0",
-                "tau_x/tau0",
-                "tau_y/tau0",
-                "tau_z/tau0",
-            ];
-            for (k, (dv, exact, pred)) in fit.samples.iter().enumerate() {
-                let (e, p) = (ins.normalize(exact), ins.normalize(pred));
-                // (5.52) as printed: w₀ = (0, 0, 1, 0, 0, 0) in units, plus W(v − v₀).
-                let q = printed * dv
-                    + nalgebra::SVector::<f64, 6>::from([0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
-                for i in 0..6 {
-                    s.push_str(&format!(
-                        "{k},{},{:.6e},{:.6e},{:.6e}\n",
-                        names[i], p[i], q[i], e[i]
-                    ));
-                }
-            }
-            Ok(s)
+            let arr = |w: nalgebra::SVector<f64, 6>| std::array::from_fn(|i| w[i]);
+            Ok(scatter_csv(
+                "sample,component,predicted_fitted,predicted_printed,exact",
+                fit.samples.len(),
+                |k| {
+                    let (dv, exact, pred) = &fit.samples[k];
+                    // (5.52) as printed: w₀ = (0, 0, 1, 0, 0, 0) in units, plus W(v − v₀).
+                    let q = printed * dv
+                        + nalgebra::SVector::<f64, 6>::from([0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
+                    vec![arr(ins.normalize(pred)), arr(q), arr(ins.normalize(exact))]
+                },
+            ))
         }
         other => Err(format!(
             "no data for figure `{other}` (available: 5.3, 5.9)"

@@ -72,11 +72,11 @@ fn list_names_every_group() {
     }
 }
 
-#[test]
-fn figure_5_3_writes_the_scatter_as_csv() {
-    let path = std::env::temp_dir().join(format!("ff-fig53-{}.csv", std::process::id()));
+/// Runs `figure <number> --out <tmp>` and returns the file's text.
+fn figure_csv(number: &str) -> String {
+    let path = std::env::temp_dir().join(format!("ff-fig{number}-{}.csv", std::process::id()));
     let out = bin()
-        .args(["figure", "5.3", "--out"])
+        .args(["figure", number, "--out"])
         .arg(&path)
         .output()
         .expect("runs");
@@ -86,9 +86,15 @@ fn figure_5_3_writes_the_scatter_as_csv() {
         String::from_utf8_lossy(&out.stderr)
     );
     let text = std::fs::read_to_string(&path).unwrap();
+    let _ = std::fs::remove_file(&path);
+    text
+}
+
+#[test]
+fn figure_5_3_writes_the_scatter_as_csv() {
+    let text = figure_csv("5.3");
     assert_eq!(text.lines().count(), 1 + 200 * 6);
     assert!(text.starts_with("sample,component,predicted,exact"));
-    let _ = std::fs::remove_file(&path);
     let bad = bin()
         .args(["figure", "9.9", "--out", "/tmp/x.csv"])
         .output()
@@ -98,19 +104,7 @@ fn figure_5_3_writes_the_scatter_as_csv() {
 
 #[test]
 fn figure_5_9_writes_the_pwm_scatter_as_csv() {
-    let path = std::env::temp_dir().join(format!("ff-fig59-{}.csv", std::process::id()));
-    let out = bin()
-        .args(["figure", "5.9", "--out"])
-        .arg(&path)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = std::fs::read_to_string(&path).unwrap();
+    let text = figure_csv("5.9");
     assert_eq!(text.lines().count(), 1 + 200 * 6);
     assert!(text.starts_with("sample,component,predicted_fitted,predicted_printed,exact"));
-    let _ = std::fs::remove_file(&path);
 }
