@@ -12,7 +12,9 @@
 
 use super::body::{EulerTrig, rigid_body_rhs_with};
 use super::control::HoverLoop;
-use super::kinematics::{WingParams, WingState, split, wing_accelerations, wing_state};
+use super::kinematics::{
+    WingParams, WingState, basis, split, wing_accelerations_at, wing_state, wing_state_at,
+};
 use super::morphology::Morphology;
 use super::wrench::wrench_from_states;
 use crate::model::{PeriodicField, VectorField};
@@ -144,10 +146,12 @@ fn actuated_rhs(
 /// The feedforward torques (5.31) of kinematic parameters `v` at time `t`.
 fn feedforward(thorax: &Thorax, period: f64, v: &SVector<f64, 6>, t: f64) -> [f64; 4] {
     let (pr, pl) = split(v);
+    // One basis for both wings, angles and accelerations (a right-hand-side hot path).
+    let b = basis(t, period);
     let mut out = [0.0; 4];
     for (k, p) in [pr, pl].iter().enumerate() {
-        let w = wing_state(t, period, p);
-        let (sdd, rdd) = wing_accelerations(t, period, p);
+        let w = wing_state_at(&b, p);
+        let (sdd, rdd) = wing_accelerations_at(&b, p);
         out[k] = thorax.torque(w.stroke, w.stroke_rate, sdd);
         out[2 + k] = thorax.torque(w.rotation, w.rotation_rate, rdd);
     }

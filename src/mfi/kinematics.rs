@@ -51,29 +51,32 @@ pub fn split(v: &SVector<f64, 6>) -> (WingParams, WingParams) {
 }
 
 /// The parametrizing functions at one instant, shared by both wings:
-/// `(sin ωt, cos ωt, g_γ, ġ_γ)` with `ω = 2π/T`.
+/// `(sin ωt, cos ωt, g_γ, ġ_γ, g̈_γ)` with `ω = 2π/T`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Basis {
     sn: f64,
     cs: f64,
     g: f64,
     gd: f64,
+    gdd: f64,
     w: f64,
 }
 
 /// The basis functions of (5.10)–(5.13) at time `t`.
 ///
 /// One `sin_cos` serves all of them: with `s = frac(t/T)`, `a = sin πs`, `b = cos πs`,
-/// `sin 2πs = 2ab`, `cos 2πs = 1 − 2a²`, `g_γ = (π/15)a³`, `ġ_γ = (π/15)(3π/T)a²b`.
+/// `sin 2πs = 2ab`, `cos 2πs = 1 − 2a²`, `g_γ = (π/15)a³`, `ġ_γ = (π/15)(3π/T)a²b`,
+/// `g̈_γ = (π/15)(π/T)²(6ab² − 3a³)`.
 pub fn basis(t: f64, period: f64) -> Basis {
     let s = phase(t / period);
     let (a, b) = libm::sincos(PI * s);
-    let k = PI / 15.0;
+    let (k, pi_t) = (PI / 15.0, PI / period);
     Basis {
         sn: 2.0 * a * b,
         cs: 1.0 - 2.0 * a * a,
         g: k * a * a * a,
-        gd: k * 3.0 * PI / period * a * a * b,
+        gd: k * 3.0 * pi_t * a * a * b,
+        gdd: k * pi_t * pi_t * (6.0 * a * b * b - 3.0 * a * a * a),
         w: 2.0 * PI / period,
     }
 }
@@ -99,32 +102,15 @@ fn phase(s: f64) -> f64 {
     }
 }
 
-/// `(sin πs, cos πs)` at `s = frac(s)`: what [`jet_from`] shares between wings.
-pub(crate) fn half_turn(s: f64) -> (f64, f64) {
-    libm::sincos(PI * phase(s))
-}
-
-/// [`Jet`] of a wing at phase `s`, period `T`.
+/// [`Jet`] of a wing at phase `s`, period `T`, from [`basis`].
 pub(crate) fn jet(s: f64, period: f64, p: &WingParams) -> Jet {
-    jet_from(half_turn(s), period, p)
-}
-
-/// [`Jet`] from `(sin πs, cos πs)`.
-pub(crate) fn jet_from((a, b): (f64, f64), period: f64, p: &WingParams) -> Jet {
-    let (sn, cs) = (2.0 * a * b, 1.0 - 2.0 * a * a);
-    let (w, k, pi_t) = (2.0 * PI / period, PI / 15.0, PI / period);
-    let g = k * a * a * a;
-    let gd = k * 3.0 * pi_t * a * a * b;
-    let gdd = k * pi_t * pi_t * (6.0 * a * b * b - 3.0 * a * a * a);
-    let stroke_rate = -PI / 3.0 * w * sn + p.gamma * gd;
-    let stroke_acc = -PI / 3.0 * w * w * cs + p.gamma * gdd;
-    let rotation = PI / 4.0 * sn + p.beta * g;
-    let rotation_rate = PI / 4.0 * w * cs + p.beta * gd;
-    let rotation_acc = -PI / 4.0 * w * w * sn + p.beta * gdd;
+    let b = basis(s * period, period);
+    let w = wing_state_at(&b, p);
+    let (stroke_acc, rotation_acc) = wing_accelerations_at(&b, p);
     Jet {
-        stroke_rate: (stroke_rate, period * stroke_acc),
-        rotation: (rotation, period * rotation_rate),
-        rotation_rate: (rotation_rate, period * rotation_acc),
+        stroke_rate: (w.stroke_rate, period * stroke_acc),
+        rotation: (w.rotation, period * w.rotation_rate),
+        rotation_rate: (w.rotation_rate, period * rotation_acc),
     }
 }
 
@@ -135,7 +121,9 @@ pub fn wing_state(t: f64, period: f64, p: &WingParams) -> WingState {
 
 /// [`wing_state`] from precomputed basis functions.
 pub fn wing_state_at(b: &Basis, p: &WingParams) -> WingState {
-    let Basis { sn, cs, g, gd, w } = *b;
+    let Basis {
+        sn, cs, g, gd, w, ..
+    } = *b;
     WingState {
         stroke: PI / 3.0 * cs + p.gamma * g + p.rho * PI / 15.0,
         stroke_rate: -PI / 3.0 * w * sn + p.gamma * gd,
@@ -152,15 +140,16 @@ pub fn inputs(t: f64, period: f64, v: &SVector<f64, 6>) -> SVector<f64, 4> {
 }
 
 /// Second derivatives `(φ̈, ϕ̈)` of the kinematics at time `t` (for the actuator
-/// feedforward (5.27)/(5.30)). `g_γ = (π/15) sin³(πs)` gives
-/// `g̈ = (π/15)(π/T)²(6 sin πs cos² πs − 3 sin³ πs)`.
+/// feedforward (5.27)/(5.30)).
 pub fn wing_accelerations(t: f64, period: f64, p: &WingParams) -> (f64, f64) {
-    let w = 2.0 * PI / period;
-    let (sn, cs) = (w * t).sin_cos();
-    let (a, b) = half_turn(t / period);
-    let gdd = PI / 15.0 * (PI / period).powi(2) * (6.0 * a * b * b - 3.0 * a.powi(3));
+    wing_accelerations_at(&basis(t, period), p)
+}
+
+/// [`wing_accelerations`] from precomputed basis functions.
+pub fn wing_accelerations_at(b: &Basis, p: &WingParams) -> (f64, f64) {
+    let w2 = b.w * b.w;
     (
-        -PI / 3.0 * w * w * cs + p.gamma * gdd,
-        -PI / 4.0 * w * w * sn + p.beta * gdd,
+        -PI / 3.0 * w2 * b.cs + p.gamma * b.gdd,
+        -PI / 4.0 * w2 * b.sn + p.beta * b.gdd,
     )
 }
