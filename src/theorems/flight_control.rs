@@ -425,8 +425,9 @@ pub fn thorax_held_v() -> Result<Evidence, Error> {
         x = free_map(&x)?;
         st = act_map(&st)?;
     }
-    let (xf, jf, _) = fixed_point(free_map, &x, 1e-7)?;
-    let (sf, ja, _) = fixed_point(act_map, &st, 1e-7)?;
+    const TOL: f64 = 1e-7;
+    let (xf, jf, _) = fixed_point(free_map, &x, TOL)?;
+    let (sf, ja, _) = fixed_point(act_map, &st, TOL)?;
     let times: Vec<f64> = (0..=64).map(|k| k as f64 / 64.0 * t).collect();
     let mean_p = |xs: &[Vec<f64>]| {
         let n = xs.len() - 1;
@@ -448,6 +449,7 @@ pub fn thorax_held_v() -> Result<Evidence, Error> {
     };
     let rf = rho(&|| crate::numerics::periodic_orbit::eigenvalues(&jf));
     let ra = rho(&|| crate::numerics::periodic_orbit::eigenvalues(&ja));
+    let held_bound = TOL * ((1.0 + xf.amax()) / (1.0 - rf) + (1.0 + sf.amax()) / (1.0 - ra));
     // The continuous-v loops (as in lemma-4.4.1/thorax-hover).
     let cont_free_orbit = find_periodic_orbit(&hover, &SVector::zeros(), &flapping_shooting())?;
     let cont_free = cont_free_orbit.mean();
@@ -476,10 +478,16 @@ pub fn thorax_held_v() -> Result<Evidence, Error> {
         "DESIGN: the readings differ in the orbit's offset, not its stability; 0.01 is a quarter of σT = 0.044 (σ the decay rate), the scale of an O(T) change in |μ| = e^{−σT}",
         (rf - cont_free_orbit.spectral_radius()).abs() <= 0.01,
     )
+    .figure("held v: bound on the offsets' difference, m", held_bound)
     .require(
-        "held v: offsets within 1 mm of each other, while continuous v separates them by > 1 cm",
-        "the mechanism: actuators filter only what varies within a wingbeat (Lemma 4.4.1's frozen-v steady state)",
-        (held_act - held_free).abs() < 1e-3 && (ca - cf).abs() > 1e-2,
+        "held v: the offsets agree within the fixed points' error bound",
+        "on the held orbit the actuators sit on the steady state of the same v, so the orbits coincide; each fixed point is within tol(1 + ‖s‖∞)/(1 − ρ) of the true one (contraction)",
+        (held_act - held_free).abs() <= held_bound,
+    )
+    .require(
+        "continuous v separates them by > 1 cm",
+        "the effect explained (2.6 cm measured, 1 cm a third of it): fails if the ripple mechanism goes away",
+        (ca - cf).abs() > 1e-2,
     )
     .reading("v computed from the body state at the start of each wingbeat and held; actuators start on the steady state; fixed points of the wingbeat map by Newton (tol 1e-7 = 10 × rtol)"))
 }

@@ -168,11 +168,13 @@ pub fn map() -> Result<Evidence, Error> {
     // Pattern: every printed non-zero is ≥ 5 % of its row's largest Jacobian entry, every
     // printed zero ≤ 20 % (rows with a controllable entry; f_y has none in the print).
     let (mut pattern, mut sign_mismatch) = (true, Vec::new());
+    let (mut largest_zero, mut smallest_nonzero) = (0.0f64, f64::INFINITY);
     for i in [0usize, 2, 3, 4, 5] {
         let row_max = (0..6).map(|k| jn[(i, k)].abs()).fold(0.0, f64::max);
         for k in 0..6 {
             let x = jn[(i, k)];
             if pm[(i, k)] != 0.0 {
+                smallest_nonzero = smallest_nonzero.min(x.abs() / row_max);
                 pattern &= x.abs() >= 0.05 * row_max;
                 e = e.figure(format!("{}/{} exact", names[i], cols[k]), x);
                 e = e.figure(format!("{}/{} fitted", names[i], cols[k]), wn[(i, k)]);
@@ -181,6 +183,7 @@ pub fn map() -> Result<Evidence, Error> {
                     sign_mismatch.push(format!("{}/{}", names[i], cols[k]));
                 }
             } else {
+                largest_zero = largest_zero.max(x.abs() / row_max);
                 pattern &= x.abs() <= 0.2 * row_max;
             }
         }
@@ -209,11 +212,17 @@ pub fn map() -> Result<Evidence, Error> {
         .figure("largest |f_y| entry (f₀)", fy_max)
         .figure("printed signs not reproduced", sign_mismatch.len() as f64)
         .figure("printed signs not reproduced, reversed polarity", reversed_mismatch as f64)
-        .require("the printed sparsity pattern", "(5.52): zeros much smaller than the row's largest entries", pattern)
+        .figure("largest printed-zero entry / its row's largest", largest_zero)
+        .figure("smallest printed non-zero entry / its row's largest", smallest_nonzero)
+        .require(
+            "the printed sparsity pattern: printed zeros ≤ 20 %, printed non-zeros ≥ 5 % of their row's largest entry",
+            "(5.52): zeros are 'much smaller than the largest entries in the same row'; 20 % and 5 % are this reading of 'much', not the thesis's numbers (the figures show the margins)",
+            pattern,
+        )
         .require("f_z/ν = f₀ per wing to 1e-6", "f_z ∝ (1 + ν)² per wing: ∂/∂ν = 2·f₀/2 (derived)", fz_exact <= 1e-6)
         .require(
             "|f_x/d|, |τ_z/d| ≤ 0.2 (sawtooth: 0.81, 1.0)",
-            "§5.4.2: almost an order of magnitude smaller than map (5.43)",
+            "§5.4.2: 'almost an order of magnitude smaller' than map (5.43) (a ≈ 0.9); 0.2 ≈ a quarter of the sawtooth's entries",
             authority <= 0.2,
         )
         .require(
@@ -314,7 +323,7 @@ pub fn hover() -> Result<Evidence, Error> {
     .figure("max ‖K x‖∞ before the ±0.2 clip", vmax)
     .require("|μ| < 1", "exponential stability of the orbit (Floquet)", rho < 1.0)
     .require("fixed point found to 1e-8", "Newton on the wingbeat map: one wingbeat's global error at rtol 1e-10 (~50 steps)", residual <= FIXED_POINT_TOL)
-    .require("bandwidth ≤ actuator rate / 3", "Lemma 4.4.1: separated timescales", bw <= act_rate / 3.0)
+    .require("bandwidth ≤ actuator rate / 3", "Lemma 4.4.1 and §5.4.2's rule: the slow system 'at least a few times' slower than the fast one (3 read as 'a few')", bw <= act_rate / 3.0)
     .reading("Bryson weights of the hover design with |v − v₀| ≤ 0.1; actuators start on the steady state of v₀; v computed at t = kT from the body state and held for the wingbeat"))
 }
 
