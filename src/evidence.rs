@@ -23,6 +23,9 @@ pub struct Figure {
     pub value: f64,
     /// Values with `|value| < floor` are integrator noise: goldens show them as `< floor`.
     pub floor: f64,
+    /// A point of a sweep or grid behind a fitted figure: kept in JSON and goldens, left
+    /// out of `verify`'s table, which shows the fit.
+    pub detail: bool,
 }
 
 /// One requirement a check holds its figures to.
@@ -69,6 +72,18 @@ impl Evidence {
             name: name.into(),
             value,
             floor: DEFAULT_FLOOR,
+            detail: false,
+        });
+        self
+    }
+
+    /// Records a [`Figure::detail`]: one point of a sweep or grid.
+    pub fn detail(mut self, name: impl Into<String>, value: f64) -> Self {
+        self.figures.push(Figure {
+            name: name.into(),
+            value,
+            floor: DEFAULT_FLOOR,
+            detail: true,
         });
         self
     }
@@ -79,6 +94,7 @@ impl Evidence {
             name: name.into(),
             value,
             floor,
+            detail: false,
         });
         self
     }

@@ -3,13 +3,6 @@
 use crate::evidence::{Evidence, Verdict, round_sig};
 use std::fmt::Write;
 
-/// A figure of one point of a sweep (`"sup|x − x̄| at T=0.01"`): JSON and goldens keep
-/// them, the table shows the fit instead.
-fn is_sweep_point(name: &str) -> bool {
-    name.split_once(" at ")
-        .is_some_and(|(_, rest)| rest.contains('='))
-}
-
 /// A plain-text table: id, verdict, claim, measured (key figures), bound.
 pub fn table(records: &[Evidence]) -> String {
     let mut s = String::new();
@@ -23,7 +16,7 @@ pub fn table(records: &[Evidence]) -> String {
         let figs: Vec<String> = e
             .figures
             .iter()
-            .filter(|f| !is_sweep_point(&f.name) && !f.name.starts_with("local slope"))
+            .filter(|f| !f.detail)
             .map(|f| format!("{} = {}", f.name, round_sig(f.value, 4, f.floor)))
             .collect();
         let _ = writeln!(s, "      measured: {}", figs.join(", "));

@@ -178,7 +178,7 @@ pub fn with_sweep_figures(
             params_span(params),
         );
     for (i, (p, v)) in params.iter().zip(values).enumerate() {
-        e = e.figure(
+        e = e.detail(
             format!(
                 "{what} at {parameter}={}",
                 crate::evidence::round_sig(*p, 3, 0.0)
@@ -186,7 +186,7 @@ pub fn with_sweep_figures(
             *v,
         );
         if i > 0 {
-            e = e.figure(
+            e = e.detail(
                 format!(
                     "local slope to {parameter}={}",
                     crate::evidence::round_sig(*p, 3, 0.0)

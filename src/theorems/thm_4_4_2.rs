@@ -268,9 +268,9 @@ fn grid_check(o: &IntegratorOptions) -> Result<Evidence, Error> {
             let [a, b, c] = reduced_errors(eps, t, o)?;
             let tag = format!("ε={eps}, T={t}");
             g = g
-                .figure(format!("sup|x − x₄₃| at {tag}"), a)
-                .figure(format!("sup|x − x₄₄| at {tag}"), b)
-                .figure(format!("sup|x − x₄₅| at {tag}"), c);
+                .detail(format!("sup|x − x₄₃| at {tag}"), a)
+                .detail(format!("sup|x − x₄₄| at {tag}"), b)
+                .detail(format!("sup|x − x₄₅| at {tag}"), c);
             k43 = k43.max(a / eps);
             k44 = k44.max(b / t);
             k45 = k45.max(c / (eps + t));
