@@ -158,7 +158,7 @@ pub struct PwmInsect {
     pub morphology: Morphology,
     pub actuator: PwmActuator,
     /// `V₀`, V: the symmetric stroke spans 120° peak to peak.
-    pub v0: f64,
+    pub voltage: f64,
     /// `A = ¼ρC A_w r̂₂²R²` (5.35), balanced so that `f̄_z(v₀) = mg`.
     pub force_constant: f64,
 }
@@ -220,12 +220,12 @@ impl PwmInsect {
         let mut me = Self {
             morphology,
             actuator,
-            v0: 1.0,
+            voltage: 1.0,
             force_constant: 1.0,
         };
         let ss = me.steady_state(&PwmParams::NOMINAL)?;
         let (lo, hi) = me.stroke_range(&ss);
-        me.v0 = (2.0 * PI / 3.0) / (hi - lo);
+        me.voltage = (2.0 * PI / 3.0) / (hi - lo);
         let fz = me.mean_wrench(&v0())?[2];
         me.force_constant = morphology.f0() / fz;
         Ok(me)
@@ -247,11 +247,16 @@ impl PwmInsect {
         self.force_constant / (0.25 * m.air_density * 3.5 * (m.r2_hat * m.wing_length).powi(2))
     }
 
+    /// `(V_a, V_off) = (V₀(1 + ν), V₀δ)` of (5.47)–(5.48).
+    fn levels(&self, p: &PwmParams) -> (f64, f64) {
+        (self.voltage * (1.0 + p.amplitude), self.voltage * p.offset)
+    }
+
     /// `V(t)` of (5.48).
     pub fn voltage(&self, p: &PwmParams, t: f64) -> f64 {
         let s = (t / self.period()).rem_euclid(1.0);
-        let va = self.v0 * (1.0 + p.amplitude);
-        (if s < p.duty { va } else { -va }) + self.v0 * p.offset
+        let (va, off) = self.levels(p);
+        (if s < p.duty { va } else { -va }) + off
     }
 
     /// The periodic steady state of (5.45) under (5.48), in closed form:
@@ -260,8 +265,8 @@ impl PwmInsect {
     pub fn steady_state(&self, p: &PwmParams) -> Result<SteadyState, crate::error::Error> {
         p.validate()?;
         let t = self.period();
-        let va = self.v0 * (1.0 + p.amplitude);
-        let (vh, vl) = (va + self.v0 * p.offset, -va + self.v0 * p.offset);
+        let (va, off) = self.levels(p);
+        let (vh, vl) = (va + off, -va + off);
         let k = self.actuator.gain;
         let (eh, el) = (Vector2::new(k * vh, 0.0), Vector2::new(k * vl, 0.0));
         let e1 = self.actuator.propagator(p.duty * t);
@@ -290,8 +295,8 @@ impl PwmInsect {
     /// With `printed = true`, `ḣ` uses the table's `ω₀` where `nω₀` belongs.
     pub fn fourier(&self, p: &PwmParams, n: usize, t: f64, printed: bool) -> Vector2<f64> {
         let w0 = self.actuator.omega0;
-        let va = self.v0 * (1.0 + p.amplitude);
-        let mut h = self.actuator.gain * (va * (2.0 * p.duty - 1.0) + self.v0 * p.offset);
+        let (va, off) = self.levels(p);
+        let mut h = self.actuator.gain * (va * (2.0 * p.duty - 1.0) + off);
         let mut dh = 0.0;
         for k in 1..=n {
             let kf = k as f64;
@@ -311,7 +316,7 @@ impl PwmInsect {
     /// `Σ_{n>N} 1/(n² − 1) = (1/N + 1/(N + 1))/2`.
     pub fn fourier_tail_bounds(&self, p: &PwmParams, n: usize) -> (f64, f64) {
         let nf = n.max(1) as f64;
-        let c = 4.0 * self.v0 * (1.0 + p.amplitude).abs() * self.actuator.gain / PI;
+        let c = 4.0 * self.levels(p).0.abs() * self.actuator.gain / PI;
         (
             c / (2.0 * nf * (nf + 1.0)),
             c * self.actuator.omega0 * 0.5 * (1.0 / nf + 1.0 / (nf + 1.0)),

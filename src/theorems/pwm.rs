@@ -145,7 +145,7 @@ pub fn mean_wrench_convergence() -> Result<Evidence, Error> {
     .require("16 vs 48 ≤ 1e-10", "issue #3's quadrature standard (1e-10 relative)", d16 <= 1e-10)
     .figure("balanced force constant A, N·s²", ins.force_constant)
     .figure("implied wing area (C = 3.5), mm²", ins.implied_wing_area() * 1e6)
-    .figure("V₀ for a 120° stroke (K = 1 rad/V), V", ins.v0)
+    .figure("V₀ for a 120° stroke (K = 1 rad/V), V", ins.voltage)
     .reading("v = (0.6, 0.45, 0.1, −0.1, 0.05, 0.1); A balances f̄_z(v₀) = mg"))
 }
 
