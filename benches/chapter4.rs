@@ -22,7 +22,7 @@ fn chapter4_verify(c: &mut Criterion) {
     g.bench_function("all chapter-4 checks (verify)", |b| {
         b.iter(|| {
             for grp in flapping_flight::theorems::chapter4() {
-                black_box((grp.run)().unwrap());
+                black_box(grp.run().unwrap());
             }
         })
     });

@@ -4,18 +4,14 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use flapping_flight::mfi::actuator::{ActuatedHover, Thorax};
 use flapping_flight::mfi::body::flapping_integrator;
-use flapping_flight::mfi::control::{HoverLoop, HoverWeights, design_hover};
-use flapping_flight::mfi::{Morphology, map};
+use flapping_flight::mfi::scenario::HoverScenario;
 use flapping_flight::numerics::integrate::{Schedule, flow};
 use nalgebra::SVector;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let m = Morphology::blowfly();
-    let fit = map::fit_map(&m, 200, map::SEED).unwrap();
-    let d = design_hover(&m, &fit.w, &HoverWeights::default()).unwrap();
     let act = ActuatedHover {
-        hover: HoverLoop::new(m, d.k),
+        hover: HoverScenario::blowfly().unwrap().hover_loop(),
         thorax: Thorax::blowfly(),
     };
     let sched = Schedule::of(&act).unwrap();

@@ -10,7 +10,7 @@ use nalgebra::SVector;
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
-    let m = Morphology::blowfly();
+    let m = Morphology::blowfly().unwrap();
     let v = SVector::<f64, 6>::from([0.3, -0.5, 0.7, 0.2, -0.9, 0.4]);
     c.bench_function("mean wrench (5.7)", |b| {
         b.iter(|| mean_wrench(black_box(&m), black_box(&v)).unwrap())

@@ -5,8 +5,7 @@
 
 mod common;
 use flapping_flight::evidence::round_sig;
-use flapping_flight::mfi::control::{HoverWeights, design_hover};
-use flapping_flight::mfi::{Morphology, map};
+use flapping_flight::mfi::scenario::HoverScenario;
 use flapping_flight::theorems::flight_control;
 
 #[test]
@@ -17,9 +16,7 @@ fn hover_designed_on_the_average_flies_on_the_exact_model() {
 
 #[test]
 fn hover_gain_and_closed_loop_eigenvalues_golden() {
-    let m = Morphology::blowfly();
-    let fit = map::fit_map(&m, 200, map::SEED).unwrap();
-    let d = design_hover(&m, &fit.w, &HoverWeights::default()).unwrap();
+    let d = HoverScenario::blowfly().unwrap().design;
     let k: Vec<Vec<String>> = (0..6)
         .map(|i| (0..12).map(|j| round_sig(d.k[(i, j)], 3, 1e-3)).collect())
         .collect();
@@ -50,12 +47,9 @@ fn hover_orbit_floquet_multipliers_golden() {
     // beside e^{λT} of the averaged closed loop's eigenvalues, which Theorem 4.3.1 says
     // they approach as T → 0.
     use flapping_flight::mfi::body::flapping_shooting;
-    use flapping_flight::mfi::control::HoverLoop;
     use flapping_flight::numerics::periodic_orbit::find_periodic_orbit;
-    let m = Morphology::blowfly();
-    let fit = map::fit_map(&m, 200, map::SEED).unwrap();
-    let d = design_hover(&m, &fit.w, &HoverWeights::default()).unwrap();
-    let lp = HoverLoop::new(m, d.k);
+    let s = HoverScenario::blowfly().unwrap();
+    let (m, d, lp) = (s.morphology, &s.design, s.hover_loop());
     let orbit =
         find_periodic_orbit(&lp, &nalgebra::SVector::zeros(), &flapping_shooting()).unwrap();
     let sorted = |mut v: Vec<f64>| {

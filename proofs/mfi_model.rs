@@ -4,7 +4,7 @@
 //! degrees of freedom (5.18), and the accelerations of §1.2.
 
 mod common;
-use flapping_flight::mfi::{Morphology, map};
+use flapping_flight::mfi::{Morphology, map, scenario};
 use flapping_flight::theorems::mfi_model;
 
 #[test]
@@ -16,8 +16,8 @@ fn flight_model_claims_hold_or_are_errata() {
 #[test]
 fn fitted_w_golden_to_three_digits() {
     // W in units of f₀, τ₀, the figure a reviewer compares with (5.17).
-    let m = Morphology::blowfly();
-    let fit = map::fit_map(&m, 200, map::SEED).unwrap();
+    let m = Morphology::blowfly().unwrap();
+    let fit = scenario::fitted_map(&m).unwrap();
     common::snapshot_matrix("eq_5_17_fitted_w", &map::normalized(&m, &fit.w), 1e-4);
 }
 
@@ -25,7 +25,7 @@ fn fitted_w_golden_to_three_digits() {
 fn exact_jacobian_golden_beside_the_fit() {
     // ∂w̄/∂v at v = 0 by central differences: the linear part of the map without the
     // fit's averaging of the nonlinearity over the unit box.
-    let m = Morphology::blowfly();
+    let m = Morphology::blowfly().unwrap();
     let (_, j) = map::jacobian_at_zero(&m).unwrap();
     common::snapshot_matrix("eq_5_16_jacobian_at_zero", &map::normalized(&m, &j), 1e-4);
 }
@@ -33,7 +33,7 @@ fn exact_jacobian_golden_beside_the_fit() {
 #[test]
 fn the_fit_rejects_a_rank_deficient_design() {
     // Every sample with γ_r = γ_l: the design cannot separate the two columns.
-    let m = Morphology::blowfly();
+    let m = Morphology::blowfly().unwrap();
     let vs: Vec<_> = map::unit_box_samples(40, 1)
         .into_iter()
         .map(|mut v| {

@@ -25,7 +25,9 @@ enum Command {
         /// Also write the records as a JSON list to FILE.
         #[arg(long, value_name = "FILE")]
         json: Option<std::path::PathBuf>,
-        /// Run only groups whose name contains this text (e.g. "4.3").
+        /// Run only the groups whose name contains this text (e.g. "4.3"), or else the
+        /// checks producing this record id or id prefix (e.g. "eq-5.24",
+        /// "lemma-4.2.1/iii/ex-4.1"). Matching nothing is an error that lists what exists.
         #[arg(long)]
         only: Option<String>,
         /// No progress bar.
@@ -67,14 +69,26 @@ fn main() -> ExitCode {
             }
         },
         Command::Verify { json, only, quiet } => {
-            let groups: Vec<_> = theorems::all()
-                .into_iter()
-                .filter(|g| only.as_ref().is_none_or(|o| g.name.contains(o.as_str())))
-                .collect();
+            let selection = match &only {
+                Some(pattern) => match theorems::select(pattern) {
+                    Ok(sel) => sel,
+                    Err(msg) => {
+                        eprintln!("error: {msg}");
+                        return ExitCode::from(2);
+                    }
+                },
+                None => theorems::Selection {
+                    checks: theorems::all()
+                        .into_iter()
+                        .flat_map(|g| g.checks.iter().map(move |c| (g, *c)))
+                        .collect(),
+                    id_filter: None,
+                },
+            };
             let bar = if quiet {
                 ProgressBar::hidden()
             } else {
-                ProgressBar::new(groups.len() as u64)
+                ProgressBar::new(selection.checks.len() as u64)
             };
             bar.set_style(
                 ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}")
@@ -82,11 +96,16 @@ fn main() -> ExitCode {
             );
             let mut records: Vec<Evidence> = Vec::new();
             let mut errors = Vec::new();
-            for g in &groups {
+            for (g, c) in &selection.checks {
                 bar.set_message(g.name);
-                match (g.run)() {
-                    Ok(r) => records.extend(r),
-                    Err(e) => errors.push(format!("{}: {e}", g.name)),
+                match c.run() {
+                    Ok(r) => records.extend(r.into_iter().filter(|e| {
+                        selection
+                            .id_filter
+                            .as_ref()
+                            .is_none_or(|p| theorems::id_matches(&e.id, p))
+                    })),
+                    Err(e) => errors.push(format!("{} ({}): {e}", g.name, c.ids.join(", "))),
                 }
                 bar.inc(1);
             }
@@ -139,11 +158,11 @@ fn scatter_csv(header: &str, n: usize, columns: impl Fn(usize) -> Vec<[f64; 6]>)
 
 /// CSV data of a thesis figure.
 fn figure(number: &str) -> Result<String, String> {
-    use flapping_flight::mfi::{Morphology, map};
+    use flapping_flight::mfi::{Morphology, map, scenario};
     match number {
         "5.3" => {
-            let m = Morphology::blowfly();
-            let fit = map::fit_map(&m, 200, map::SEED).map_err(|e| e.to_string())?;
+            let m = Morphology::blowfly().map_err(|e| e.to_string())?;
+            let fit = scenario::fitted_map(&m).map_err(|e| e.to_string())?;
             let unit = |w: &nalgebra::SVector<f64, 6>| {
                 std::array::from_fn(|i| w[i] / if i < 3 { m.f0() } else { m.tau0() })
             };

@@ -18,23 +18,48 @@ fn table() -> Vec<(String, String)> {
         .collect()
 }
 
-/// Ids cited as `.erratum("E…")` in the checks' sources.
-fn cited() -> BTreeSet<String> {
-    let mut out = BTreeSet::new();
-    for dir in ["src/theorems", "src/mfi"] {
-        for entry in std::fs::read_dir(root().join(dir)).unwrap() {
+/// Every `.rs` file below `dir`, recursively: splitting a file into a folder must not
+/// hide a citation.
+fn sources(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
             let path = entry.unwrap().path();
-            if path.extension().is_some_and(|e| e == "rs") {
-                let text = std::fs::read_to_string(&path).unwrap();
-                for part in text.split("erratum(\"").skip(1) {
-                    if let Some(id) = part.split('"').next() {
-                        out.insert(id.to_string());
-                    }
-                }
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                out.push(path);
             }
         }
     }
     out
+}
+
+/// Ids cited as `.erratum("E…")` in the crate's sources.
+fn cited() -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    for path in sources(&root().join("src")) {
+        let text = std::fs::read_to_string(&path).unwrap();
+        for part in text.split("erratum(\"").skip(1) {
+            if let Some(id) = part.split('"').next() {
+                out.insert(id.to_string());
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn citations_in_nested_folders_are_found() {
+    let nested = sources(&root().join("src"))
+        .iter()
+        .any(|p| p.ends_with("theorems/flight_control/cruise.rs"));
+    assert!(nested, "the walk must reach src/theorems/flight_control/");
+    assert!(
+        cited().contains("E11"),
+        "E11 is cited in flight_control/cruise.rs"
+    );
 }
 
 #[test]

@@ -3,18 +3,15 @@
 //! A consistency check of the orbit, the wrench and the rigid body together.
 
 use flapping_flight::mfi::body::rotation;
-use flapping_flight::mfi::control::{HoverLoop, HoverWeights, design_hover};
+use flapping_flight::mfi::scenario::HoverScenario;
 use flapping_flight::mfi::wrench::wrench_at;
-use flapping_flight::mfi::{Morphology, map};
 use flapping_flight::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
 use nalgebra::{SVector, Vector3};
 
 #[test]
 fn closed_loop_mean_force_at_the_hover_orbit_balances_gravity() {
-    let m = Morphology::blowfly();
-    let fit = map::fit_map(&m, 200, map::SEED).unwrap();
-    let d = design_hover(&m, &fit.w, &HoverWeights::default()).unwrap();
-    let lp = HoverLoop::new(m, d.k);
+    let s = HoverScenario::blowfly().unwrap();
+    let (m, lp) = (s.morphology, s.hover_loop());
     let opts = ShootingOptions {
         samples_per_period: 1024,
         ..ShootingOptions::default()

@@ -34,7 +34,7 @@ proptest! {
     /// Mirror-symmetric wing motion: zero mean lateral force, roll torque and yaw torque.
     #[test]
     fn symmetric_wings_give_no_lateral_force_roll_or_yaw(g in -1.0f64..1.0, b in -1.0f64..1.0, r in -1.0f64..1.0) {
-        let m = Morphology::blowfly();
+        let m = Morphology::blowfly().unwrap();
         let w = mean_wrench(&m, &SVector::from([g, g, b, b, r, r])).unwrap().wrench;
         prop_assert!(w[1].abs() <= 1e-12 * m.f0() && w[3].abs() <= 1e-12 * m.tau0() && w[5].abs() <= 1e-12 * m.tau0(), "{w:?}");
     }
@@ -42,7 +42,7 @@ proptest! {
     /// Swapping the wings mirrors the wrench: f_y, τ_x, τ_z change sign.
     #[test]
     fn swapping_the_wings_mirrors_the_wrench(v in v6()) {
-        let m = Morphology::blowfly();
+        let m = Morphology::blowfly().unwrap();
         let s = SVector::from([v[1], v[0], v[3], v[2], v[5], v[4]]);
         let (a, b) = (mean_wrench(&m, &v).unwrap().wrench, mean_wrench(&m, &s).unwrap().wrench);
         let mirrored = SVector::from([b[0], -b[1], b[2], -b[3], b[4], -b[5]]);
@@ -52,7 +52,7 @@ proptest! {
     /// The mean wrench does not depend on where the period starts.
     #[test]
     fn mean_wrench_is_invariant_to_the_start_of_the_period(v in v6(), start in 0.0f64..1.0) {
-        let m = Morphology::blowfly();
+        let m = Morphology::blowfly().unwrap();
         let a = mean_wrench_with(&m, &v, 48, 0.0).unwrap().wrench;
         let b = mean_wrench_with(&m, &v, 48, start).unwrap().wrench;
         prop_assert!(close(&m, &a, &b));
@@ -62,7 +62,7 @@ proptest! {
     /// mean unchanged: it is the same integrand over a shifted period.
     #[test]
     fn half_period_shift_leaves_the_mean_unchanged(v in v6()) {
-        let m = Morphology::blowfly();
+        let m = Morphology::blowfly().unwrap();
         let a = mean_wrench_with(&m, &v, 48, 0.0).unwrap().wrench;
         let b = mean_wrench_with(&m, &v, 48, 0.5).unwrap().wrench;
         prop_assert!(close(&m, &a, &b));
@@ -71,7 +71,7 @@ proptest! {
     /// At fixed wing shape, forces scale as ρ·(wingbeat frequency)².
     #[test]
     fn forces_scale_with_density_and_frequency_squared(v in v6(), k in 0.5f64..3.0, q in 0.5f64..2.0) {
-        let m = Morphology::blowfly();
+        let m = Morphology::blowfly().unwrap();
         let m2 = Morphology { wingbeat_frequency: m.wingbeat_frequency * k, air_density: m.air_density * q, ..m };
         let (a, b) = (mean_wrench(&m, &v).unwrap().wrench, mean_wrench(&m2, &v).unwrap().wrench);
         prop_assert!(close(&m, &(a * (q * k * k)), &b));
@@ -86,7 +86,7 @@ proptest! {
         rotation in -2.0f64..2.0, rotation_rate in -5000.0f64..5000.0,
         left in proptest::bool::ANY, toward_head in proptest::bool::ANY,
     ) {
-        let m = Morphology { stroke_sign: if toward_head { 1.0 } else { -1.0 }, ..Morphology::blowfly() };
+        let m = Morphology { stroke_sign: if toward_head { 1.0 } else { -1.0 }, ..Morphology::blowfly().unwrap() };
         let side = if left { Side::Left } else { Side::Right };
         let w = WingState { stroke, stroke_rate, rotation, rotation_rate };
         let (f, cop) = wing_force_at_rest(&m, side, &w);
@@ -102,7 +102,7 @@ proptest! {
     /// flip (ϕ = 0) both jumps shrink with h, as at any smooth point.
     #[test]
     fn kinks_are_where_the_integrand_bends(v in v6()) {
-        let m = Morphology::blowfly();
+        let m = Morphology::blowfly().unwrap();
         let t = m.period();
         let g = |s: f64| {
             let mut x = wrench_at(&m, &v, s * t, &Vector3::zeros());
@@ -149,7 +149,7 @@ proptest! {
     /// points, for parameters well outside the unit box (γ up to 10 adds two reversals).
     #[test]
     fn kinks_match_a_dense_scan(g in -10.0f64..10.0, b in -4.0f64..4.0, r in -1.0f64..1.0) {
-        let m = Morphology::blowfly();
+        let m = Morphology::blowfly().unwrap();
         let t = m.period();
         let p = WingParams { gamma: g, beta: b, rho: r };
         let mut found = kinks(t, &p);
@@ -202,7 +202,7 @@ proptest! {
 #[test]
 fn morphology_constructors_and_toml_reject_bad_values_naming_the_field() {
     use flapping_flight::Error;
-    let m = Morphology::blowfly();
+    let m = Morphology::blowfly().unwrap();
     for (bad, field) in [
         (Morphology { mass: 0.0, ..m }, "mass"),
         (
@@ -260,27 +260,26 @@ fn toml_round_trip_and_balancing() {
     assert_eq!(m.mass, 2e-4);
     let w = mean_wrench(&m, &SVector::zeros()).unwrap().wrench;
     approx::assert_relative_eq!(w[2], m.f0(), max_relative = 1e-9);
-    let text = toml::to_string(&Morphology::fruit_fly()).unwrap();
+    let text = toml::to_string(&Morphology::fruit_fly().unwrap()).unwrap();
     assert_eq!(
         Morphology::from_toml_str(&text).unwrap(),
-        Morphology::fruit_fly()
+        Morphology::fruit_fly().unwrap()
     );
 }
 
 #[test]
 fn the_fruit_fly_is_balanced_too() {
-    let m = Morphology::fruit_fly();
+    let m = Morphology::fruit_fly().unwrap();
     let w = mean_wrench(&m, &SVector::zeros()).unwrap().wrench;
     approx::assert_relative_eq!(w[2], m.f0(), max_relative = 1e-9);
-    assert!(m.wing_area < Morphology::blowfly().wing_area / 5.0);
+    assert!(m.wing_area < Morphology::blowfly().unwrap().wing_area / 5.0);
 }
 
 #[test]
 fn turn_trim_balances_and_refuses_an_infeasible_turn() {
-    use flapping_flight::mfi::map::{SEED, fit_map};
     use flapping_flight::mfi::turn::turn_trim;
-    let m = Morphology::blowfly();
-    let fit = fit_map(&m, 200, SEED).unwrap();
+    let m = Morphology::blowfly().unwrap();
+    let fit = flapping_flight::mfi::scenario::fitted_map(&m).unwrap();
     let trim = turn_trim(&m, &fit.w0, &fit.w, 0.5, 2.0).unwrap();
     // Banks into the turn (Ω > 0: centripetal force toward +y needs φ < 0 in ZYX).
     assert!(trim.bank < 0.0 && trim.pitch > 0.0);

@@ -5,7 +5,7 @@
 
 use flapping_flight::averaging::Averaged;
 use flapping_flight::model::catalogue::{
-    Ex41, Ex421, Ex441, Ex442, Pwm, SawtoothStroke, SineStroke, real_cubic_roots,
+    Ex41, Ex421, Ex441, Ex442, Pwm, SawtoothStroke, SineStroke,
 };
 use flapping_flight::model::from_fn::{FnField, PeriodicFn};
 use flapping_flight::model::{PeriodicField, VectorField};
@@ -13,6 +13,7 @@ use flapping_flight::numerics::convergence::{Sweep, fit_power_law};
 use flapping_flight::numerics::integrate::{IntegratorOptions, Schedule, flow};
 use flapping_flight::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
 use flapping_flight::numerics::quadrature::{GaussLegendre, periodic_mean};
+use flapping_flight::numerics::roots::real_cubic_roots;
 use nalgebra::{Vector1, Vector2};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};

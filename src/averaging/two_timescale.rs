@@ -3,9 +3,8 @@
 
 use crate::error::NumericsError;
 use crate::model::from_fn::PeriodicFn;
-use crate::numerics::periodic_orbit::{
-    PeriodicOrbit, ShootingOptions, eigenvalues, find_periodic_orbit,
-};
+use crate::numerics::linalg::eigenvalues;
+use crate::numerics::periodic_orbit::{PeriodicOrbit, ShootingOptions, find_periodic_orbit};
 use nalgebra::{SMatrix, SVector};
 
 /// Largest real part of the eigenvalues of `a`.

@@ -1,9 +1,11 @@
 //! Quasi-steady aerodynamics of one wing, eqs. (3.1)–(3.12).
 //!
 //! Frame: the stroke plane, `x̄` toward the head, `ȳ` toward the left wing, `z̄` up.
-//! For a wing on side `σ` (+1 left, −1 right) at stroke angle `φ`:
-//! span `e_r = (sin φ, σ cos φ, 0)`, stroke direction `e_φ = ∂e_r/∂φ`, chord
-//! (trailing → leading edge) `c = −sin ϕ e_φ + cos ϕ z̄`.
+//! For a wing on side `σ` (+1 left, −1 right) at stroke angle `φ`, with the stroke
+//! sign `σ_φ` (`Morphology::stroke_sign`; the default −1 measures `φ` toward the
+//! tail, +1 toward the head): span `e_r = (σ_φ sin φ, σ cos φ, 0)`, stroke direction
+//! `e_φ = ∂e_r/∂φ = (σ_φ cos φ, −σ sin φ, 0)`, chord (trailing → leading edge)
+//! `c = −sin ϕ e_φ + cos ϕ z̄`.
 //!
 //! **The angle convention, settled.** The angle of attack `α ∈ [0, π]` is the
 //! geometric angle between the chord and the direction of motion `d` of the
@@ -88,7 +90,7 @@ pub struct WingForce {
 }
 
 /// Span, stroke direction and chord of a wing.
-/// `stroke_sign` = +1 measures `φ` toward the head, −1 toward the tail.
+/// `stroke_sign` = +1 measures `φ` toward the head, −1 (the crate's default) toward the tail.
 pub fn wing_axes(
     side: Side,
     w: &WingState,
@@ -249,4 +251,30 @@ pub fn wing_force(
         alpha: c.cos_a.acos(),
         speed: c.speed,
     }
+}
+
+/// The signed normal and tangential force scalars of the (3.3) decomposition, N:
+/// `F_N = ½ρA_w(C_N(α)U² + C_rot ĉ c_max s ϕ̇ U)` with `s = sign(φ̇)` (rotational force
+/// signed with `α̇ = s ϕ̇`), `F_T = ½ρA_w C_T(α) U²`, from a computed force `f` (its `α`, `U`)
+/// and the wing state `w`. Body at rest.
+pub fn normal_tangential(m: &Morphology, f: &WingForce, w: &WingState) -> (f64, f64) {
+    let q = 0.5 * m.air_density * m.wing_area;
+    let s = if w.stroke_rate >= 0.0 { 1.0 } else { -1.0 };
+    let f_n = q
+        * (c_n(f.alpha) * f.speed.powi(2)
+            + m.c_rot() * m.c_hat * m.max_chord() * s * w.rotation_rate * f.speed);
+    let f_t = q * c_t(f.alpha) * f.speed.powi(2);
+    (f_n, f_t)
+}
+
+/// Lift as (3.3) decomposes it, `L = F_N cos α − F_T sin α`, α the geometric angle of attack.
+pub fn lift_3_3(f_n: f64, f_t: f64, alpha: f64) -> f64 {
+    f_n * alpha.cos() - f_t * alpha.sin()
+}
+
+/// Lift as (3.12) is printed, reading its α as the rotation angle `|ϕ| = |α − 90°|`:
+/// `L = F_N sin ϕ + F_T cos ϕ`. Wrong once `C_T ≠ 0` (the `F_T` term's sign; erratum E9).
+pub fn lift_3_12_printed(f_n: f64, f_t: f64, alpha: f64) -> f64 {
+    let phi = (alpha - std::f64::consts::FRAC_PI_2).abs();
+    f_n * phi.sin() + f_t * phi.cos()
 }

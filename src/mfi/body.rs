@@ -254,6 +254,14 @@ pub struct AveragedBody {
     pub mean_wrench: SVector<f64, 6>,
 }
 
+impl AveragedBody {
+    /// `z̈` of (5.1) with gravity as printed, `f_g^b = Rᵀ(0, 0, +mg)`: the same balanced
+    /// lift plus an upward weight, so `z̈ = z̈_corrected + 2g` (erratum E8).
+    pub fn vertical_acceleration_printed_gravity(&self, x: &SVector<f64, 12>) -> f64 {
+        self.eval(0.0, x)[5] + 2.0 * self.morphology.gravity
+    }
+}
+
 impl VectorField<12> for AveragedBody {
     fn eval(&self, _t: f64, x: &SVector<f64, 12>) -> SVector<f64, 12> {
         rigid_body_rhs(&self.morphology, x, &self.mean_wrench)

@@ -10,10 +10,11 @@
 
 use super::body::flapping_rhs;
 use super::morphology::Morphology;
+pub use super::trim::{CruiseTrim, cruise_trim};
 use crate::error::NumericsError;
 use crate::model::{PeriodicField, VectorField};
 use crate::numerics::lqr::{Lqr, lqr};
-use nalgebra::{DMatrix, SMatrix, SVector, Vector3};
+use nalgebra::{DMatrix, SMatrix, SVector};
 
 /// `(A, B)` of the linearized averaged hover model (5.21), body state order.
 pub fn hover_linearization(
@@ -207,6 +208,30 @@ impl HoverLoop {
     }
 }
 
+/// The averaged closed loop `x' = s(x) + S(x) w̄(−Kx)` (5.19)–(5.20) with the exact mean
+/// wrench (5.7) by quadrature at every state (not the affine map): the loop Theorem 4.3.1
+/// compares the exact [`HoverLoop`] with. A failed quadrature gives a NaN field, which
+/// the integrator reports as an error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AveragedHoverLoop {
+    pub morphology: Morphology,
+    pub k: SMatrix<f64, 6, 12>,
+}
+
+impl VectorField<12> for AveragedHoverLoop {
+    fn eval(&self, _t: f64, x: &SVector<f64, 12>) -> SVector<f64, 12> {
+        let v = -(self.k * x);
+        let w = super::wrench::mean_wrench(&self.morphology, &v)
+            .map(|m| m.wrench)
+            .unwrap_or_else(|_| SVector::repeat(f64::NAN));
+        super::body::AveragedBody {
+            morphology: self.morphology,
+            mean_wrench: w,
+        }
+        .eval(0.0, x)
+    }
+}
+
 impl VectorField<12> for HoverLoop {
     fn eval(&self, t: f64, x: &SVector<f64, 12>) -> SVector<f64, 12> {
         flapping_rhs(&self.morphology, &self.command(x), t, x)
@@ -221,92 +246,6 @@ impl PeriodicField<12> for HoverLoop {
     fn breakpoints(&self) -> Vec<f64> {
         vec![0.25, 0.5, 0.75]
     }
-}
-
-/// A steady straight flight of the averaged model, (5.24): body pitched by `θ₀`,
-/// mean thrust `f₀` along the body z axis, world velocity `v* = (v_x, 0, v_z)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CruiseTrim {
-    pub velocity: Vector3<f64>,
-    /// `θ₀ = atan(c v_x / (c v_z + mg))`.
-    pub pitch: f64,
-    /// `f₀ = √((c v_z + mg)² + (c v_x)²)`.
-    pub thrust: f64,
-    /// Kinematic parameters giving `w̄ = (0, ·, f₀, 0, 0, 0)` on the affine map (minimum norm).
-    pub v: SVector<f64, 6>,
-}
-
-/// The trim of (5.24) for a commanded velocity `(v_x, 0, v_z)`, on the affine map `w₀ + Wv`.
-/// A trim needing `‖v‖∞ > 1` is refused: the map is only trusted in the unit box.
-pub fn cruise_trim(
-    m: &Morphology,
-    w0: &SVector<f64, 6>,
-    w: &SMatrix<f64, 6, 6>,
-    vx: f64,
-    vz: f64,
-) -> Result<CruiseTrim, crate::error::Error> {
-    use crate::error::ModelError;
-    let c = m.body_damping;
-    let (vx, vz) = (
-        crate::error::finite("v_x", vx)?,
-        crate::error::finite("v_z", vz)?,
-    );
-    let up = c * vz + m.f0();
-    if up <= 0.0 {
-        return Err(ModelError::InvalidParameter {
-            name: "v_z",
-            value: vz,
-            reason: "descent faster than free fall at this damping: no upward thrust trims it",
-        }
-        .into());
-    }
-    let pitch = (c * vx / up).atan();
-    let thrust = (up * up + (c * vx).powi(2)).sqrt();
-    let v = trim_parameters(
-        w0,
-        w,
-        [0.0, thrust, 0.0, 0.0, 0.0],
-        "commanded velocity",
-        vx.hypot(vz),
-    )?;
-    Ok(CruiseTrim {
-        velocity: Vector3::new(vx, 0.0, vz),
-        pitch,
-        thrust,
-        v,
-    })
-}
-
-/// The kinematic parameters of a trim: the minimum-norm `v` with `(f_x, f_z, τ)` of the
-/// affine map equal to `target` (the lateral force is not controllable, (5.18)). A trim
-/// needing `‖v‖∞ > 1` is refused: the map is only trusted in the unit box.
-pub(crate) fn trim_parameters(
-    w0: &SVector<f64, 6>,
-    w: &SMatrix<f64, 6, 6>,
-    target: [f64; 5],
-    what: &'static str,
-    value: f64,
-) -> Result<SVector<f64, 6>, crate::error::Error> {
-    let rows = [0usize, 2, 3, 4, 5];
-    let a = DMatrix::from_fn(5, 6, |i, j| w[(rows[i], j)]);
-    let rhs = nalgebra::DVector::from_fn(5, |i, _| target[i] - w0[rows[i]]);
-    let pinv = a
-        .pseudo_inverse(1e-12)
-        .map_err(|_| NumericsError::Singular {
-            context: "trim",
-            rank: 0,
-            need: 5,
-        })?;
-    let v = SVector::<f64, 6>::from_iterator((pinv * rhs).iter().copied());
-    if v.amax() > 1.0 {
-        return Err(crate::error::ModelError::InvalidParameter {
-            name: what,
-            value,
-            reason: "infeasible trim: needs kinematic parameters outside ‖v‖∞ ≤ 1",
-        }
-        .into());
-    }
-    Ok(v)
 }
 
 /// The averaged design model about a cruise trim, state `z = (v − v*, Θ − Θ₀, Θ̇)`, by

@@ -7,10 +7,14 @@
 //! `v = (γ_r, γ_l, β_r, β_l, ρ_r, ρ_l)` (5.14).
 //!
 //! Conventions: the stroke angle is measured in the stroke plane from the
-//! lateral axis, positive toward the head, for both wings (mirror symmetry:
-//! the centre of pressure is at `r̂₂R(sin φ, ±cos φ, 0)`, (3.16)–(3.17)).
-//! The rotation angle is the angle of the chord from the vertical; `ϕ > 0`
-//! tilts the leading edge backward (toward −x), the attitude of the backstroke.
+//! lateral axis, for both wings (mirror symmetry), with the sign
+//! `σ_φ = Morphology::stroke_sign`: the centre of pressure is at
+//! `r̂₂R(σ_φ sin φ, ±cos φ, 0)`. The crate's default `σ_φ = −1` measures `φ` toward
+//! the **tail** (see `mfi::morphology` for why); `σ_φ = +1`, toward the head, is
+//! the reading of the positions printed under (3.16)–(3.17). These functions
+//! give the angles only; the sign enters where the angles become vectors
+//! (`aero::wing_axes`). The rotation angle is the angle of the chord from the
+//! vertical; `ϕ > 0` tilts the chord toward `−e_φ`.
 
 use nalgebra::SVector;
 use std::f64::consts::PI;

@@ -22,7 +22,7 @@
 //!   the head, as the positions printed under (3.17) suggest) flips exactly
 //!   those signs; `stroke_sign = +1` selects it (`eq-5.17/W` reports both).
 
-use crate::error::{Error, ModelError};
+use crate::error::ModelError;
 use serde::{Deserialize, Serialize};
 
 /// All parameters of one insect (or MFI). Build with [`Morphology::blowfly`],
@@ -58,20 +58,22 @@ pub struct Morphology {
     pub stroke_plane_origin: [f64; 3],
     /// Tilt of the stroke plane about the body y axis, rad (positive: nose-down tilt of the plane's x axis).
     pub stroke_plane_tilt: f64,
-    /// Sign of the stroke angle: `+1` measures `φ` toward the head (the reading of
-    /// (3.16)–(3.17), `p = r̂₂R(sin φ, ±cos φ, 0)`), `−1` toward the tail.
-    #[serde(default = "one")]
+    /// Sign of the stroke angle: `−1` (the default, and the crate's convention) measures
+    /// `φ` toward the tail; `+1` toward the head (the reading of the positions printed
+    /// under (3.16)–(3.17), `p = r̂₂R(sin φ, ±cos φ, 0)`). See the module docs.
+    #[serde(default = "toward_the_tail")]
     pub stroke_sign: f64,
 }
 
-fn one() -> f64 {
-    1.0
+fn toward_the_tail() -> f64 {
+    -1.0
 }
 
 impl Morphology {
-    /// The blowfly of the thesis's line of work, with the wing area balanced (v = 0 lift = mg).
-    pub fn blowfly() -> Self {
-        let m = Self {
+    /// The blowfly's parameters before balancing: `A_w = 30 mm²` is a starting value,
+    /// not one that carries the weight. [`Morphology::blowfly`] balances it.
+    pub fn blowfly_unbalanced() -> Self {
+        Self {
             mass: 1e-4,
             wing_length: 11e-3,
             wingbeat_frequency: 150.0,
@@ -87,14 +89,14 @@ impl Morphology {
             stroke_plane_origin: [0.0; 3],
             stroke_plane_tilt: 0.0,
             stroke_sign: -1.0,
-        };
-        m.balanced().unwrap_or(m)
+        }
     }
 
-    /// A fruit fly (Drosophila-sized): m = 1 mg, R = 2.5 mm, 220 Hz; inertia and
-    /// damping scaled as m·L² and ρ-free L-scaling from the blowfly (assumptions).
-    pub fn fruit_fly() -> Self {
-        let m = Self {
+    /// The fruit fly's parameters before balancing (see [`Morphology::fruit_fly`]):
+    /// m = 1 mg, R = 2.5 mm, 220 Hz; inertia and damping scaled as m·L² and ρ-free
+    /// L-scaling from the blowfly (assumptions).
+    pub fn fruit_fly_unbalanced() -> Self {
+        Self {
             mass: 1e-6,
             wing_length: 2.5e-3,
             wingbeat_frequency: 220.0,
@@ -110,8 +112,7 @@ impl Morphology {
             stroke_plane_origin: [0.0; 3],
             stroke_plane_tilt: 0.0,
             stroke_sign: -1.0,
-        };
-        m.balanced().unwrap_or(m)
+        }
     }
 
     /// Checks every field; the error names the field.
@@ -202,88 +203,5 @@ impl Morphology {
     /// `C_rot = 2π(3/4 − x̂₀)` (3.4).
     pub fn c_rot(&self) -> f64 {
         2.0 * std::f64::consts::PI * (0.75 - self.x0_hat)
-    }
-
-    /// The same insect with `A_w` scaled so that the mean vertical force at v = 0 is `mg`.
-    ///
-    /// Lift is `a·A_w + b·A_w²` (translational ∝ A_w; rotational ∝ A_w·c_max ∝ A_w²),
-    /// so two evaluations fix `a`, `b` and the positive root is exact.
-    pub fn balanced(&self) -> Result<Self, Error> {
-        self.validate()?;
-        let lift = |area: f64| -> Result<f64, Error> {
-            let m = Self {
-                wing_area: area,
-                ..*self
-            };
-            Ok(super::wrench::mean_wrench(&m, &nalgebra::SVector::<f64, 6>::zeros())?.wrench[2])
-        };
-        let (a1, a2) = (self.wing_area, 2.0 * self.wing_area);
-        let (l1, l2) = (lift(a1)?, lift(a2)?);
-        // l = a·A + b·A²: from l1 = a a1 + b a1², l2 = 2 a a1 + 4 b a1².
-        let b = (l2 - 2.0 * l1) / (2.0 * a1 * a1);
-        let a = (l1 - b * a1 * a1) / a1;
-        let target = self.f0();
-        // The cancellation-free root of b A² + a A − mg = 0 (b → 0 for symmetric strokes,
-        // whose rotational lift averages out).
-        let disc = a * a + 4.0 * b * target;
-        if !(disc >= 0.0 && a + disc.sqrt() > 0.0) {
-            return Err(Error::Model(ModelError::InvalidParameter {
-                name: "wing_area",
-                value: self.wing_area,
-                reason: "no wing area balances the weight with this morphology",
-            }));
-        }
-        let area = 2.0 * target / (a + disc.sqrt());
-        let out = Self {
-            wing_area: area,
-            ..*self
-        };
-        out.validate()?;
-        Ok(out)
-    }
-
-    /// Parses TOML; absent fields take the blowfly's value (before balancing).
-    /// Set `balance_wing_area = true` to solve for `A_w` after loading.
-    pub fn from_toml_str(text: &str) -> Result<Self, Error> {
-        let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::Config {
-            message: e.to_string(),
-        })?;
-        let balance = match table.remove("balance_wing_area") {
-            None => false,
-            Some(toml::Value::Boolean(b)) => b,
-            Some(other) => {
-                return Err(Error::Config {
-                    message: format!("balance_wing_area must be true or false, got {other}"),
-                });
-            }
-        };
-        let base = toml::Table::try_from(Self::blowfly()).map_err(|e| Error::Config {
-            message: e.to_string(),
-        })?;
-        let mut merged = base;
-        for (k, v) in table {
-            if !merged.contains_key(&k) {
-                return Err(Error::Config {
-                    message: format!("unknown field `{k}`"),
-                });
-            }
-            merged.insert(k, v);
-        }
-        let m: Self = merged
-            .try_into()
-            .map_err(|e: toml::de::Error| Error::Config {
-                message: e.to_string(),
-            })?;
-        m.validate()?;
-        if balance { m.balanced() } else { Ok(m) }
-    }
-
-    /// Reads and parses a TOML file.
-    pub fn from_toml_file(path: &std::path::Path) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::File {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        Self::from_toml_str(&text)
     }
 }

@@ -195,7 +195,7 @@ impl SteadyState {
 impl PwmInsect {
     /// Blowfly morphology and actuator, `V₀` for a 120° stroke, `A` balancing the weight.
     pub fn blowfly() -> Result<Self, crate::error::Error> {
-        Self::new(Morphology::blowfly(), PwmActuator::blowfly())
+        Self::new(Morphology::blowfly()?, PwmActuator::blowfly())
     }
 
     /// `V₀` from the 120° peak-to-peak stroke at `v₀` (linear in `V₀`), then `A` from

@@ -19,8 +19,8 @@
 //! `(f_x, f_z, τ) = (0, |F|, ω × Iω)` (the lateral force is not controllable, (5.18)).
 
 use super::body::{flapping_rhs, rigid_body_rhs};
-use super::control::CruiseTrim;
 use super::morphology::Morphology;
+use super::trim::CruiseTrim;
 use crate::error::Error;
 use crate::model::{PeriodicField, VectorField};
 use nalgebra::{SMatrix, SVector, Vector3};
@@ -73,7 +73,7 @@ impl TurnTrim {
 }
 
 /// The level turn trim on the affine map `w₀ + Wv` (module docs). A trim needing
-/// `‖v‖∞ > 1` is refused, as in [`super::control::cruise_trim`].
+/// `‖v‖∞ > 1` is refused, as in [`super::trim::cruise_trim`].
 pub fn turn_trim(
     m: &Morphology,
     w0: &SVector<f64, 6>,
@@ -91,7 +91,7 @@ pub fn turn_trim(
     let omega = super::body::euler_to_body_rate(&euler) * Vector3::new(0.0, 0.0, rate);
     let inertia = Vector3::from(m.inertia);
     let tau = omega.cross(&inertia.component_mul(&omega));
-    let v = super::control::trim_parameters(
+    let v = super::trim::trim_parameters(
         w0,
         w,
         [0.0, thrust, tau[0], tau[1], tau[2]],

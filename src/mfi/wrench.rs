@@ -6,6 +6,7 @@ use super::kinematics::{WingParams, basis, jet, split, wing_state_at};
 use super::morphology::Morphology;
 use crate::error::NumericsError;
 use crate::numerics::quadrature::GaussLegendre;
+use crate::numerics::roots::newton_bracketed;
 use nalgebra::{Matrix3, SVector, Vector3};
 use std::f64::consts::PI;
 
@@ -194,7 +195,7 @@ pub(crate) fn kinks_into(period: f64, wings: &[WingParams], out: &mut Kinks) {
                         let (v, d) = jet(s, period, p).rotation;
                         (v - level, d)
                     };
-                    out.push(newton_in(f, lo, hi, flo));
+                    out.push(newton_bracketed(f, lo, hi, flo));
                 }
             }
             phi_lo = phi_hi;
@@ -240,7 +241,7 @@ fn rotation_extrema(period: f64, p: &WingParams) -> Kinks {
             let (a, b) = (s_of(u_hi), s_of(u_lo));
             let fa = jet(a, period, p).rotation_rate.0;
             let root = if fa * p_hi > 0.0 {
-                newton_in(|s| jet(s, period, p).rotation_rate, a, b, fa)
+                newton_bracketed(|s| jet(s, period, p).rotation_rate, a, b, fa)
             } else {
                 // The end sits on the root to round-off.
                 a
@@ -250,42 +251,6 @@ fn rotation_extrema(period: f64, p: &WingParams) -> Kinks {
     }
     out.push(1.0);
     out
-}
-
-/// The root of `f` (value, derivative) in `[a, b]`, where `f` changes sign and `f(a) = fa`:
-/// Newton's method from the bisection point, falling back to bisection whenever a
-/// step leaves the bracket, to `|Δs| ≤ 1e-15` (a kink misplaced by δ moves the mean by
-/// `O(δ²)`, so this is far below round-off). A step landing within 1e-12 outside the
-/// bracket is pulled onto its end: roots on a sample point (e.g. the reversal at
-/// `s = 1/2`, or `ϕ̇ = 0` at `s = 1/4` when `β = 0`) sit on an end to round-off.
-fn newton_in(f: impl Fn(f64) -> (f64, f64), mut a: f64, mut b: f64, fa: f64) -> f64 {
-    const SLACK: f64 = 1e-12;
-    let neg_at_a = fa < 0.0;
-    let mut x = 0.5 * (a + b);
-    for _ in 0..64 {
-        let (fx, dfx) = f(x);
-        if fx == 0.0 {
-            return x;
-        }
-        // Keep [a, b] a bracket.
-        if (fx < 0.0) == neg_at_a {
-            a = x;
-        } else {
-            b = x;
-        }
-        let newton = x - fx / dfx;
-        let next = if newton >= a - SLACK && newton <= b + SLACK {
-            newton.clamp(a, b)
-        } else {
-            // Also taken when the step is not finite (dfx = 0).
-            0.5 * (a + b)
-        };
-        if (next - x).abs() <= 1e-15 || b - a <= 4.0 * f64::EPSILON {
-            return next;
-        }
-        x = next;
-    }
-    x
 }
 
 /// Fewest Gauss–Legendre nodes on a piece, however short.
@@ -380,4 +345,39 @@ pub fn mean_wrench_with(
         pieces: rel.len() - 1,
         nodes: total,
     })
+}
+
+/// The stroke-plane torque of (3.17) from the two wings' states and forces (body at
+/// rest), N·m: `printed` as (3.17) prints it, `τ = r̂₂R(L_l cos φ_l − L_r cos φ_r,
+/// −σ_φ(D_l sin φ_l + D_r sin φ_r), σ_φ(D_l − D_r))` with lift `L = F_z` and the signed
+/// drag `D = −F·e_φ`; `corrected` with the τ_y that `Σ p × F` gives,
+/// `−r̂₂R σ_φ(L_l sin φ_l + L_r sin φ_r)`: lift, not drag (erratum E7).
+pub fn torque_3_17(
+    m: &Morphology,
+    right: (&super::kinematics::WingState, &super::aero::WingForce),
+    left: (&super::kinematics::WingState, &super::aero::WingForce),
+) -> Torque317 {
+    use super::aero::wing_axes;
+    let ((wr, fr), (wl, fl)) = (right, left);
+    let (_, er_r, _) = wing_axes(Side::Right, wr, m.stroke_sign);
+    let (_, er_l, _) = wing_axes(Side::Left, wl, m.stroke_sign);
+    let (dr, dl) = (-fr.force.dot(&er_r), -fl.force.dot(&er_l));
+    let (lr, ll) = (fr.force[2], fl.force[2]);
+    let k_arm = m.r2_hat * m.wing_length;
+    let s = m.stroke_sign;
+    let (sl, cl) = wl.stroke.sin_cos();
+    let (sr, cr) = wr.stroke.sin_cos();
+    let printed = Vector3::new(ll * cl - lr * cr, -s * (dl * sl + dr * sr), s * (dl - dr)) * k_arm;
+    let fixed_y = -(ll * s * sl + lr * s * sr) * k_arm;
+    Torque317 {
+        printed,
+        corrected: Vector3::new(printed[0], fixed_y, printed[2]),
+    }
+}
+
+/// (3.17) as printed and corrected; see [`torque_3_17`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Torque317 {
+    pub printed: Vector3<f64>,
+    pub corrected: Vector3<f64>,
 }

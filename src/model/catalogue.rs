@@ -9,6 +9,7 @@
 
 use super::{ControlSystem, Feedback, Parametrization, PeriodicField, VectorField};
 use crate::error::{ModelError, positive};
+use crate::numerics::roots::real_cubic_roots;
 use nalgebra::{SMatrix, Vector1, Vector2, Vector3};
 use std::f64::consts::PI;
 
@@ -314,41 +315,6 @@ impl Parametrization<2, 1> for Pwm {
     fn breakpoints(&self) -> Vec<f64> {
         vec![self.duty]
     }
-}
-
-/// Real roots of `c3 x³ + c2 x² + c1 x + c0` (c3 ≠ 0), ascending, Newton-polished.
-pub fn real_cubic_roots(c3: f64, c2: f64, c1: f64, c0: f64) -> Vec<f64> {
-    let (a, b, c) = (c2 / c3, c1 / c3, c0 / c3);
-    // Depressed cubic t³ + p t + q with x = t − a/3.
-    let p = b - a * a / 3.0;
-    let q = 2.0 * a.powi(3) / 27.0 - a * b / 3.0 + c;
-    let disc = (q / 2.0).powi(2) + (p / 3.0).powi(3);
-    let shift = -a / 3.0;
-    let mut roots = if disc > 0.0 {
-        let s = disc.sqrt();
-        vec![(-q / 2.0 + s).cbrt() + (-q / 2.0 - s).cbrt() + shift]
-    } else if p == 0.0 {
-        vec![shift]
-    } else {
-        let r = 2.0 * (-p / 3.0).sqrt();
-        let arg = (3.0 * q / (p * r)).clamp(-1.0, 1.0);
-        let theta = arg.acos() / 3.0;
-        (0..3)
-            .map(|k| r * (theta - 2.0 * PI * k as f64 / 3.0).cos() + shift)
-            .collect()
-    };
-    for x in roots.iter_mut() {
-        for _ in 0..3 {
-            let f = ((c3 * *x + c2) * *x + c1) * *x + c0;
-            let df = (3.0 * c3 * *x + 2.0 * c2) * *x + c1;
-            if df != 0.0 && (f / df).is_finite() {
-                *x -= f / df;
-            }
-        }
-    }
-    roots.sort_by(f64::total_cmp);
-    roots.dedup_by(|x, y| (*x - *y).abs() <= 1e-12 * (1.0 + y.abs()));
-    roots
 }
 
 /// The feedback of (4.25)–(4.26): `(v₁, v₂) = φ⁻¹(−x, −y)`.

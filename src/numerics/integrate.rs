@@ -7,8 +7,8 @@
 //! costs accuracy and many rejected steps), and `ode_solvers`' Dense output,
 //! which accumulates `x += dx` and can miss the final point.
 
+use super::field::{PeriodicField, VectorField};
 use crate::error::{IntegrationFailure, NumericsError, positive_arg};
-use crate::model::{PeriodicField, VectorField};
 use nalgebra::{
     DVector, DefaultAllocator, Dim, Dyn, OVector, SMatrix, SVector, allocator::Allocator,
 };

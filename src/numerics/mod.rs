@@ -1,7 +1,12 @@
-//! Layer 2: numerics that know no theorem.
+//! Layer 1: numerics that know no model and no theorem. The field traits the solvers
+//! work on ([`field`]) are defined here; models implement them.
 //!
 //! | module | what |
 //! |---|---|
+//! | [`field`] | the traits `VectorField` and `PeriodicField` |
+//! | [`linalg`] | eigenvalues, a small linear solve |
+//! | [`roots`] | real roots of a cubic; bracketed, safeguarded Newton |
+//! | [`branch_bound`] | best-first branch and bound: a proven lower bound of a Lipschitz function over a box |
 //! | [`integrate`] | `x' = f(t, x)` over `ode_solvers`, split at switching times, sampled on grids, with variational equations |
 //! | [`quadrature`] | the mean over one period (trapezoid / piecewise Gauss–Legendre) |
 //! | [`periodic_orbit`] | Newton shooting, monodromy, Floquet multipliers, amplitude |
@@ -11,15 +16,19 @@
 //! | [`newton`] | equilibria and fixed points by Newton |
 //! | [`lstsq`], [`lqr`] | affine least squares; CARE and LQR |
 
+pub mod branch_bound;
 pub mod compare;
 pub mod convergence;
 pub mod differences;
+pub mod field;
 pub mod integrate;
+pub mod linalg;
 pub mod lqr;
 pub mod lstsq;
 pub mod newton;
 pub mod periodic_orbit;
 pub mod quadrature;
+pub mod roots;
 
 pub use convergence::{PowerLawFit, Sweep, fit_power_law};
 pub use integrate::{IntegratorOptions, Method, Schedule, flow, flow_with_sensitivity, sample};

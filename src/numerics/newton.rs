@@ -1,8 +1,8 @@
 //! Equilibria of autonomous fields by Newton's method.
 
-use super::periodic_orbit::solve;
+use super::field::VectorField;
+use super::linalg::solve;
 use crate::error::NumericsError;
-use crate::model::VectorField;
 use nalgebra::SVector;
 
 /// A zero of `f(0, ·)` near `guess`: Newton with the field's Jacobian, stopping at

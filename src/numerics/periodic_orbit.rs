@@ -6,10 +6,11 @@
 //! eigenvalues of `M` at the fixed point are the Floquet multipliers: the
 //! orbit is locally exponentially stable iff all lie strictly inside the unit circle.
 
+use super::field::PeriodicField;
 use super::integrate::{IntegratorOptions, Schedule, flow_with_sensitivity, grid, sample};
+use super::linalg::{eigenvalues, solve};
 use crate::error::NumericsError;
-use crate::model::PeriodicField;
-use nalgebra::{Complex, DMatrix, SMatrix, SVector};
+use nalgebra::{Complex, SMatrix, SVector};
 
 /// Options of the shooting method.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -105,30 +106,6 @@ impl<const N: usize> PeriodicOrbit<N> {
     /// Slowest exponential rate of approach, `−ln ρ(M)/T` (1/s).
     pub fn decay_rate(&self) -> f64 {
         -self.spectral_radius().ln() / self.period
-    }
-}
-
-/// Eigenvalues of a small square matrix (Schur decomposition), sorted by decreasing modulus.
-pub fn eigenvalues<const N: usize>(m: &SMatrix<f64, N, N>) -> Vec<Complex<f64>> {
-    let d = DMatrix::from_column_slice(N, N, m.as_slice());
-    let mut ev: Vec<Complex<f64>> = d.complex_eigenvalues().iter().copied().collect();
-    ev.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(b.im.total_cmp(&a.im)));
-    ev
-}
-
-/// Solves `a x = b` for a small square system (LU with partial pivoting);
-/// `None` if `a` is singular to working precision.
-pub fn solve<const N: usize>(
-    a: &SMatrix<f64, N, N>,
-    b: &SVector<f64, N>,
-) -> Option<SVector<f64, N>> {
-    let d = DMatrix::from_column_slice(N, N, a.as_slice());
-    let rhs = nalgebra::DVector::from_column_slice(b.as_slice());
-    let x = d.lu().solve(&rhs)?;
-    if x.iter().all(|v| v.is_finite()) {
-        Some(SVector::<f64, N>::from_column_slice(x.as_slice()))
-    } else {
-        None
     }
 }
 

@@ -9,10 +9,10 @@
 //! at several `δ → 0` (the image of this `N` then contains no ball about `0`;
 //! any smaller neighbourhood has a smaller image, so it fails too).
 //!
-//! **Argument.** Branch and bound over `N`: on a sub-box with centre `c` and
-//! edges `h_j`, `‖f(p) − w‖ ≥ ‖f(c) − w‖ − Σ_j L_j h_j/2` where `L_j` bounds
-//! the `j`-th Jacobian column's norm on the sub-box ([`ColumnBounds`], analytic
-//! and rigorous for the catalogue's systems). Boxes are split best-first until
+//! **Argument.** Branch and bound over `N` ([`crate::numerics::branch_bound`]): on a
+//! sub-box with centre `c` and edges `h_j`, `‖f(p) − w‖ ≥ ‖f(c) − w‖ − Σ_j L_j h_j/2`
+//! where `L_j` bounds the `j`-th Jacobian column's norm on the sub-box ([`ColumnBounds`],
+//! analytic and rigorous for the catalogue's systems). Boxes are split best-first until
 //! the smallest such bound (a lower bound over all of `N`) is at least half the
 //! smallest distance seen, or the budget is spent. Floating-point rounding in
 //! these sums is ~1e-16 relative, far below the margins certified.
@@ -22,50 +22,21 @@
 //! the check is seen both to pass and to fail. Theorem 4.3.1's periodic PWM
 //! feedback stabilizes Example 4.3.3 regardless (`ex-4.3.3/stabilization`).
 
+use super::registry::{Check, Run};
 use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::model::brockett::{ColumnBounds, FullyActuated, NonholonomicIntegrator, eval_joint};
 use crate::model::catalogue::CubicPair;
+use crate::numerics::branch_bound::{Stop, minimize_lipschitz};
 use nalgebra::SVector;
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 
 /// Result of bounding `dist(w, f(N))`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DistanceBounds {
-    /// Proven: `dist(w, f(N)) ≥ lower` (may be ≤ 0: nothing proven).
-    pub lower: f64,
-    /// Attained: some `p ∈ N` has `‖f(p) − w‖ = upper`.
-    pub upper: f64,
-    pub boxes: usize,
-}
-
-struct Cell {
-    lb: f64,
-    lo: Vec<f64>,
-    hi: Vec<f64>,
-}
-impl PartialEq for Cell {
-    fn eq(&self, o: &Self) -> bool {
-        self.lb == o.lb
-    }
-}
-impl Eq for Cell {}
-impl PartialOrd for Cell {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Cell {
-    // Min-heap on the lower bound.
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.lb.total_cmp(&self.lb)
-    }
-}
+pub use crate::numerics::branch_bound::MinimumBounds as DistanceBounds;
 
 /// Bounds `dist(w, f(N))` over the box `N = [−r_x, r_x]^N × [−r_u, r_u]^M`.
 /// Stops when `lower ≥ upper/2` (a certificate), when `upper ≤ reach_tol` (reached),
-/// or after `budget` boxes.
+/// or after `budget` boxes. On a sub-box with centre `c` and edges `h_j`,
+/// `‖f(p) − w‖ ≥ ‖f(c) − w‖ − Σ_j L_j h_j/2` ([`ColumnBounds`]).
 pub fn distance_bounds<const N: usize, const M: usize, S: ColumnBounds<N, M>>(
     s: &S,
     w: &SVector<f64, N>,
@@ -74,55 +45,21 @@ pub fn distance_bounds<const N: usize, const M: usize, S: ColumnBounds<N, M>>(
     reach_tol: f64,
     budget: usize,
 ) -> DistanceBounds {
-    let d = N + M;
-    let mut cols = vec![0.0; d];
-    let mut make = |lo: Vec<f64>, hi: Vec<f64>, upper: &mut f64| -> Cell {
-        let c: Vec<f64> = lo.iter().zip(&hi).map(|(a, b)| 0.5 * (a + b)).collect();
-        let dist = (eval_joint(s, &c) - w).norm();
-        *upper = upper.min(dist);
-        s.column_bounds(&lo, &hi, &mut cols);
-        let spread: f64 = (0..d).map(|j| cols[j] * (hi[j] - lo[j]) * 0.5).sum();
-        Cell {
-            lb: dist - spread,
-            lo,
-            hi,
-        }
-    };
-    let mut upper = f64::INFINITY;
-    let lo: Vec<f64> = (0..d).map(|j| if j < N { -r_x } else { -r_u }).collect();
+    let lo: Vec<f64> = (0..N + M)
+        .map(|j| if j < N { -r_x } else { -r_u })
+        .collect();
     let hi: Vec<f64> = lo.iter().map(|v| -v).collect();
-    let mut heap = BinaryHeap::new();
-    heap.push(make(lo, hi, &mut upper));
-    let mut boxes = 1;
-    let mut cols2 = vec![0.0; d];
-    while let Some(cell) = heap.pop() {
-        if cell.lb >= 0.5 * upper || upper <= reach_tol || boxes >= budget {
-            return DistanceBounds {
-                lower: cell.lb,
-                upper,
-                boxes,
-            };
-        }
-        s.column_bounds(&cell.lo, &cell.hi, &mut cols2);
-        let j = (0..d)
-            .max_by(|&a, &b| {
-                (cols2[a] * (cell.hi[a] - cell.lo[a]))
-                    .total_cmp(&(cols2[b] * (cell.hi[b] - cell.lo[b])))
-            })
-            .unwrap_or(0);
-        let mid = 0.5 * (cell.lo[j] + cell.hi[j]);
-        let (mut hi1, mut lo2) = (cell.hi.clone(), cell.lo.clone());
-        hi1[j] = mid;
-        lo2[j] = mid;
-        heap.push(make(cell.lo.clone(), hi1, &mut upper));
-        heap.push(make(lo2, cell.hi, &mut upper));
-        boxes += 2;
-    }
-    DistanceBounds {
-        lower: f64::NEG_INFINITY,
-        upper,
-        boxes,
-    }
+    minimize_lipschitz(
+        lo,
+        hi,
+        |c| (eval_joint(s, c) - w).norm(),
+        |lo, hi, out| s.column_bounds(lo, hi, out),
+        Stop {
+            lower_over_upper: 0.5,
+            reached: reach_tol,
+            budget,
+        },
+    )
 }
 
 /// Directions on the unit sphere of `R^N` to try as missed points: the `3^N − 1`
@@ -201,7 +138,8 @@ fn failing_system<const N: usize, const M: usize, S: ColumnBounds<N, M>>(
 }
 
 /// The three systems.
-pub fn checks() -> Result<Vec<Evidence>, Error> {
+/// All records of the group: they share one computation.
+pub fn records() -> Result<Vec<Evidence>, Error> {
     let mut out = vec![
         failing_system(
             &CubicPair,
@@ -237,4 +175,19 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
         ),
     );
     Ok(out)
+}
+
+/// The group's checks, in the order `verify` prints them.
+pub const CHECKS: &[Check] = &[Check::new(
+    &[
+        "brockett/ex-4.3.3",
+        "brockett/nonholonomic-integrator",
+        "brockett/fully-actuated",
+    ],
+    Run::Many(records),
+)];
+
+/// Every record of the group.
+pub fn checks() -> Result<Vec<Evidence>, Error> {
+    super::registry::run_checks(CHECKS)
 }

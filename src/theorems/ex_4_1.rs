@@ -8,6 +8,7 @@
 //! the first bound: for `x(0) = x̄(0)` the distance reaches `≈ AT/π` (E3).
 //! The limit-cycle bound holds.
 
+use super::registry::{Check, Run};
 use crate::averaging::Averaged;
 use crate::error::Error;
 use crate::evidence::Evidence;
@@ -158,11 +159,15 @@ pub fn averaged_field() -> Result<Evidence, Error> {
     ))
 }
 
+/// The group's checks, in the order `verify` prints them.
+pub const CHECKS: &[Check] = &[
+    Check::new(&["ex-4.1/solution"], Run::One(solution)),
+    Check::new(&["ex-4.1/distance-bound"], Run::One(distance_bound)),
+    Check::new(&["ex-4.1/limit-cycle"], Run::One(limit_cycle)),
+    Check::new(&["ex-4.1/averaged-field"], Run::One(averaged_field)),
+];
+
+/// Every record of the group.
 pub fn checks() -> Result<Vec<Evidence>, Error> {
-    Ok(vec![
-        solution()?,
-        distance_bound()?,
-        limit_cycle()?,
-        averaged_field()?,
-    ])
+    super::registry::run_checks(CHECKS)
 }

@@ -16,6 +16,7 @@
 //! not `Q/ω₀ = m/b`, so it scales as `1/Q`, `ω₀`, const, const — as the text's own
 //! sentences on `Q` and `ω₀` say, and unlike its sentence on `m`.
 
+use super::registry::{Check, Run};
 use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::model::PeriodicField;
@@ -116,7 +117,8 @@ fn row(r: &Row) -> Result<Evidence, Error> {
     Ok(e)
 }
 
-pub fn checks() -> Result<Vec<Evidence>, Error> {
+/// All records of the group: they share one computation.
+pub fn records() -> Result<Vec<Evidence>, Error> {
     let rows = [
         Row {
             name: "Q",
@@ -174,4 +176,21 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
         .erratum("E5"),
     );
     Ok(out)
+}
+
+/// The group's checks, in the order `verify` prints them.
+pub const CHECKS: &[Check] = &[Check::new(
+    &[
+        "table-4.1/Q",
+        "table-4.1/omega0",
+        "table-4.1/k",
+        "table-4.1/m",
+        "ex-4.4.2/input-gain",
+    ],
+    Run::Many(records),
+)];
+
+/// Every record of the group.
+pub fn checks() -> Result<Vec<Evidence>, Error> {
+    super::registry::run_checks(CHECKS)
 }

@@ -14,6 +14,7 @@
 //! `x' = −2x sin²(t/T) + x² sin(t/T)` (same `f̄ = −x`, `f(0, t) = 0`).
 
 use super::generic::{AveragingStudy, StudyResult, run_study};
+use super::registry::{Check, Run};
 use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::model::catalogue::{Ex41, Ex421};
@@ -92,13 +93,50 @@ pub fn preserved_equilibrium() -> Result<Evidence, Error> {
 }
 
 /// Every Lemma 4.2.1 check.
+/// Bullets i–iii of Lemma 4.2.1 on one study.
+fn bullets(name: &str, r: StudyResult) -> Result<Vec<Evidence>, Error> {
+    Ok(vec![
+        r.finite_horizon(format!("lemma-4.2.1/i/{name}"))?,
+        r.long_horizon(format!("lemma-4.2.1/ii/{name}"))?,
+        r.orbit(format!("lemma-4.2.1/iii/{name}"))?,
+    ])
+}
+
+/// Bullets i–iii on Example 4.1.
+pub fn bullets_ex_4_1() -> Result<Vec<Evidence>, Error> {
+    bullets("ex-4.1", study_ex_4_1()?)
+}
+
+/// Bullets i–iii on Example 4.2.1.
+pub fn bullets_ex_4_2_1() -> Result<Vec<Evidence>, Error> {
+    bullets("ex-4.2.1", study_ex_4_2_1()?)
+}
+
+/// The group's checks, in the order `verify` prints them.
+pub const CHECKS: &[Check] = &[
+    Check::new(
+        &[
+            "lemma-4.2.1/i/ex-4.1",
+            "lemma-4.2.1/ii/ex-4.1",
+            "lemma-4.2.1/iii/ex-4.1",
+        ],
+        Run::Many(bullets_ex_4_1),
+    ),
+    Check::new(
+        &[
+            "lemma-4.2.1/i/ex-4.2.1",
+            "lemma-4.2.1/ii/ex-4.2.1",
+            "lemma-4.2.1/iii/ex-4.2.1",
+        ],
+        Run::Many(bullets_ex_4_2_1),
+    ),
+    Check::new(
+        &["lemma-4.2.1/iv/homogeneous"],
+        Run::One(preserved_equilibrium),
+    ),
+];
+
+/// Every record of the group.
 pub fn checks() -> Result<Vec<Evidence>, Error> {
-    let mut out = Vec::new();
-    for (name, r) in [("ex-4.1", study_ex_4_1()?), ("ex-4.2.1", study_ex_4_2_1()?)] {
-        out.push(r.finite_horizon(format!("lemma-4.2.1/i/{name}"))?);
-        out.push(r.long_horizon(format!("lemma-4.2.1/ii/{name}"))?);
-        out.push(r.orbit(format!("lemma-4.2.1/iii/{name}"))?);
-    }
-    out.push(preserved_equilibrium()?);
-    Ok(out)
+    super::registry::run_checks(CHECKS)
 }

@@ -22,72 +22,66 @@ pub mod generic;
 pub mod lemma_4_2_1;
 pub mod mfi_model;
 pub mod pwm;
+pub mod registry;
 pub mod sawtooth;
 pub mod thm_4_3_1;
 pub mod thm_4_4_1;
 pub mod thm_4_4_2;
 
-use crate::error::Error;
-use crate::evidence::Evidence;
-
-/// A named group of checks, as `verify` runs them and `proofs/` asserts them.
-pub struct Group {
-    pub name: &'static str,
-    pub run: fn() -> Result<Vec<Evidence>, Error>,
-}
+pub use registry::{Check, Group, Run, id_matches, run_checks};
 
 /// Every chapter-4 group, in thesis order.
 pub fn chapter4() -> Vec<Group> {
     vec![
         Group {
             name: "Example 4.1",
-            run: ex_4_1::checks,
+            checks: ex_4_1::CHECKS,
         },
         Group {
             name: "Theorem 4.2.1 / Lemma 4.2.1",
-            run: lemma_4_2_1::checks,
+            checks: lemma_4_2_1::CHECKS,
         },
         Group {
             name: "Theorem 4.3.1 (Examples 4.3.1-4.3.3)",
-            run: thm_4_3_1::checks,
+            checks: thm_4_3_1::CHECKS,
         },
         Group {
             name: "Brockett's condition",
-            run: brockett::checks,
+            checks: brockett::CHECKS,
         },
         Group {
             name: "Theorem 4.4.1",
-            run: thm_4_4_1::checks,
+            checks: thm_4_4_1::CHECKS,
         },
         Group {
             name: "Theorem 4.4.2 / Lemma 4.4.1 (Example 4.4.1)",
-            run: thm_4_4_2::checks,
+            checks: thm_4_4_2::CHECKS,
         },
         Group {
             name: "Example 4.4.2 / Table 4.1",
-            run: ex_4_4_2::checks,
+            checks: ex_4_4_2::CHECKS,
         },
     ]
 }
 
-/// The flight-model groups (chapter 3, §5.1).
+/// The flight-model groups (chapter 3, §5.1–5.4).
 pub fn chapter5() -> Vec<Group> {
     vec![
         Group {
             name: "MFI model (chapter 3, section 5.1)",
-            run: mfi_model::checks,
+            checks: mfi_model::CHECKS,
         },
         Group {
             name: "Flight control (section 5.2)",
-            run: flight_control::checks,
+            checks: flight_control::CHECKS,
         },
         Group {
             name: "Sawtooth wing (section 5.4.1)",
-            run: sawtooth::checks,
+            checks: sawtooth::CHECKS,
         },
         Group {
             name: "PWM-driven wing (section 5.4.2)",
-            run: pwm::checks,
+            checks: pwm::CHECKS,
         },
     ]
 }
@@ -97,4 +91,56 @@ pub fn all() -> Vec<Group> {
     let mut g = chapter4();
     g.extend(chapter5());
     g
+}
+
+/// What `verify --only PATTERN` selected: the checks to run, and which of their
+/// records to keep.
+pub struct Selection {
+    /// `(group, check)` pairs, in registry order.
+    pub checks: Vec<(Group, Check)>,
+    /// `None`: keep every record; `Some(p)`: only records whose id matches `p`.
+    pub id_filter: Option<String>,
+}
+
+/// Selects by group name (a substring, e.g. `4.3`), or else by record id or id prefix
+/// (`lemma-4.2.1/iii/ex-4.1`, `eq-5.24`). Nothing matching is an error that lists
+/// the groups and the id prefixes that exist.
+pub fn select(pattern: &str) -> Result<Selection, String> {
+    let groups = all();
+    let by_group: Vec<(Group, Check)> = groups
+        .iter()
+        .filter(|g| g.name.contains(pattern))
+        .flat_map(|g| g.checks.iter().map(move |c| (*g, *c)))
+        .collect();
+    if !by_group.is_empty() {
+        return Ok(Selection {
+            checks: by_group,
+            id_filter: None,
+        });
+    }
+    let by_id: Vec<(Group, Check)> = groups
+        .iter()
+        .flat_map(|g| g.checks.iter().map(move |c| (*g, *c)))
+        .filter(|(_, c)| c.ids.iter().any(|id| id_matches(id, pattern)))
+        .collect();
+    if !by_id.is_empty() {
+        return Ok(Selection {
+            checks: by_id,
+            id_filter: Some(pattern.to_string()),
+        });
+    }
+    let mut prefixes: Vec<&str> = groups
+        .iter()
+        .flat_map(|g| g.ids())
+        .map(|id| id.split('/').next().unwrap_or(id))
+        .collect();
+    prefixes.dedup();
+    let mut seen = std::collections::BTreeSet::new();
+    prefixes.retain(|p| seen.insert(*p));
+    let names: Vec<&str> = groups.iter().map(|g| g.name).collect();
+    Err(format!(
+        "no group or record id matches `{pattern}`\n  groups: {}\n  id prefixes: {}",
+        names.join("; "),
+        prefixes.join(", ")
+    ))
 }

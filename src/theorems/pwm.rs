@@ -2,6 +2,7 @@
 //! three ways, the empirical map (5.52) with the scatter of Figure 5.9, and hover with
 //! PWM inputs (5.53) on the exact model with actuator dynamics.
 
+use super::registry::{Check, Run};
 use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::mfi::control::{HoverWeights, design_hover};
@@ -9,8 +10,9 @@ use crate::mfi::map::SEED;
 use crate::mfi::pwm::{PwmHover, PwmInsect, PwmParams, fit_pwm_map, jacobian_at_v0, printed_map};
 use crate::model::from_fn::PeriodicFn;
 use crate::numerics::integrate::IntegratorOptions;
+use crate::numerics::linalg::eigenvalues;
 use crate::numerics::newton::fixed_point;
-use crate::numerics::periodic_orbit::{ShootingOptions, eigenvalues, find_periodic_orbit};
+use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
 use crate::theorems::generic::order_evidence;
 use nalgebra::{SMatrix, SVector};
 
@@ -327,8 +329,25 @@ pub fn hover() -> Result<Evidence, Error> {
     .reading("Bryson weights of the hover design with |v − v₀| ≤ 0.1; actuators start on the steady state of v₀; v computed at t = kT from the body state and held for the wingbeat"))
 }
 
+/// The group's checks, in the order `verify` prints them.
+pub const CHECKS: &[Check] = &[
+    Check::new(
+        &[
+            "table-5.1/steady-state",
+            "table-5.1/series-order-h",
+            "table-5.1/series-order-hdot",
+        ],
+        Run::Many(steady_state),
+    ),
+    Check::new(
+        &["table-5.1/mean-wrench-convergence"],
+        Run::One(mean_wrench_convergence),
+    ),
+    Check::new(&["eq-5.52/pwm-map"], Run::One(map)),
+    Check::new(&["eq-5.53/pwm-hover"], Run::One(hover)),
+];
+
+/// Every record of the group.
 pub fn checks() -> Result<Vec<Evidence>, Error> {
-    let mut out = steady_state()?;
-    out.extend([mean_wrench_convergence()?, map()?, hover()?]);
-    Ok(out)
+    super::registry::run_checks(CHECKS)
 }

@@ -1,6 +1,7 @@
 //! §5.4.1: the sawtooth wing's mean wrench (5.38)–(5.39), by quadrature of
 //! (5.36)–(5.37), against the closed form derived in `mfi::sawtooth` and the print.
 
+use super::registry::{Check, Run};
 use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::mfi::morphology::Morphology;
@@ -28,20 +29,14 @@ fn wings(v: &nalgebra::SVector<f64, 6>) -> (SawParams, SawParams) {
 /// right inverse `B†` with `BB† = I`.
 pub fn linearization() -> Result<Vec<Evidence>, Error> {
     use nalgebra::{DMatrix, DVector, SMatrix, SVector};
-    let m = Morphology::blowfly();
+    let m = Morphology::blowfly()?;
     let s = Sawtooth::balanced(&m)?;
     let v0 = SVector::<f64, 6>::from([0.5, 0.5, 0.0, 0.0, 0.0, 0.0]);
     let mean = |v: &SVector<f64, 6>| {
         let (l, r) = wings(v);
         s.mean_by_quadrature(&l, &r, 16)
     };
-    let h = 1e-5;
-    let mut j = SMatrix::<f64, 6, 6>::zeros();
-    for c in 0..6 {
-        let mut e = SVector::<f64, 6>::zeros();
-        e[c] = h;
-        j.set_column(c, &((mean(&(v0 + e)) - mean(&(v0 - e))) / (2.0 * h)));
-    }
+    let j = crate::numerics::differences::central_jacobian_of(mean, &v0, 1e-5);
     let (a0, t, fa) = (s.a0, s.period, s.force_constant);
     let f0 = 32.0 * fa * a0 * a0 / (t * t);
     let tau0 = 32.0 * fa * s.arm * a0.powi(3) / (t * t);
@@ -197,8 +192,9 @@ pub fn linearization() -> Result<Vec<Evidence>, Error> {
     Ok(vec![e, e2, e3])
 }
 
-pub fn checks() -> Result<Vec<Evidence>, Error> {
-    let m = Morphology::blowfly();
+/// (5.38)–(5.39): the mean wrench by quadrature, the derived closed form and the print.
+pub fn mean_wrench() -> Result<Vec<Evidence>, Error> {
+    let m = Morphology::blowfly()?;
     let s = Sawtooth::balanced(&m)?;
     let f0 = m.f0();
     let t0 = f0 * s.arm;
@@ -245,7 +241,7 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
         );
     }
     let printed_wrong = dev_printed.iter().filter(|d| **d > 1e-3).count();
-    let mut out = vec![
+    let out = vec![
         e.require(
             "f̄(v₀) = mg ẑ to 1e-12",
             "A₀ chosen by f₀ = 32AA₀²/T² (5.41)",
@@ -263,6 +259,23 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
         )
         .erratum("E12"),
     ];
-    out.extend(linearization()?);
     Ok(out)
+}
+
+/// The group's checks, in the order `verify` prints them.
+pub const CHECKS: &[Check] = &[
+    Check::new(&["eq-5.38/mean-wrench"], Run::Many(mean_wrench)),
+    Check::new(
+        &[
+            "eq-5.41/linearization",
+            "eq-5.42/pseudoinverse",
+            "eq-5.43/virtual-inputs",
+        ],
+        Run::Many(linearization),
+    ),
+];
+
+/// Every record of the group.
+pub fn checks() -> Result<Vec<Evidence>, Error> {
+    super::registry::run_checks(CHECKS)
 }

@@ -13,6 +13,7 @@
 use super::generic::{
     AveragingStudy, order_evidence, require_order, run_study, with_sweep_figures,
 };
+use super::registry::{Check, Run};
 use crate::averaging::{Averaged, Trajectory};
 use crate::error::Error;
 use crate::evidence::Evidence;
@@ -214,9 +215,29 @@ pub fn ex_4_3_3_checks() -> Result<Vec<Evidence>, Error> {
     Ok(out)
 }
 
+/// The group's checks, in the order `verify` prints them.
+pub const CHECKS: &[Check] = &[
+    Check::new(
+        &[
+            "thm-4.3.1/averaged-field/ex-4.3.1",
+            "thm-4.3.1/long-horizon/ex-4.3.1",
+            "thm-4.3.1/orbit/ex-4.3.1",
+            "ex-4.3.1/input-size",
+        ],
+        Run::Many(ex_4_3_1_checks),
+    ),
+    Check::new(&["ex-4.3.2/zero-limit-cycle"], Run::Many(ex_4_3_2_checks)),
+    Check::new(
+        &[
+            "ex-4.3.3/averaged-field",
+            "ex-4.3.3/stabilization",
+            "ex-4.3.3/figure-eight",
+        ],
+        Run::Many(ex_4_3_3_checks),
+    ),
+];
+
+/// Every record of the group.
 pub fn checks() -> Result<Vec<Evidence>, Error> {
-    let mut out = ex_4_3_1_checks()?;
-    out.extend(ex_4_3_2_checks()?);
-    out.extend(ex_4_3_3_checks()?);
-    Ok(out)
+    super::registry::run_checks(CHECKS)
 }

@@ -9,16 +9,18 @@
 //! `c = 1` gives `y* ≈ ε`, `x* ≈ ε`; `c = 0` keeps the origin.
 
 use super::generic::{require_order, with_sweep_figures};
+use super::registry::{Check, Run};
 use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::model::VectorField;
 use crate::model::catalogue::Perturbed441;
 use crate::numerics::convergence::{Sweep, fit_power_law};
+use crate::numerics::linalg::eigenvalues;
 use crate::numerics::newton::equilibrium;
-use crate::numerics::periodic_orbit::eigenvalues;
 use nalgebra::Vector2;
 
-pub fn checks() -> Result<Vec<Evidence>, Error> {
+/// All records of the group: they share one computation.
+pub fn records() -> Result<Vec<Evidence>, Error> {
     // ε = 1/4 is beyond ε*: y = x − x² ≤ 1/4 cannot meet y = ε(1 + xy + y²) ≥ 1/4,
     // so there is no equilibrium at all. The sweep starts at ε = 1/8.
     let sweep = Sweep::dyadic(3, 10)?;
@@ -79,4 +81,18 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
     )
     .require("Re λ < 0", "Theorem 4.4.1", zero_re < 0.0);
     Ok(vec![e, z])
+}
+
+/// The group's checks, in the order `verify` prints them.
+pub const CHECKS: &[Check] = &[Check::new(
+    &[
+        "thm-4.4.1/perturbed-equilibrium",
+        "thm-4.4.1/preserved-equilibrium",
+    ],
+    Run::Many(records),
+)];
+
+/// Every record of the group.
+pub fn checks() -> Result<Vec<Evidence>, Error> {
+    super::registry::run_checks(CHECKS)
 }

@@ -18,6 +18,7 @@
 //! The proof's sign of `p` (4.36) is `p = −(∂h_T/∂x) f`; with it `p̄ = 2(1 − x)y` as printed in (4.44).
 
 use super::generic::order_evidence;
+use super::registry::{Check, Run};
 use crate::averaging::Trajectory;
 use crate::averaging::two_timescale::steady_state;
 use crate::error::Error;
@@ -367,14 +368,28 @@ pub fn offset_order() -> Result<Evidence, Error> {
     )
 }
 
+/// The group's checks, in the order `verify` prints them.
+pub const CHECKS: &[Check] = &[
+    Check::new(
+        &["thm-4.4.2/steady-state/ex-4.4.1"],
+        Run::One(steady_state_check),
+    ),
+    Check::new(&["eq-4.44/averaged-field"], Run::One(averaged_field_check)),
+    Check::new(&["lemma-4.4.1/orbit/ex-4.4.1"], Run::One(orbit_check)),
+    Check::new(
+        &[
+            "ex-4.4.1/small-eps",
+            "ex-4.4.1/small-T",
+            "ex-4.4.1/both-small",
+            "ex-4.4.1/grid",
+        ],
+        Run::Many(reduced_systems_check),
+    ),
+    Check::new(&["thm-4.4.2/offset/pbar-nonzero"], Run::One(offset_check)),
+    Check::new(&["thm-4.4.2/offset/second-order"], Run::One(offset_order)),
+];
+
+/// Every record of the group.
 pub fn checks() -> Result<Vec<Evidence>, Error> {
-    let mut out = vec![
-        steady_state_check()?,
-        averaged_field_check()?,
-        orbit_check()?,
-    ];
-    out.extend(reduced_systems_check()?);
-    out.push(offset_check()?);
-    out.push(offset_order()?);
-    Ok(out)
+    super::registry::run_checks(CHECKS)
 }

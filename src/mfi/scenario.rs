@@ -1,0 +1,119 @@
+//! The flight scenarios that checks, proofs, tests, benches and examples share,
+//! written once: an insect, its fitted map (5.16) and its hover design (5.21)–(5.23).
+//!
+//! ```
+//! use flapping_flight::mfi::scenario::HoverScenario;
+//! let s = HoverScenario::blowfly().unwrap();
+//! assert!(s.design.bandwidth() < 2.0 * std::f64::consts::PI * 150.0 / 10.0);
+//! ```
+
+use super::control::{HoverDesign, HoverLoop, HoverWeights, design_hover};
+use super::map::{MapFit, SEED, fit_map};
+use super::morphology::Morphology;
+use crate::error::Error;
+use nalgebra::SVector;
+
+/// Samples of the map fit (5.16): 200 uniform points of the unit box, as Figure 5.3.
+pub const MAP_SAMPLES: usize = 200;
+
+/// The map (5.16) of `morphology` fitted on [`MAP_SAMPLES`] samples, seed [`SEED`].
+pub fn fitted_map(morphology: &Morphology) -> Result<MapFit, Error> {
+    fit_map(morphology, MAP_SAMPLES, SEED)
+}
+
+/// An insect with its map fitted on [`MAP_SAMPLES`] samples (seed [`SEED`]) and the hover
+/// gain `K_h` designed by LQR on (5.21) with `weights`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HoverScenario {
+    pub morphology: Morphology,
+    pub fit: MapFit,
+    pub weights: HoverWeights,
+    pub design: HoverDesign,
+}
+
+impl HoverScenario {
+    /// Fits the map of `morphology` and designs `K_h` with `weights`.
+    pub fn new(morphology: Morphology, weights: HoverWeights) -> Result<Self, Error> {
+        let fit = fitted_map(&morphology)?;
+        let design = design_hover(&morphology, &fit.w, &weights)?;
+        Ok(Self {
+            morphology,
+            fit,
+            weights,
+            design,
+        })
+    }
+
+    /// The balanced blowfly at 150 Hz, default (Bryson) weights: the hover of §5.2.
+    pub fn blowfly() -> Result<Self, Error> {
+        Self::new(Morphology::blowfly()?, HoverWeights::default())
+    }
+
+    /// The balanced fruit fly, default weights.
+    pub fn fruit_fly() -> Result<Self, Error> {
+        Self::new(Morphology::fruit_fly()?, HoverWeights::default())
+    }
+
+    /// The blowfly at wingbeat frequency `f` (Hz): the wing area re-balanced, the map
+    /// refitted and `K_h` redesigned with the default weights.
+    pub fn blowfly_at(f: f64) -> Result<Self, Error> {
+        let m = Morphology {
+            wingbeat_frequency: f,
+            ..Morphology::blowfly()?
+        }
+        .balanced()?;
+        Self::new(m, HoverWeights::default())
+    }
+
+    /// The same insect and map with `K_h` redesigned for `weights`.
+    pub fn with_weights(&self, weights: HoverWeights) -> Result<Self, Error> {
+        let design = design_hover(&self.morphology, &self.fit.w, &weights)?;
+        Ok(Self {
+            weights,
+            design,
+            ..self.clone()
+        })
+    }
+
+    /// The exact insect under `v = −K_h x` (5.23), continuous update, heading 0.
+    pub fn hover_loop(&self) -> HoverLoop {
+        HoverLoop::new(self.morphology, self.design.k)
+    }
+
+    /// Wingbeat `2πf` over the closed-loop bandwidth `max|λ|` (§4.5's separation).
+    pub fn wingbeat_over_bandwidth(&self) -> f64 {
+        2.0 * std::f64::consts::PI * self.morphology.wingbeat_frequency / self.design.bandwidth()
+    }
+}
+
+/// The Bryson weights divided by `scale` on every state (a faster loop for `scale > 1`),
+/// input weight unchanged.
+pub fn faster_weights(scale: f64) -> HoverWeights {
+    let base = HoverWeights::default();
+    HoverWeights {
+        position: base.position / scale,
+        velocity: base.velocity / scale,
+        angle: base.angle / scale,
+        rate: base.rate / scale,
+        input: base.input,
+    }
+}
+
+/// The perturbed starts of the hover tests, state `(p, ṗ, Θ, Θ̇)`: position offsets of a
+/// few mm, attitude of several degrees, at rest.
+pub fn perturbed_starts() -> Vec<SVector<f64, 12>> {
+    let mut out = Vec::new();
+    for (p, ang) in [
+        ([3e-3, 0.0, -2e-3], [5.0, -5.0, 0.0]),
+        ([-2e-3, 3e-3, 2e-3], [-4.0, 6.0, 8.0]),
+        ([0.0, 0.0, 0.0], [0.0, 8.0, 0.0]),
+    ] {
+        let mut x = SVector::<f64, 12>::zeros();
+        for i in 0..3 {
+            x[i] = p[i];
+            x[6 + i] = f64::to_radians(ang[i]);
+        }
+        out.push(x);
+    }
+    out
+}

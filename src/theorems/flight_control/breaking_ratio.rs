@@ -1,0 +1,133 @@
+//! §4.5: where averaging stops carrying the design. Lowering the wingbeat at fixed
+//! weights, find where the exact hover loop stops holding a perturbation, and where
+//! its orbit stops being stable, and compare the ratios with the 3–5× rule of thumb.
+
+use crate::error::Error;
+use crate::evidence::Evidence;
+use crate::mfi::body::{flapping_integrator, flapping_shooting};
+use crate::mfi::scenario::HoverScenario;
+use crate::numerics::integrate::{Schedule, flow};
+use crate::numerics::periodic_orbit::find_periodic_orbit;
+use nalgebra::{SVector, Vector3};
+
+/// Does the exact hover loop, designed on the average at wingbeat frequency `f`, hold a
+/// 3° pitch perturbation for 1 s? "Holds" = stays within 1 cm and 0.5 rad and the
+/// integrator succeeds. Returns (holds, wingbeat/bandwidth ratio, peak unclipped ‖v‖∞).
+fn holds_hover(f: f64) -> Result<(bool, f64, f64), Error> {
+    let s = HoverScenario::blowfly_at(f)?;
+    let ratio = s.wingbeat_over_bandwidth();
+    let lp = s.hover_loop();
+    let o = flapping_integrator();
+    let sched = Schedule::of(&lp)?;
+    let mut x = SVector::<f64, 12>::zeros();
+    x[7] = 3f64.to_radians();
+    let mut peak = 0.0f64;
+    let beats = f.ceil() as usize;
+    for k in 0..beats {
+        match flow(&lp, &sched, k as f64 / f, &x, (k + 1) as f64 / f, &o) {
+            Ok(y) => x = y,
+            Err(_) => return Ok((false, ratio, peak)),
+        }
+        peak = peak.max(lp.unclipped_command(&x).amax());
+        let pos = Vector3::new(x[0], x[1], x[2]).norm();
+        let ang = Vector3::new(x[6], x[7], x[8]).amax();
+        if !(pos < 0.01 && ang < 0.5) {
+            return Ok((false, ratio, peak));
+        }
+    }
+    Ok((true, ratio, peak))
+}
+
+/// Where averaging stops carrying the design: lower the wingbeat frequency at fixed
+/// weights (wing area re-balanced, map refitted, K_h redesigned: the bandwidth stays
+/// ≈ 34 rad/s) until the exact loop no longer holds hover; bisection on the frequency.
+pub fn breaking_point() -> Result<Evidence, Error> {
+    let (mut lo, mut hi) = (20.0f64, 150.0f64);
+    let (ok_hi, _, _) = holds_hover(hi)?;
+    let (ok_lo, _, _) = holds_hover(lo)?;
+    for _ in 0..7 {
+        let mid = 0.5 * (lo + hi);
+        if holds_hover(mid)?.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let (_, ratio_hold, peak_hold) = holds_hover(hi)?;
+    let (_, ratio_break, _) = holds_hover(lo)?;
+    // The orbit's own stability: scan down to the first frequency whose orbit is unstable
+    // or gone, then bisect on |μ| = 1.
+    let scan = [150.0, 100.0, 70.0, 55.0, 50.0, 45.0, 42.0, 40.0, 35.0, 30.0];
+    let mut stable = (scan[0], orbit_at(scan[0])?);
+    let mut unstable = None;
+    for &f in &scan[1..] {
+        let r = orbit_at(f)?;
+        if r.1 < 1.0 {
+            stable = (f, r);
+        } else {
+            unstable = Some((f, r));
+            break;
+        }
+    }
+    let (mut f_s, mut r_s) = stable;
+    let (mut f_u, _) = unstable.unwrap_or((f64::NAN, (f64::NAN, f64::INFINITY, f64::NAN)));
+    if f_u.is_finite() {
+        for _ in 0..5 {
+            let mid = 0.5 * (f_s + f_u);
+            let r = orbit_at(mid)?;
+            if r.1 < 1.0 {
+                (f_s, r_s) = (mid, r);
+            } else {
+                f_u = mid;
+            }
+        }
+    }
+    let ratio_floquet = r_s.0;
+    Ok(Evidence::new(
+        "sec-4.5/breaking-ratio",
+        "the averaged design stops carrying the exact insect when the wingbeat is only a few times faster than the closed loop; the thesis's rule of thumb is 3–5×",
+    )
+    .figure("lowest wingbeat that holds hover, Hz", hi)
+    .figure("highest wingbeat that fails, Hz", lo)
+    .figure("wingbeat/bandwidth where it still holds", ratio_hold)
+    .figure("wingbeat/bandwidth where it fails", ratio_break)
+    .figure("peak unclipped ‖v‖∞ at the lowest holding wingbeat", peak_hold)
+    .figure("lowest wingbeat with a stable orbit (Floquet), Hz", f_s)
+    .figure("highest wingbeat with an unstable or no orbit, Hz", f_u)
+    .figure("wingbeat/bandwidth, last stable orbit (Floquet)", ratio_floquet)
+    .figure("max |μ| there", r_s.1)
+    .figure("peak unclipped ‖v‖∞ on that orbit", r_s.2)
+    .require("150 Hz holds and 20 Hz fails (the bracket is real)", "the bisection needs a sign change", ok_hi && !ok_lo)
+    .require(
+        "the breaking ratio is of the order of the rule of thumb: between 2 and 20",
+        "§4.5 (3–5×); an order-of-magnitude check, the rule is not a theorem",
+        (2.0..=20.0).contains(&ratio_break),
+    )
+    .require(
+        "the orbit loses stability (|μ| crosses 1) at a ratio between 2 and 20, below the holding ratio",
+        "§4.5; the 3° perturbation leaves the shrinking basin before the orbit itself goes unstable",
+        f_u.is_finite() && (2.0..=20.0).contains(&ratio_floquet) && ratio_floquet <= ratio_hold,
+    )
+    .reading("holding = within 1 cm and 0.5 rad for 1 s after a 3° pitch perturbation, v clipped to the unit box; bisection to 1 Hz; the Floquet crossing by shooting from hover, bisection to 0.1 Hz; below ≈ 52 Hz the orbit itself saturates (unclipped ‖v‖∞ > 1)"))
+}
+
+/// `(wingbeat/bandwidth, max |μ|, peak unclipped ‖v‖∞)` of the hover orbit at wingbeat `f`,
+/// with `|μ| = ∞` when shooting finds no orbit.
+fn orbit_at(f: f64) -> Result<(f64, f64, f64), Error> {
+    let s = HoverScenario::blowfly_at(f)?;
+    let ratio = s.wingbeat_over_bandwidth();
+    let lp = s.hover_loop();
+    Ok(
+        match find_periodic_orbit(&lp, &SVector::zeros(), &flapping_shooting()) {
+            Ok(o) => (
+                ratio,
+                o.spectral_radius(),
+                o.samples
+                    .iter()
+                    .map(|x| lp.unclipped_command(x).amax())
+                    .fold(0.0, f64::max),
+            ),
+            Err(_) => (ratio, f64::INFINITY, f64::NAN),
+        },
+    )
+}

@@ -1,0 +1,184 @@
+//! §5.2, hover (5.19)–(5.23): (5.21) is controllable; `K_h` by LQR flies the exact
+//! insect from the perturbed starts onto one exponentially stable periodic orbit near
+//! hover (Figure 5.5), whose size shrinks like the wingbeat period (Theorem 4.3.1).
+
+use crate::error::Error;
+use crate::evidence::Evidence;
+use crate::mfi::body::{flapping_integrator, flapping_shooting};
+use crate::mfi::control::{AveragedHoverLoop, controllability_rank, hover_linearization};
+use crate::mfi::scenario::{HoverScenario, perturbed_starts};
+use crate::numerics::integrate::{Schedule, flow};
+use crate::numerics::periodic_orbit::find_periodic_orbit;
+use nalgebra::{SVector, Vector3};
+
+/// (5.21) is controllable.
+pub fn controllability() -> Result<Evidence, Error> {
+    let s = HoverScenario::blowfly()?;
+    let (a, b) = hover_linearization(&s.morphology, &s.fit.w);
+    let rank = controllability_rank(&a, &b);
+    Ok(Evidence::new(
+        "eq-5.21/controllability",
+        "the linearized averaged hover model (5.21) is controllable (rank 12) though unstable",
+    )
+    .figure("rank of [B, AB, …, A¹¹B]", rank as f64)
+    .require("rank = 12", "§5.2: 'unstable but controllable'", rank == 12))
+}
+
+/// `K_h` on the exact loop from the perturbed starts (`eq-5.23/hover-design`), and the
+/// periodic orbit they converge to (`fig-5.5/hover-orbit`): one simulation serves both.
+pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
+    let s = HoverScenario::blowfly()?;
+    let (m, design) = (s.morphology, &s.design);
+    let mut out = Vec::new();
+    let wingbeat = 2.0 * std::f64::consts::PI * m.wingbeat_frequency;
+    let lp = s.hover_loop();
+    let o = flapping_integrator();
+    let sched = Schedule::of(&lp)?;
+    let period = m.period();
+    let (mut vmax, mut final_err) = (0.0f64, 0.0f64);
+    let mut finals = Vec::new();
+    let avg = AveragedHoverLoop {
+        morphology: m,
+        k: design.k,
+    };
+    let mut dist = 0.0f64;
+    for x0 in perturbed_starts() {
+        let mut x = x0;
+        let mut xa = x0;
+        let steps = 8 * 300; // 2 s, 300 wingbeats, sampled 8 times per wingbeat
+        for k in 0..steps {
+            let (t0, t1) = (k as f64 * period / 8.0, (k + 1) as f64 * period / 8.0);
+            x = flow(&lp, &sched, t0, &x, t1, &o)?;
+            vmax = vmax.max(lp.unclipped_command(&x).amax());
+            if k < 8 * 60 {
+                // Exact vs averaged over the first 0.4 s, where the transient lives.
+                xa = flow(&avg, &Schedule::none(), t0, &xa, t1, &o)?;
+                let pos = |s: &SVector<f64, 12>| Vector3::new(s[0], s[1], s[2]);
+                dist = dist.max((pos(&x) - pos(&xa)).norm());
+            }
+        }
+        final_err = final_err.max(Vector3::new(x[0], x[1], x[2]).norm());
+        finals.push(x);
+    }
+    out.push(
+        Evidence::new(
+            "eq-5.23/hover-design",
+            "K_h by LQR on (5.21): Riccati residual at round-off, closed-loop bandwidth well below the wingbeat, ‖v‖∞ ≤ 1 on the test disturbances (mm offsets, 4–8°)",
+        )
+        .figure("LQR relative residual", design.lqr.relative_residual)
+        .figure("closed-loop bandwidth max|λ|, rad/s", design.bandwidth())
+        .figure("slowest closed-loop rate, 1/s", design.slowest_rate())
+        .figure("wingbeat 2πf / bandwidth", wingbeat / design.bandwidth())
+        .figure("max ‖v‖∞ on the exact closed loop (3 starts, 2 s)", vmax)
+        .figure("max |K_h| entry", design.k.amax())
+        .require("residual ≤ 1e-12", "sign function + Newton–Kleinman (tests/lqr.rs)", design.lqr.relative_residual <= 1e-12)
+        .require("wingbeat ≥ 10 × bandwidth", "§4.5 rule of thumb 3–5×, with margin", wingbeat >= 10.0 * design.bandwidth())
+        .require("‖v‖∞ ≤ 1 throughout", "§5.2: v limited to the unit box", vmax <= 1.0)
+        .reading("Bryson weights: 1 cm, 0.1 m/s, 20°, 10 rad/s, |v| ≤ 0.5; v = −K_h x updated continuously"),
+    );
+    // The periodic orbit near hover.
+    let sh = flapping_shooting();
+    let orbit = find_periodic_orbit(&lp, &finals[0], &sh)?;
+    let mean = orbit.mean();
+    let spread = finals[1..]
+        .iter()
+        .map(|x| find_periodic_orbit(&lp, x, &sh).map(|o| (o.x0 - orbit.x0).amax()))
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .fold(0.0, f64::max);
+    let mut e = Evidence::new(
+        "fig-5.5/hover-orbit",
+        "the exact closed loop converges from every test start to one periodic orbit near hover, exponentially stable, with a pitch ripple below 1°",
+    )
+    .figure("max Floquet multiplier modulus", orbit.spectral_radius())
+    .figure("decay rate from the multipliers, 1/s", orbit.decay_rate())
+    .figure("pitch ripple (peak-to-peak), deg", orbit.ripple(7).to_degrees())
+    .figure("roll ripple, deg", orbit.ripple(6).to_degrees())
+    .figure("z ripple, m", orbit.ripple(2))
+    .figure("mean position offset |p̄|, m", Vector3::new(mean[0], mean[1], mean[2]).norm())
+    .figure("mean pitch offset, deg", mean[7].to_degrees())
+    .figure_with_floor("max distance between orbits from the three starts", spread, 1e-6)
+    .figure("max |p| after 2 s over the starts, m", final_err)
+    .figure("max |p − p̄_averaged| over the first 0.4 s, m", dist);
+    e = e
+        .require(
+            "every Floquet multiplier |μ| < 1",
+            "Theorem 4.3.1",
+            orbit.spectral_radius() < 1.0,
+        )
+        .require(
+            "pitch ripple < 1°",
+            "§5.2, Figure 5.5",
+            orbit.ripple(7).to_degrees() < 1.0,
+        )
+        .require(
+            "one orbit from all starts (to 2·tol·(1 + ‖x‖∞)/(1 − ρ))",
+            "uniqueness: a fixed point with residual r of a map contracting by ρ is within r/(1 − ρ) of the true one; shooting tol 1e-7",
+            spread <= 2.0 * sh.tol * (1.0 + orbit.x0.amax()) / (1.0 - orbit.spectral_radius()),
+        )
+        .require(
+            "orbit within 1 mm and 1° of hover on average",
+            "O(T) offset of Theorem 4.3.1",
+            Vector3::new(mean[0], mean[1], mean[2]).norm() < 1e-3
+                && mean[7].to_degrees().abs() < 1.0,
+        );
+    out.push(e);
+    Ok(out)
+}
+
+/// Theorem 4.3.1's `‖x_T‖ ≤ kT` on the hover loop as the wingbeat frequency varies
+/// (100–600 Hz; the wing area re-balanced and the map refitted and `K_h` redesigned
+/// at each frequency with the same weights).
+pub fn hover_order_in_period() -> Result<Evidence, Error> {
+    use crate::numerics::convergence::fit_power_law;
+    let freqs = [60.0, 75.0, 100.0, 150.0, 225.0, 300.0, 450.0, 600.0];
+    let (mut periods, mut sup, mut att, mut rate_rip, mut rho) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), 0.0f64);
+    for f in freqs {
+        let lp = HoverScenario::blowfly_at(f)?.hover_loop();
+        let o = find_periodic_orbit(&lp, &SVector::zeros(), &flapping_shooting())?;
+        let mean = o.mean();
+        periods.push(1.0 / f);
+        sup.push(o.amplitude());
+        att.push(Vector3::new(mean[6], mean[7], mean[8]).norm());
+        rate_rip.push(
+            o.samples
+                .iter()
+                .map(|x| (x.fixed_rows::<3>(9) - mean.fixed_rows::<3>(9)).norm())
+                .fold(0.0, f64::max),
+        );
+        rho = rho.max(o.spectral_radius());
+    }
+    let f_sup = fit_power_law(&periods, &sup)?;
+    let f_att = fit_power_law(&periods, &att)?;
+    let f_rate = fit_power_law(&periods, &rate_rip)?;
+    // Where the law ends: at 50 Hz the orbit's own command saturates (unclipped ‖v‖∞ > 1).
+    let lp50 = HoverScenario::blowfly_at(50.0)?.hover_loop();
+    let o50 = find_periodic_orbit(&lp50, &SVector::zeros(), &flapping_shooting())?;
+    let line50 = f_sup.constant * (1.0f64 / 50.0).powf(f_sup.order);
+    let sat50 = o50
+        .samples
+        .iter()
+        .map(|x| lp50.unclipped_command(x).amax())
+        .fold(0.0, f64::max);
+    let e = crate::theorems::generic::with_sweep_figures(
+        Evidence::new(
+            "fig-5.5/hover-order-in-T",
+            "the exact hover orbit's size sup‖x_T‖ shrinks like the wingbeat period T (Theorem 4.3.1), from 60 to 600 Hz",
+        ),
+        "T",
+        "sup‖x_T‖",
+        &periods,
+        &sup,
+        &f_sup,
+    );
+    Ok(e.figure("fitted order of the mean attitude offset", f_att.order)
+        .figure("fitted order of the angular-rate ripple", f_rate.order)
+        .figure("max Floquet multiplier modulus over the sweep", rho)
+        .figure("50 Hz: sup‖x_T‖ over the fitted O(T) line", o50.amplitude() / line50)
+        .figure("50 Hz: peak unclipped ‖v‖∞ on the orbit", sat50)
+        .require("|fitted order of sup‖x_T‖ − 1| ≤ 0.1", "Theorem 4.3.1: ‖x_T‖ ≤ kT", (f_sup.order - 1.0).abs() <= 0.1)
+        .require("rms log residual ≤ 0.05", "a clean power law", f_sup.rms_log_residual <= 0.05)
+        .require("|μ| < 1 at every frequency", "exponentially stable orbit", rho < 1.0)
+        .reading("span 10 in T; at 50 Hz the orbit saturates the command and leaves the O(T) line (figures), and below 41 Hz the orbit is lost (sec-4.5/breaking-ratio); map refitted and K_h redesigned per frequency"))
+}

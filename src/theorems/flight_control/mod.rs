@@ -1,0 +1,66 @@
+//! §5.2: hover control designed on the averaged model, flown on the exact one.
+//!
+//! (5.21) is built from the fitted map (5.16); `K_h` by LQR (Bryson weights,
+//! [`crate::mfi::control::HoverWeights`]); the exact insect flies `u = g₀(t) + G(t)v`,
+//! `v = −K_h x` (5.23). Theorem 4.3.1 predicts convergence to a periodic orbit near
+//! hover; §5.2 says its pitch ripple is below 1° (Figure 5.5). The set-up is
+//! [`crate::mfi::scenario::HoverScenario`]; each file holds one family of claims.
+//!
+//! | file | ids |
+//! |---|---|
+//! | [`hover`] | `eq-5.21/…`, `eq-5.23/…`, `fig-5.5/…` |
+//! | [`steering`] | `sec-5.2/yaw-on-the-spot`, `sec-5.2/banked-turn` |
+//! | [`breaking_ratio`] | `sec-4.5/breaking-ratio` |
+//! | [`thorax`] | `lemma-4.4.1/thorax-…` |
+//! | [`cruise`] | `eq-5.24/…`, `eq-5.26/cruise` |
+
+pub mod breaking_ratio;
+pub mod cruise;
+pub mod hover;
+pub mod steering;
+pub mod thorax;
+
+use super::registry::{Check, Run};
+use crate::error::Error;
+use crate::evidence::Evidence;
+
+/// The group's checks, in the order `verify` prints them.
+pub const CHECKS: &[Check] = &[
+    Check::new(
+        &["eq-5.21/controllability"],
+        Run::One(hover::controllability),
+    ),
+    Check::new(
+        &["eq-5.23/hover-design", "fig-5.5/hover-orbit"],
+        Run::Many(hover::design_and_orbit),
+    ),
+    Check::new(
+        &["fig-5.5/hover-order-in-T"],
+        Run::One(hover::hover_order_in_period),
+    ),
+    Check::new(
+        &["sec-5.2/yaw-on-the-spot"],
+        Run::One(steering::yaw_on_the_spot),
+    ),
+    Check::new(
+        &["sec-4.5/breaking-ratio"],
+        Run::One(breaking_ratio::breaking_point),
+    ),
+    Check::new(
+        &["lemma-4.4.1/thorax-hover"],
+        Run::One(thorax::thorax_hover),
+    ),
+    Check::new(
+        &["lemma-4.4.1/thorax-held-v"],
+        Run::One(thorax::thorax_held_v),
+    ),
+    Check::new(&["eq-5.24/cruise-trim"], Run::One(cruise::trim)),
+    Check::new(&["eq-5.24/linearization"], Run::One(cruise::linearization)),
+    Check::new(&["eq-5.26/cruise"], Run::One(cruise::cruise_loop)),
+    Check::new(&["sec-5.2/banked-turn"], Run::One(steering::banked_turn)),
+];
+
+/// Every record of the group.
+pub fn checks() -> Result<Vec<Evidence>, Error> {
+    super::registry::run_checks(CHECKS)
+}

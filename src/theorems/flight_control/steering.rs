@@ -1,0 +1,118 @@
+//! §5.2, steering: on the spot (the hover gain in the target-heading frame) and by
+//! banking while translating (an LQR about a coordinated-turn trim, heading frame).
+
+use crate::error::Error;
+use crate::evidence::Evidence;
+use crate::mfi::body::{flapping_integrator, flapping_shooting};
+use crate::mfi::control::{HoverLoop, HoverWeights};
+use crate::mfi::scenario::HoverScenario;
+use crate::numerics::integrate::{Schedule, flow};
+use crate::numerics::periodic_orbit::find_periodic_orbit;
+use nalgebra::{SVector, Vector3};
+
+/// Steering on the spot: turn to a 45° heading from hover, flown on the exact model.
+pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
+    let s = HoverScenario::blowfly()?;
+    let m = s.morphology;
+    let target = 45f64.to_radians();
+    let lp = HoverLoop {
+        heading: target,
+        ..s.hover_loop()
+    };
+    let o = flapping_integrator();
+    let sched = Schedule::of(&lp)?;
+    let mut x = SVector::<f64, 12>::zeros();
+    let mut vmax = 0.0f64;
+    let mut t90 = f64::NAN;
+    for i in 0..(8 * 300) {
+        let (t0, t1) = (
+            i as f64 * m.period() / 8.0,
+            (i + 1) as f64 * m.period() / 8.0,
+        );
+        x = flow(&lp, &sched, t0, &x, t1, &o)?;
+        vmax = vmax.max(lp.unclipped_command(&x).amax());
+        if t90.is_nan() && x[8] >= 0.9 * target {
+            t90 = t1;
+        }
+    }
+    let orbit = find_periodic_orbit(&lp, &x, &flapping_shooting())?;
+    let mean = orbit.mean();
+    Ok(Evidence::new(
+        "sec-5.2/yaw-on-the-spot",
+        "steering on the spot: the hover gain, with errors taken in the target-heading frame, turns the exact insect to a 45° heading and holds it on a stable periodic orbit near the start point",
+    )
+    .figure("mean heading on the final orbit, deg", mean[8].to_degrees())
+    .figure("time to 90 % of the turn, s", t90)
+    .figure("mean position offset on the orbit, m", Vector3::new(mean[0], mean[1], mean[2]).norm())
+    .figure("max |μ|", orbit.spectral_radius())
+    .figure("max ‖v‖∞ during the turn", vmax)
+    .require("heading within 1° of 45°", "the yaw mode of (5.21) is stabilized", (mean[8] - target).abs().to_degrees() < 1.0)
+    .require("|μ| < 1", "Theorem 4.3.1", orbit.spectral_radius() < 1.0)
+    .require("‖v‖∞ ≤ 1 during the turn", "§5.2", vmax <= 1.0)
+    .require("position held within 1 mm", "hover about the start point", Vector3::new(mean[0], mean[1], mean[2]).norm() < 1e-3))
+}
+
+/// The banked turn (§5.2): trim, LQR about it in the heading frame, the exact loop.
+pub fn banked_turn() -> Result<Evidence, Error> {
+    use crate::mfi::control::design_cruise;
+    use crate::mfi::turn::{TurnLoop, turn_linearization, turn_residual, turn_trim};
+    let s = HoverScenario::blowfly()?;
+    let (m, fit) = (s.morphology, &s.fit);
+    let (speed, rate) = (0.5, 2.0);
+    let trim = turn_trim(&m, &fit.w0, &fit.w, speed, rate)?;
+    // The trim balances the averaged model in the heading frame, but for the map's
+    // lateral force f_y(v_trim) (not controllable): |dz/dt(z*)| ≤ |f_y|/m + round-off.
+    let residual = turn_residual(&m, &fit.w0, &fit.w, &trim).amax();
+    let fy = (fit.w0 + fit.w * trim.v)[1].abs() / m.mass;
+    let (a, b) = turn_linearization(&m, &fit.w0, &fit.w, &trim);
+    let (k, lqr) = design_cruise(&a, &b, &HoverWeights::default())?;
+    let lp = TurnLoop {
+        morphology: m,
+        trim,
+        k,
+    };
+    // Enter the turn from straight, level flight at the same speed.
+    let mut z0 = SVector::<f64, 9>::zeros();
+    z0[0] = speed;
+    let (z, peak) = lp.settle(&z0, 300, &flapping_integrator())?;
+    let orbit = find_periodic_orbit(&lp, &z, &flapping_shooting())?;
+    let mean = orbit.mean();
+    let mean_speed = mean[0].hypot(mean[1]);
+    // On a periodic orbit of the heading frame ψ̃ is periodic: the mean yaw rate is Ω exactly,
+    // and the path is a circle of radius (mean horizontal speed)/Ω.
+    let radius = mean_speed / rate;
+    Ok(Evidence::new(
+        "sec-5.2/banked-turn",
+        "steering by banking while translating: the LQR designed about a coordinated-turn trim of the averaged model (heading frame) flies the exact insect, entering from straight flight, onto a stable periodic orbit that turns at the commanded rate on a circle",
+    )
+    .figure("commanded speed, m/s", speed)
+    .figure("commanded turn rate, rad/s", rate)
+    .figure("trim bank angle, deg", trim.bank.to_degrees())
+    .figure("trim pitch, deg", trim.pitch.to_degrees())
+    .figure("trim |F|/mg", trim.thrust / m.f0())
+    .figure("‖v_trim‖∞", trim.v.amax())
+    .figure("max |dz/dt|, trim (averaged)", residual)
+    .figure("|f_y(v_trim)|/m, m/s²", fy)
+    .require("the trim balances up to the lateral force: max |dz/dt| ≤ |f_y|/m + 1e-9", "derived trim (module docs of mfi::turn); f_y is not controllable (5.18)", residual <= fy + 1e-9)
+    .figure("closed-loop bandwidth (averaged), rad/s", lqr.closed_loop.iter().map(|l| l.norm()).fold(0.0, f64::max))
+    .figure("max |μ|", orbit.spectral_radius())
+    .figure("mean bank on the orbit, deg", mean[3].to_degrees())
+    .figure("mean heading lag ψ̃, deg", mean[5].to_degrees())
+    .figure("mean horizontal speed, m/s", mean_speed)
+    .figure("turn radius flown, m", radius)
+    .figure("turn radius commanded, m", trim.radius())
+    .figure("mean vertical speed, m/s", mean[2])
+    .figure("peak unclipped ‖v‖∞", peak)
+    .require("|μ| < 1", "Theorem 4.3.1 about the turn trim (T-periodic in the heading frame)", orbit.spectral_radius() < 1.0)
+    .require(
+        "banks into the turn: mean bank within 50 % of the trim's, same sign",
+        "the trim's bank carries the centripetal force; tolerance measured, like eq-5.26/cruise",
+        mean[3] * trim.bank > 0.0 && (mean[3] - trim.bank).abs() <= 0.5 * trim.bank.abs(),
+    )
+    .require(
+        "radius within 50 % of V/Ω, altitude held (|v_z| < 0.05 m/s), heading lag < 10°",
+        "the design model lacks the body-velocity term (3.10), as in cruise (≈ 20 % slow); tolerance measured",
+        (radius - trim.radius()).abs() <= 0.5 * trim.radius() && mean[2].abs() < 0.05 && mean[5].abs() < 10f64.to_radians(),
+    )
+    .reading("errors in the frame turning at Ω (yaw symmetry makes the loop T-periodic there); v clipped to the unit box; Bryson weights of the cruise design"))
+}

@@ -1,0 +1,202 @@
+//! Lemma 4.4.1 on the full model: hover through the thorax actuators (5.27)–(5.31),
+//! with the control bandwidth separated from the actuators' or not, and why the
+//! actuated orbit sits off hover (the within-wingbeat ripple of `v`).
+
+use crate::error::Error;
+use crate::evidence::Evidence;
+use crate::mfi::body::{flapping_integrator, flapping_shooting};
+use crate::mfi::scenario::{HoverScenario, faster_weights};
+use crate::numerics::integrate::{Schedule, flow};
+use crate::numerics::periodic_orbit::find_periodic_orbit;
+use nalgebra::{SVector, Vector3};
+
+/// Lemma 4.4.1 on the full model: hover through the thorax actuators (5.27)–(5.31).
+pub fn thorax_hover() -> Result<Evidence, Error> {
+    use crate::mfi::actuator::{ActuatedHover, Thorax};
+    let s = HoverScenario::blowfly()?;
+    let m = s.morphology;
+    let thorax = Thorax::blowfly();
+    let actuator_rate = thorax.omega0 / (2.0 * thorax.q);
+    let mut e = Evidence::new(
+        "lemma-4.4.1/thorax-hover",
+        "with the thorax actuators in the loop (feedforward (5.31)), hover stays stable when the control bandwidth is a few times below the actuators' (decay rate ω₀/2Q), and loses stability when the two are comparable, while the actuator-free loop is still stable",
+    )
+    .figure("actuator decay rate ω₀/2Q, 1/s", actuator_rate)
+    .reading("J = 4e-12 kg·m² per angle (assumed); the actuators start on their steady state; v clipped to the unit box");
+    let mut results = Vec::new();
+    for scale in [1.0, 4.0] {
+        let sc = s.with_weights(faster_weights(scale))?;
+        let d = &sc.design;
+        let hover = sc.hover_loop();
+        let act = ActuatedHover { hover, thorax };
+        let free = find_periodic_orbit(&hover, &SVector::zeros(), &flapping_shooting())?;
+        // Settle for 2 s from a perturbed start, then shoot.
+        let mut x0 = SVector::<f64, 12>::zeros();
+        x0[0] = 3e-3;
+        x0[7] = 5f64.to_radians();
+        let mut st = act.on_steady_state(0.0, &x0);
+        let o = flapping_integrator();
+        let sched = Schedule::of(&act)?;
+        let mut tmax = 0.0f64;
+        for k in 0..300 {
+            let (t0, t1) = (k as f64 * m.period(), (k + 1) as f64 * m.period());
+            st = flow(&act, &sched, t0, &st, t1, &o)?;
+            let x = SVector::<f64, 12>::from_fn(|i, _| st[i]);
+            for q in act.torques(t1, &x) {
+                tmax = tmax.max(q.abs());
+            }
+        }
+        let orbit = find_periodic_orbit(&act, &st, &flapping_shooting())?;
+        let tag = format!("bandwidth {:.0} rad/s", d.bandwidth());
+        let mean = orbit.mean();
+        e = e
+            .figure(
+                format!("control/actuator rate ratio ({tag})"),
+                d.bandwidth() / actuator_rate,
+            )
+            .figure(
+                format!("max |μ| with actuators ({tag})"),
+                orbit.spectral_radius(),
+            )
+            .figure(
+                format!("max |μ| actuator-free ({tag})"),
+                free.spectral_radius(),
+            )
+            .figure(
+                format!("mean |p| with actuators, m ({tag})"),
+                Vector3::new(mean[0], mean[1], mean[2]).norm(),
+            )
+            .figure(
+                format!("mean pitch with actuators, deg ({tag})"),
+                mean[7].to_degrees(),
+            )
+            .figure(
+                format!("mean pitch actuator-free, deg ({tag})"),
+                free.mean()[7].to_degrees(),
+            )
+            .figure(format!("peak actuator torque, N·m ({tag})"), tmax);
+        results.push((
+            orbit.spectral_radius(),
+            free.spectral_radius(),
+            tmax,
+            d.bandwidth() / actuator_rate,
+        ));
+    }
+    let (slow, fast) = (results[0], results[1]);
+    Ok(e.require(
+        "separated (bandwidth ≤ actuator rate/3): stable with actuators, torque ≤ 10 µN·m",
+        "Lemma 4.4.1; §3.3.3 torque limit",
+        slow.3 <= 1.0 / 3.0 && slow.0 < 1.0 && slow.2 <= thorax.torque_limit,
+    )
+    .require(
+        "not separated (ratio ≈ 1): unstable with actuators, stable without",
+        "Lemma 4.4.1 needs the separation; §5.3",
+        fast.3 >= 0.5 && fast.0 > 1.0 && fast.1 < 1.0,
+    ))
+}
+
+/// Why the actuated loop's orbit sits centimetres off hover: the within-wingbeat ripple
+/// of `v = −K x` (the state ripples at the wingbeat) is what the actuators filter. With
+/// `v` held over each wingbeat (computed at its start), the ripple is gone from the
+/// command and the actuated and actuator-free loops should sit at the same place.
+pub fn thorax_held_v() -> Result<Evidence, Error> {
+    use crate::mfi::actuator::{ActuatedHeld, ActuatedHover, Thorax};
+    use crate::mfi::body::FlappingBody;
+    use crate::numerics::integrate::sample;
+    use crate::numerics::newton::fixed_point;
+    let s = HoverScenario::blowfly()?;
+    let (m, fit, d) = (s.morphology, &s.fit, &s.design);
+    let _ = (fit, d);
+    let hover = s.hover_loop();
+    let thorax = Thorax::blowfly();
+    let o = flapping_integrator();
+    let t = m.period();
+    let free = |x: &SVector<f64, 12>| FlappingBody {
+        morphology: m,
+        v: hover.command(x),
+    };
+    let act = |s: &SVector<f64, 20>| ActuatedHeld {
+        morphology: m,
+        thorax,
+        v: hover.command(&SVector::<f64, 12>::from_fn(|i, _| s[i])),
+    };
+    let free_map = |x: &SVector<f64, 12>| hover.held_wingbeat(x, &o);
+    let act_map = |s: &SVector<f64, 20>| -> Result<SVector<f64, 20>, Error> {
+        let b = act(s);
+        Ok(flow(&b, &Schedule::of(&b)?, 0.0, s, t, &o)?)
+    };
+    let mut x0 = SVector::<f64, 12>::zeros();
+    x0[0] = 3e-3;
+    x0[7] = 5f64.to_radians();
+    let continuous = ActuatedHover { hover, thorax };
+    let (mut x, mut st) = (x0, continuous.on_steady_state(0.0, &x0));
+    for _ in 0..300 {
+        x = free_map(&x)?;
+        st = act_map(&st)?;
+    }
+    const TOL: f64 = 1e-7;
+    let (xf, jf, _) = fixed_point(free_map, &x, TOL)?;
+    let (sf, ja, _) = fixed_point(act_map, &st, TOL)?;
+    let times: Vec<f64> = (0..=64).map(|k| k as f64 / 64.0 * t).collect();
+    let mean_p = |xs: &[Vec<f64>]| {
+        let n = xs.len() - 1;
+        Vector3::from_fn(|i, _| xs[..n].iter().map(|x| x[i]).sum::<f64>() / n as f64).norm()
+    };
+    let fb = free(&xf);
+    let pf: Vec<Vec<f64>> = sample(&fb, &Schedule::of(&fb)?, 0.0, &xf, &times, &o)?
+        .iter()
+        .map(|x| x.iter().copied().collect())
+        .collect();
+    let ab = act(&sf);
+    let pa: Vec<Vec<f64>> = sample(&ab, &Schedule::of(&ab)?, 0.0, &sf, &times, &o)?
+        .iter()
+        .map(|x| x.iter().copied().collect())
+        .collect();
+    let (held_free, held_act) = (mean_p(&pf), mean_p(&pa));
+    let rho = |j: &dyn Fn() -> Vec<nalgebra::Complex<f64>>| {
+        j().iter().map(|l| l.norm()).fold(0.0, f64::max)
+    };
+    let rf = rho(&|| crate::numerics::linalg::eigenvalues(&jf));
+    let ra = rho(&|| crate::numerics::linalg::eigenvalues(&ja));
+    let held_bound = TOL * ((1.0 + xf.amax()) / (1.0 - rf) + (1.0 + sf.amax()) / (1.0 - ra));
+    // The continuous-v loops (as in lemma-4.4.1/thorax-hover).
+    let cont_free_orbit = find_periodic_orbit(&hover, &SVector::zeros(), &flapping_shooting())?;
+    let cont_free = cont_free_orbit.mean();
+    let cont_act = find_periodic_orbit(
+        &continuous,
+        &continuous.on_steady_state(0.0, &SVector::zeros()),
+        &flapping_shooting(),
+    )?
+    .mean();
+    let norm3 = |v: &[f64]| Vector3::new(v[0], v[1], v[2]).norm();
+    let (cf, ca) = (norm3(cont_free.as_slice()), norm3(cont_act.as_slice()));
+    Ok(Evidence::new(
+        "lemma-4.4.1/thorax-held-v",
+        "the actuated hover orbit's offset comes from the within-wingbeat ripple of v = −Kx, which the actuators filter: with v held over each wingbeat the actuated and actuator-free orbits sit at the same place",
+    )
+    .figure("continuous v: mean |p| actuator-free, m", cf)
+    .figure("continuous v: mean |p| with actuators, m", ca)
+    .figure("held v: mean |p| actuator-free, m", held_free)
+    .figure("held v: mean |p| with actuators, m", held_act)
+    .figure("held v: max |μ| actuator-free (wingbeat map)", rf)
+    .figure("held v: max |μ| with actuators (wingbeat map)", ra)
+    .figure("continuous v: max |μ| actuator-free", cont_free_orbit.spectral_radius())
+    .require("held v: both orbits stable", "multipliers of the wingbeat map inside the unit circle", rf < 1.0 && ra < 1.0)
+    .require(
+        "the two readings of v agree in stability: |μ| within 0.01",
+        "DESIGN: the readings differ in the orbit's offset, not its stability; 0.01 is a quarter of σT = 0.044 (σ the decay rate), the scale of an O(T) change in |μ| = e^{−σT}",
+        (rf - cont_free_orbit.spectral_radius()).abs() <= 0.01,
+    )
+    .figure("held v: bound on the offsets' difference, m", held_bound)
+    .require(
+        "held v: the offsets agree within the fixed points' error bound",
+        "on the held orbit the actuators sit on the steady state of the same v, so the orbits coincide; each fixed point is within tol(1 + ‖s‖∞)/(1 − ρ) of the true one (contraction)",
+        (held_act - held_free).abs() <= held_bound,
+    )
+    .require(
+        "continuous v separates them by > 1 cm",
+        "the effect explained (2.6 cm measured, 1 cm a third of it): fails if the ripple mechanism goes away",
+        (ca - cf).abs() > 1e-2,
+    )
+    .reading("v computed from the body state at the start of each wingbeat and held; actuators start on the steady state; fixed points of the wingbeat map by Newton (tol 1e-7 = 10 × rtol)"))
+}

@@ -1,0 +1,113 @@
+//! Chapter 3, the wing: lift and drag (3.3)–(3.12) against the printed (3.11)–(3.12),
+//! and the stroke-plane torque `Σ p × F` against the printed (3.17).
+
+use crate::error::Error;
+use crate::evidence::Evidence;
+use crate::mfi::aero::{Side, lift_3_3, lift_3_12_printed, normal_tangential, wing_force};
+use crate::mfi::kinematics::{WingParams, wing_state};
+use crate::mfi::morphology::Morphology;
+use crate::mfi::wrench::torque_3_17;
+use nalgebra::{SVector, Vector3};
+
+/// Drag opposes the motion and lift points up on both half-strokes; the printed
+/// (3.11)–(3.12) disagree with (3.3) once `C_T ≠ 0`.
+pub fn lift_drag() -> Result<Evidence, Error> {
+    let base = Morphology::blowfly()?;
+    // x̂₀ = 3/4 makes C_rot = 0: the translational forces alone.
+    let translational = Morphology {
+        x0_hat: 0.75,
+        ..base
+    };
+    let period = base.period();
+    let (mut min_drag, mut min_lift_down, mut min_lift_up) =
+        (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    let (mut min_drag_rot, mut min_lift_rot) = (f64::INFINITY, f64::INFINITY);
+    let (mut dev33, mut dev311) = (0.0f64, 0.0f64);
+    for k in 1..400 {
+        let t = period * k as f64 / 400.0;
+        for beta in [0.0, 1.0] {
+            let p = WingParams {
+                beta,
+                ..WingParams::default()
+            };
+            let w = wing_state(t, period, &p);
+            for (m, is_translational) in [(&translational, true), (&base, false)] {
+                let f = wing_force(m, Side::Left, &w, &Vector3::zeros());
+                if f.speed < 1e-3 {
+                    continue;
+                }
+                if beta == 0.0 && is_translational {
+                    min_drag = min_drag.min(f.drag / m.f0());
+                    if w.stroke_rate > 0.0 {
+                        min_lift_up = min_lift_up.min(f.lift / m.f0());
+                    } else {
+                        min_lift_down = min_lift_down.min(f.lift / m.f0());
+                    }
+                }
+                if beta == 0.0 && !is_translational {
+                    min_drag_rot = min_drag_rot.min(f.drag / m.f0());
+                    min_lift_rot = min_lift_rot.min(f.lift / m.f0());
+                }
+                // (3.3)-form against (3.12) as printed (aero::lift_3_3, aero::lift_3_12_printed).
+                let (f_n, f_t) = normal_tangential(m, &f, &w);
+                let l33 = lift_3_3(f_n, f_t, f.alpha);
+                let l312 = lift_3_12_printed(f_n, f_t, f.alpha);
+                dev33 = dev33.max((l33 - f.lift).abs() / m.f0());
+                dev311 = dev311.max((l312 - f.lift).abs() / m.f0());
+            }
+        }
+    }
+    Ok(Evidence::new(
+        "eq-3.11/lift-drag",
+        "with α the geometric angle between chord and motion, the translational forces give drag opposing the motion and upward lift on both half-strokes; lift = F_N cos α − F_T sin α as (3.3), not (3.12) as printed",
+    )
+    .figure("min drag/f₀, translational (v = 0)", min_drag)
+    .figure("min lift/f₀ on the downstroke, translational (v = 0)", min_lift_down)
+    .figure("min lift/f₀ on the upstroke, translational (v = 0)", min_lift_up)
+    .figure("min drag/f₀ with rotational force (v = 0)", min_drag_rot)
+    .figure("min lift/f₀ with rotational force (v = 0)", min_lift_rot)
+    .figure_with_floor("max |lift − (F_N cos α − F_T sin α)|/f₀", dev33, 1e-12)
+    .figure("max |lift − (3.12) as printed|/f₀ (β = 1, C_T ≠ 0)", dev311)
+    .require("translational drag ≥ 0 wherever the wing moves", "drag opposes the motion (§3.3.1)", min_drag >= 0.0)
+    .require("translational lift ≥ 0 on both half-strokes", "the wing flips and keeps lifting", min_lift_down >= 0.0 && min_lift_up >= 0.0)
+    .require("the vector force has the (3.3) decomposition to 1e-12 f₀", "round-off", dev33 <= 1e-12)
+    .require("(3.12) as printed misses it by > 1e-4 f₀", "an erratum must be seen, not assumed", dev311 > 1e-4)
+    .reading("rotational force (3.8) is signed with α̇: just after a reversal the wing pitches down (α̇ < 0) and the net normal force can briefly push forward and down")
+    .erratum("E9"))
+}
+
+/// `Σ p × F` against the printed (3.17).
+pub fn torque() -> Result<Evidence, Error> {
+    let m = Morphology::blowfly()?;
+    let period = m.period();
+    let (mut dev_xz, mut dev_y_printed, mut dev_y_fixed) = (0.0f64, 0.0f64, 0.0f64);
+    let v = SVector::<f64, 6>::from([0.4, -0.3, 0.5, -0.2, 0.3, 0.1]);
+    let (pr, pl) = crate::mfi::kinematics::split(&v);
+    for k in 0..200 {
+        let t = period * k as f64 / 200.0;
+        let (wr, wl) = (wing_state(t, period, &pr), wing_state(t, period, &pl));
+        let (fr, fl) = (
+            wing_force(&m, Side::Right, &wr, &Vector3::zeros()),
+            wing_force(&m, Side::Left, &wl, &Vector3::zeros()),
+        );
+        let tau = fr.cop.cross(&fr.force) + fl.cop.cross(&fl.force);
+        let t317 = torque_3_17(&m, (&wr, &fr), (&wl, &fl));
+        let (printed, fixed_y) = (t317.printed, t317.corrected[1]);
+        dev_xz =
+            dev_xz.max((printed[0] - tau[0]).abs().max((printed[2] - tau[2]).abs()) / m.tau0());
+        dev_y_printed = dev_y_printed.max((printed[1] - tau[1]).abs() / m.tau0());
+        dev_y_fixed = dev_y_fixed.max((fixed_y - tau[1]).abs() / m.tau0());
+    }
+    Ok(Evidence::new(
+        "eq-3.17/torque",
+        "the stroke-plane torque Σ p × F has τ_x, τ_z as printed in (3.17) (τ_z with the stroke sign) but τ_y = −r̂₂R(F_L^l sin φ_l + F_L^r sin φ_r): lift, not drag",
+    )
+    .figure_with_floor("max |τ_x, τ_z (3.17) − Σ p × F|/τ₀", dev_xz, 1e-12)
+    .figure("max |τ_y (3.17) as printed − Σ p × F|/τ₀", dev_y_printed)
+    .figure_with_floor("max |τ_y corrected − Σ p × F|/τ₀", dev_y_fixed, 1e-12)
+    .require("τ_x, τ_z agree to 1e-12 τ₀", "round-off", dev_xz <= 1e-12)
+    .require("corrected τ_y agrees to 1e-12 τ₀", "round-off", dev_y_fixed <= 1e-12)
+    .require("printed τ_y misses by > 1e-3 τ₀", "an erratum must be seen", dev_y_printed > 1e-3)
+    .reading("p = r̂₂R(σ_φ sin φ, ±cos φ, 0), σ_φ = stroke_sign")
+    .erratum("E7"))
+}

@@ -1,0 +1,62 @@
+//! Chapter 3 and §5.1: the flying-insect model and the thesis's claims about it.
+//!
+//! Ids name the equation, section or figure each check settles: `eq-3.11/…`
+//! (lift and drag), `eq-3.17/…` (stroke-plane torque), `eq-5.2/…` (Euler
+//! kinematics), `eq-5.7/…` (the mean wrench), `eq-5.16/…` and `eq-5.17/…` (the
+//! fitted map), `eq-5.18/…` (five controllable degrees of freedom), `sec-1.2/…`
+//! (accelerations), `open-loop/…` (hover is not an equilibrium of the exact model).
+//!
+//! | file | ids |
+//! |---|---|
+//! | [`aerodynamics`] | `eq-3.11/lift-drag`, `eq-3.17/torque` |
+//! | [`rigid_body`] | `eq-5.2/…`, `eq-3.18/newton-euler` |
+//! | [`mean_wrench`] | `eq-5.7/convergence`, `sec-1.2/accelerations` |
+//! | [`wrench_map`] | `eq-5.16/fit`, `eq-5.17/…`, `eq-5.18/five-dof` |
+//! | [`open_loop`] | `open-loop/hover`, `eq-5.4/integrator-plateau` |
+
+pub mod aerodynamics;
+pub mod mean_wrench;
+pub mod open_loop;
+pub mod rigid_body;
+pub mod wrench_map;
+
+use super::registry::{Check, Run};
+use crate::error::Error;
+use crate::evidence::Evidence;
+
+/// The group's checks, in the order `verify` prints them.
+pub const CHECKS: &[Check] = &[
+    Check::new(&["eq-3.11/lift-drag"], Run::One(aerodynamics::lift_drag)),
+    Check::new(&["eq-3.17/torque"], Run::One(aerodynamics::torque)),
+    Check::new(
+        &["eq-5.2/rotation", "eq-5.2/W"],
+        Run::Many(rigid_body::euler_kinematics),
+    ),
+    Check::new(
+        &["eq-3.18/newton-euler"],
+        Run::One(rigid_body::newton_euler),
+    ),
+    Check::new(
+        &["eq-5.7/convergence"],
+        Run::One(mean_wrench::mean_wrench_convergence),
+    ),
+    Check::new(
+        &["eq-5.16/fit", "eq-5.17/W", "eq-5.18/five-dof"],
+        Run::Many(wrench_map::wrench_map),
+    ),
+    Check::new(&["eq-5.17/sensitivity"], Run::One(wrench_map::sensitivity)),
+    Check::new(
+        &["sec-1.2/accelerations"],
+        Run::One(mean_wrench::accelerations),
+    ),
+    Check::new(&["open-loop/hover"], Run::One(open_loop::open_loop)),
+    Check::new(
+        &["eq-5.4/integrator-plateau"],
+        Run::One(open_loop::integrator_plateau),
+    ),
+];
+
+/// Every record of the group.
+pub fn checks() -> Result<Vec<Evidence>, Error> {
+    super::registry::run_checks(CHECKS)
+}

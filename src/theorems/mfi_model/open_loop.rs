@@ -1,0 +1,143 @@
+//! The exact, flapping model in open loop: hover is an equilibrium of the averaged
+//! model only (and the printed gravity sign of (5.1) cannot hover); and the
+//! integrator tolerance the flapping models run at, by a convergence study.
+
+use crate::error::Error;
+use crate::evidence::Evidence;
+use crate::mfi::body::{AveragedBody, FlappingBody, flapping_integrator};
+use crate::mfi::morphology::Morphology;
+use crate::mfi::scenario::HoverScenario;
+use crate::mfi::wrench::mean_wrench;
+use crate::numerics::integrate::{IntegratorOptions, Schedule, sample};
+use nalgebra::{SVector, Vector3};
+
+/// Open loop at v = 0 from rest: hover is an equilibrium of the averaged model, not of the exact one.
+pub fn open_loop() -> Result<Evidence, Error> {
+    let m = Morphology::blowfly()?;
+    let v = SVector::<f64, 6>::zeros();
+    let exact = FlappingBody { morphology: m, v };
+    let avg = AveragedBody {
+        morphology: m,
+        mean_wrench: mean_wrench(&m, &v)?.wrench,
+    };
+    let o = flapping_integrator();
+    let beats = 15.0;
+    let times: Vec<f64> = (0..=(beats as usize * 64))
+        .map(|k| k as f64 * m.period() / 64.0)
+        .collect();
+    let x0 = SVector::<f64, 12>::zeros();
+    let xs = sample(&exact, &Schedule::of(&exact)?, 0.0, &x0, &times, &o)?;
+    let ys = sample(&avg, &Schedule::none(), 0.0, &x0, &times, &o)?;
+    let ripple_z = xs.iter().map(|x| x[2]).fold(f64::NEG_INFINITY, f64::max)
+        - xs.iter().map(|x| x[2]).fold(f64::INFINITY, f64::min);
+    let pitch = xs.iter().map(|x| x[7].abs()).fold(0.0, f64::max);
+    let drift = xs
+        .last()
+        .map(|x| Vector3::new(x[0], x[1], x[2]).norm())
+        .unwrap_or(f64::NAN);
+    let avg_drift = ys.iter().map(|y| y.amax()).fold(0.0, f64::max);
+    // (5.1) with the printed f_g^b = Rᵀ(0, 0, +mg): the same balanced lift plus an upward weight.
+    let printed_gravity = avg.vertical_acceleration_printed_gravity(&x0) / m.gravity;
+    let mut max_acc = 0.0f64;
+    for (t, x) in times.iter().zip(&xs) {
+        max_acc = max_acc.max(acceleration_norm(&exact, *t, x));
+    }
+    Ok(Evidence::new(
+        "open-loop/hover",
+        "at v = 0 from rest, the averaged model stays at hover (w̄(0) = mg ẑ) while the exact, time-periodic model ripples and drifts: hover is not an equilibrium",
+    )
+    .figure("wingbeats simulated", beats)
+    .figure("exact: peak-to-peak z ripple, m", ripple_z)
+    .figure("exact: max |pitch|, rad", pitch)
+    .figure("exact: distance from the start after 15 wingbeats, m", drift)
+    .figure_with_floor("averaged: max |state|", avg_drift, 1e-12)
+    .figure("exact: max instantaneous |acceleration|/g", max_acc / m.gravity)
+    .require("the averaged state stays at 0 to 1e-9", "hover is an equilibrium of (5.6) at v = 0", avg_drift <= 1e-9)
+    .require("the exact state moves by > 1e-6 m", "the wing forces are periodic, not constant", drift > 1e-6 && ripple_z > 0.0)
+    .figure("averaged z̈/g with the printed gravity f_g = Rᵀ(0, 0, +mg)", printed_gravity)
+    .require("the printed gravity sign cannot hover (z̈ = 2g)", "an erratum must be seen (E8)", (printed_gravity - 2.0).abs() < 1e-9)
+    .erratum("E8")
+    .reading("instantaneous wing forces include the body's velocity (3.10); body at rest, level, at t = 0"))
+}
+
+/// Why the exact flapping models integrate at `rtol = 1e-8` ([`flapping_integrator`]):
+/// one wingbeat of the open loop from rest, and one of the hover loop from a
+/// perturbed start, against a reference at `rtol = 1e-13`.
+pub fn integrator_plateau() -> Result<Evidence, Error> {
+    use crate::numerics::integrate::flow;
+    let m = Morphology::blowfly()?;
+    let open = FlappingBody {
+        morphology: m,
+        v: SVector::zeros(),
+    };
+    let hover = HoverScenario::blowfly()?.hover_loop();
+    let mut x_pert = SVector::<f64, 12>::zeros();
+    x_pert[0] = 2e-3;
+    x_pert[7] = 5f64.to_radians();
+    let reference = IntegratorOptions {
+        rtol: 1e-13,
+        atol: 1e-16,
+        ..IntegratorOptions::default()
+    };
+    let tight = IntegratorOptions::default();
+    let used = flapping_integrator();
+    let mut e = Evidence::new(
+        "eq-5.4/integrator-plateau",
+        "the exact flapping model's global error over a wingbeat plateaus: the kinks that move with the body's velocity (3.10) limit it, so the flapping models integrate at rtol 1e-8 instead of 1e-10",
+    );
+    let mut worst_ratio = 0.0f64;
+    let mut worst_used = 0.0f64;
+    type Run<'a> = &'a dyn Fn(&IntegratorOptions) -> Result<SVector<f64, 12>, Error>;
+    let runs: [(&str, Run); 2] = [
+        ("open loop from rest", &|o| {
+            Ok(flow(
+                &open,
+                &Schedule::of(&open)?,
+                0.0,
+                &SVector::zeros(),
+                m.period(),
+                o,
+            )?)
+        }),
+        ("hover loop, 2 mm / 5° start", &|o| {
+            Ok(flow(
+                &hover,
+                &Schedule::of(&hover)?,
+                0.0,
+                &x_pert,
+                m.period(),
+                o,
+            )?)
+        }),
+    ];
+    for (name, run) in runs {
+        let x_ref = run(&reference)?;
+        let scale = x_ref.amax().max(1e-30);
+        let err_tight = (run(&tight)? - x_ref).amax() / scale;
+        let err_used = (run(&used)? - x_ref).amax() / scale;
+        worst_ratio = worst_ratio.max(err_used / err_tight.max(1e-300));
+        worst_used = worst_used.max(err_used);
+        e = e
+            .figure(format!("relative error, rtol 1e-10 ({name})"), err_tight)
+            .figure(format!("relative error, rtol 1e-8 ({name})"), err_used);
+    }
+    Ok(e
+        .require(
+            "100× looser tolerance costs < 10× in error",
+            "a smooth problem's global error scales with the tolerance (~100×); less means the kinks, not the tolerance, set the error",
+            worst_ratio < 10.0,
+        )
+        .require(
+            "relative error ≤ 1e-5 per wingbeat at rtol 1e-8",
+            "far below the O(T) effects measured (ripples ~1e-2 of the state)",
+            worst_used <= 1e-5,
+        )
+        .reading("error in the sup norm of the state after one wingbeat, relative to the state's largest component; reference Dop853 at rtol 1e-13, atol 1e-16"))
+}
+
+/// `|p̈|` of the exact body at `(t, x)`, m/s².
+fn acceleration_norm(body: &FlappingBody, t: f64, x: &SVector<f64, 12>) -> f64 {
+    use crate::model::VectorField;
+    let d = body.eval(t, x);
+    Vector3::new(d[3], d[4], d[5]).norm()
+}

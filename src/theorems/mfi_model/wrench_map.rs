@@ -1,0 +1,218 @@
+//! The affine map (5.16)–(5.18): the fit and its quality, the fitted `W` entry by
+//! entry against the printed (5.17), five controllable degrees of freedom, and the
+//! sensitivity of `W` to the parameters the thesis does not state.
+
+use crate::error::Error;
+use crate::evidence::Evidence;
+use crate::mfi::map::{decoupling, jacobian_at_zero, normalized, printed_w, singular_values};
+use crate::mfi::morphology::Morphology;
+use crate::mfi::scenario::fitted_map;
+
+/// (5.16)–(5.18): the fitted map, its quality, the printed W, five degrees of freedom.
+pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
+    let m = Morphology::blowfly()?;
+    let fit = fitted_map(&m)?;
+    let (w0, j) = jacobian_at_zero(&m)?;
+    let wn = normalized(&m, &fit.w);
+    let jn = normalized(&m, &j);
+    let pw = printed_w();
+    let mut out = Vec::new();
+    let names = ["f_x", "f_y", "f_z", "τ_x", "τ_y", "τ_z"];
+    let params = ["γ_r", "γ_l", "β_r", "β_l", "ρ_r", "ρ_l"];
+    let mut e = Evidence::new(
+        "eq-5.16/fit",
+        "the affine map w̄(v) ≈ w₀ + Wv fitted on 200 random v in ‖v‖∞ ≤ 1 (seed 517) explains the controlled rows (R² ≥ 0.95)",
+    )
+    .figure("w₀_z/f₀ (fit)", fit.w0[2] / m.f0())
+    .figure("w̄(0)_z/f₀ (exact)", w0[2] / m.f0());
+    let mut controlled_ok = true;
+    for (i, name) in names.iter().enumerate() {
+        e = e.figure(format!("R² {name}"), fit.r_squared[i]);
+        let unit = if i < 3 { m.f0() } else { m.tau0() };
+        e = e.figure(
+            format!("max residual {}/unit", names[i]),
+            fit.max_residual[i] / unit,
+        );
+        if i != 1 {
+            controlled_ok &= fit.r_squared[i] >= 0.95;
+        }
+    }
+    let dev = (wn - jn).amax();
+    out.push(
+        e.figure("max |W_fit − ∂w̄/∂v(0)| (units f₀, τ₀)", dev)
+            .require(
+                "R² ≥ 0.95 on f_x, f_z, τ_x, τ_y, τ_z",
+                "Figure 5.3: 'quite accurate' in the unit box",
+                controlled_ok,
+            )
+            .require(
+                "w̄(0) = mg ẑ to 1e-9",
+                "wing area balanced (Morphology::balanced)",
+                (w0[2] / m.f0() - 1.0).abs() < 1e-9,
+            ),
+    );
+    // Entry by entry against (5.17).
+    let mut e = Evidence::new(
+        "eq-5.17/W",
+        "the fitted W (units f₀, τ₀) against the printed (5.17): sparsity, signs and sizes of the printed non-zero entries",
+    )
+    .erratum("E10")
+    .reading("stroke angle measured toward the tail (see Morphology); φ toward the head flips the f_x, τ_y(ρ), τ_z and β-τ_x signs");
+    let mut disagreements = Vec::new();
+    for i in 0..6 {
+        let row_max = (0..6).map(|c| wn[(i, c)].abs()).fold(0.0, f64::max);
+        for c in 0..6 {
+            e = e.figure(format!("W[{},{}] fitted", names[i], params[c]), wn[(i, c)]);
+            let (fit_v, pr_v) = (wn[(i, c)], pw[(i, c)]);
+            let negligible = fit_v.abs() < 0.2 * row_max;
+            if pr_v != 0.0 {
+                e = e.figure_with_floor(
+                    format!("W[{},{}] printed", names[i], params[c]),
+                    pr_v,
+                    0.0,
+                );
+                if negligible {
+                    disagreements.push(format!(
+                        "{}/{}: printed {pr_v}, fitted negligible",
+                        names[i], params[c]
+                    ));
+                } else if fit_v.signum() != pr_v.signum() {
+                    disagreements.push(format!("{}/{}: sign", names[i], params[c]));
+                } else if !(0.5..=2.0).contains(&(fit_v / pr_v)) {
+                    disagreements.push(format!("{}/{}: size", names[i], params[c]));
+                }
+            } else if i != 1 && !negligible {
+                disagreements.push(format!(
+                    "{}/{}: printed 0, fitted not negligible",
+                    names[i], params[c]
+                ));
+            }
+        }
+    }
+    // The disagreements documented in docs/errata.md, E10. Any other (or fewer) fails:
+    // a changed model must be reviewed against the print again.
+    let expected = [
+        "f_z/γ_r: sign",
+        "f_z/γ_l: sign",
+        "τ_y/γ_r: printed 0, fitted not negligible",
+        "τ_y/γ_l: printed 0, fitted not negligible",
+        "τ_y/β_r: printed 0.01, fitted negligible",
+        "τ_y/β_l: printed -0.01, fitted negligible",
+    ];
+    let agree = disagreements.len() == expected.len()
+        && expected
+            .iter()
+            .all(|x| disagreements.iter().any(|d| d == x));
+    let mut e = e.figure("disagreements with the print", disagreements.len() as f64);
+    for (k, d) in disagreements.iter().enumerate() {
+        e = e.reading(format!("disagreement {}: {d}", k + 1));
+    }
+    out.push(e.require(
+        "the fitted W disagrees with (5.17) exactly in the six entries of E10 (sign, size within 2×, negligible = below 0.2 × row max)",
+        "the measurement decides; E10 documents each disagreement",
+        agree,
+    ));
+    // The 5-DOF claim.
+    let s = singular_values(&wn);
+    let (t, res, lateral) = decoupling(&wn)?;
+    let mut e = Evidence::new(
+        "eq-5.18/five-dof",
+        "W has five significant singular values; T ∈ R^{6×5} with WT = [e₁ e₃ e₄ e₅ e₆] exists, so forward and vertical force and the three torques are independently controllable; the lateral force is not",
+    );
+    for (k, sv) in s.iter().enumerate() {
+        e = e.figure(format!("singular value {} of W (f₀, τ₀ units)", k + 1), *sv);
+    }
+    out.push(
+        e.figure_with_floor("max |WT − E| on the five rows", res, 1e-12)
+            .figure("max |lateral force per unit ṽ| (units f₀)", lateral.amax())
+            .figure("max |T| entry", t.amax())
+            .require(
+                "σ₅/σ₁ ≥ 0.1 and σ₆/σ₁ ≤ 0.01",
+                "rank 5 at the 1 % level",
+                s[4] / s[0] >= 0.1 && s[5] / s[0] <= 0.01,
+            )
+            .require(
+                "WT = E on the five controlled rows to 1e-10",
+                "pseudoinverse of a well-conditioned 5×6 block",
+                res <= 1e-10,
+            ),
+    );
+    Ok(out)
+}
+
+/// How the dominant entries of `W` depend on the assumptions the thesis does not state.
+pub fn sensitivity() -> Result<Evidence, Error> {
+    let base = Morphology::blowfly()?;
+    let variants: [(&str, Morphology); 7] = [
+        ("baseline", base),
+        (
+            "r̂₂ = 0.6",
+            Morphology {
+                r2_hat: 0.6,
+                ..base
+            },
+        ),
+        (
+            "r̂₂ = 0.7",
+            Morphology {
+                r2_hat: 0.7,
+                ..base
+            },
+        ),
+        ("ĉ = 0.5", Morphology { c_hat: 0.5, ..base }),
+        (
+            "ĉ = 0.75",
+            Morphology {
+                c_hat: 0.75,
+                ..base
+            },
+        ),
+        (
+            "hinges 1 mm above the CoM",
+            Morphology {
+                stroke_plane_origin: [0.0, 0.0, 1e-3],
+                ..base
+            },
+        ),
+        (
+            "stroke plane tilted 10°",
+            Morphology {
+                stroke_plane_tilt: 10f64.to_radians(),
+                ..base
+            },
+        ),
+    ];
+    // (row, column, name) of the entries that carry the map.
+    let entries = [
+        (0, 2, "f_x/β_r"),
+        (2, 0, "f_z/γ_r"),
+        (3, 0, "τ_x/γ_r"),
+        (4, 4, "τ_y/ρ_r"),
+        (4, 0, "τ_y/γ_r"),
+        (5, 2, "τ_z/β_r"),
+    ];
+    let mut e = Evidence::new(
+        "eq-5.17/sensitivity",
+        "the dominant entries of W keep their signs, and change size by tens of per cent, across the unstated assumptions (r̂₂, ĉ, hinge offset, stroke-plane tilt)",
+    );
+    let mut base_signs = [0.0f64; 6];
+    let mut signs_kept = true;
+    for (k, (name, m)) in variants.iter().enumerate() {
+        let m = m.balanced()?;
+        let w = normalized(&m, &fitted_map(&m)?.w);
+        for (j, (r, c, label)) in entries.iter().enumerate() {
+            e = e.figure(format!("{label} ({name})"), w[(*r, *c)]);
+            if k == 0 {
+                base_signs[j] = w[(*r, *c)].signum();
+            } else if w[(*r, *c)].signum() != base_signs[j] {
+                signs_kept = false;
+            }
+        }
+    }
+    Ok(e.require(
+        "every dominant entry keeps its sign in every variant",
+        "the reading of (5.17) must not hang on an unstated parameter",
+        signs_kept,
+    )
+    .reading("wing area re-balanced (w̄(0) = mg ẑ) for each variant; forces in f₀ do not depend on r̂₂ once balanced (U ∝ r̂₂ and A_w absorbs it), torques in τ₀ scale with r̂₂"))
+}

@@ -1,0 +1,71 @@
+//! The check registry: every check produces exactly the record ids it declares, ids are
+//! unique, and `verify --only` selects by group name, id or id prefix, and refuses a
+//! pattern that matches nothing.
+
+use flapping_flight::theorems::{self, id_matches, select};
+use std::collections::BTreeSet;
+
+#[test]
+fn every_check_produces_the_ids_it_declares() {
+    let mut seen = BTreeSet::new();
+    for g in theorems::all() {
+        for c in g.checks {
+            let got: Vec<String> = c
+                .run()
+                .unwrap_or_else(|e| panic!("{} {:?}: {e}", g.name, c.ids))
+                .into_iter()
+                .map(|e| e.id)
+                .collect();
+            assert_eq!(got, c.ids, "{}: declared ids differ from produced", g.name);
+            for id in c.ids {
+                assert!(seen.insert(*id), "id {id} declared twice");
+            }
+        }
+    }
+    assert!(seen.len() >= 73, "only {} ids", seen.len());
+}
+
+#[test]
+fn an_id_prefix_selects_only_its_checks() {
+    let sel = select("eq-5.24").expect("eq-5.24 exists");
+    let ids: Vec<&str> = sel
+        .checks
+        .iter()
+        .flat_map(|(_, c)| c.ids.iter().copied())
+        .collect();
+    assert_eq!(ids, ["eq-5.24/cruise-trim", "eq-5.24/linearization"]);
+    assert_eq!(sel.id_filter.as_deref(), Some("eq-5.24"));
+    // A prefix ends at a '/': eq-5.2 is not a prefix of eq-5.24/….
+    assert!(id_matches("eq-5.2/W", "eq-5.2"));
+    assert!(!id_matches("eq-5.24/cruise-trim", "eq-5.2"));
+    let one = select("lemma-4.2.1/iii/ex-4.1").expect("a full id");
+    assert_eq!(one.checks.len(), 1);
+}
+
+#[test]
+fn a_group_name_selects_the_whole_group() {
+    let sel = select("4.3").expect("groups with 4.3 in the name");
+    assert!(sel.id_filter.is_none());
+    let names: BTreeSet<&str> = sel.checks.iter().map(|(g, _)| g.name).collect();
+    assert!(
+        names.contains("Theorem 4.3.1 (Examples 4.3.1-4.3.3)"),
+        "{names:?}"
+    );
+}
+
+#[test]
+fn a_pattern_matching_nothing_is_an_error_listing_what_exists() {
+    for bad in ["nomatch", "thm-4.3", "EQ-5.24", "eq-5.2/w"] {
+        let err = select(bad)
+            .err()
+            .unwrap_or_else(|| panic!("`{bad}` matched"));
+        assert!(
+            err.contains("groups:") && err.contains("Example 4.1"),
+            "{err}"
+        );
+        assert!(
+            err.contains("eq-5.24") && err.contains("lemma-4.2.1"),
+            "{err}"
+        );
+    }
+}
