@@ -36,6 +36,53 @@ pub struct Requirement {
     /// Where the bound comes from: the theorem, a convergence study, the integrator.
     pub source: String,
     pub holds: bool,
+    /// The compared numbers, when the requirement is one comparison (built by
+    /// [`Evidence::at_most`] and its siblings): what margins are computed from.
+    /// Not yet written to JSON or goldens.
+    #[serde(skip)]
+    pub comparison: Option<Comparison>,
+}
+
+/// A requirement as data: `value` against `limit` by `relation`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Comparison {
+    pub value: f64,
+    pub relation: Relation,
+    pub limit: f64,
+}
+
+/// How a value is held to its limit. `Within(tol)` compares `|value − limit| ≤ tol`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Relation {
+    AtMost,
+    Below,
+    AtLeast,
+    Above,
+    Within(f64),
+}
+
+impl Comparison {
+    /// Whether it holds; any NaN makes it fail.
+    pub fn holds(&self) -> bool {
+        let (v, l) = (self.value, self.limit);
+        match self.relation {
+            Relation::AtMost => v <= l,
+            Relation::Below => v < l,
+            Relation::AtLeast => v >= l,
+            Relation::Above => v > l,
+            Relation::Within(tol) => (v - l).abs() <= tol,
+        }
+    }
+
+    /// How far inside the bound the value lies (negative: outside), in the value's units.
+    pub fn margin(&self) -> f64 {
+        let (v, l) = (self.value, self.limit);
+        match self.relation {
+            Relation::AtMost | Relation::Below => l - v,
+            Relation::AtLeast | Relation::Above => v - l,
+            Relation::Within(tol) => tol - (v - l).abs(),
+        }
+    }
 }
 
 /// The record of one check.
@@ -110,8 +157,122 @@ impl Evidence {
             bound: bound.into(),
             source: source.into(),
             holds,
+            comparison: None,
         });
         self
+    }
+
+    /// Adds a requirement that is one comparison, kept as data: the threshold is
+    /// written once, and the margin can be computed.
+    pub fn compare(
+        mut self,
+        bound: impl Into<String>,
+        source: impl Into<String>,
+        comparison: Comparison,
+    ) -> Self {
+        self.requirements.push(Requirement {
+            bound: bound.into(),
+            source: source.into(),
+            holds: comparison.holds(),
+            comparison: Some(comparison),
+        });
+        self
+    }
+
+    /// Requires `value ≤ limit`.
+    pub fn at_most(
+        self,
+        bound: impl Into<String>,
+        source: impl Into<String>,
+        value: f64,
+        limit: f64,
+    ) -> Self {
+        self.compare(
+            bound,
+            source,
+            Comparison {
+                value,
+                relation: Relation::AtMost,
+                limit,
+            },
+        )
+    }
+
+    /// Requires `value < limit`.
+    pub fn below(
+        self,
+        bound: impl Into<String>,
+        source: impl Into<String>,
+        value: f64,
+        limit: f64,
+    ) -> Self {
+        self.compare(
+            bound,
+            source,
+            Comparison {
+                value,
+                relation: Relation::Below,
+                limit,
+            },
+        )
+    }
+
+    /// Requires `value ≥ limit`.
+    pub fn at_least(
+        self,
+        bound: impl Into<String>,
+        source: impl Into<String>,
+        value: f64,
+        limit: f64,
+    ) -> Self {
+        self.compare(
+            bound,
+            source,
+            Comparison {
+                value,
+                relation: Relation::AtLeast,
+                limit,
+            },
+        )
+    }
+
+    /// Requires `value > limit`.
+    pub fn above(
+        self,
+        bound: impl Into<String>,
+        source: impl Into<String>,
+        value: f64,
+        limit: f64,
+    ) -> Self {
+        self.compare(
+            bound,
+            source,
+            Comparison {
+                value,
+                relation: Relation::Above,
+                limit,
+            },
+        )
+    }
+
+    /// Requires `|value − target| ≤ tol` (an order rule is `within(order, 1, 0.1)`).
+    pub fn within(
+        self,
+        bound: impl Into<String>,
+        source: impl Into<String>,
+        value: f64,
+        target: f64,
+        tol: f64,
+    ) -> Self {
+        self.compare(
+            bound,
+            source,
+            Comparison {
+                value,
+                relation: Relation::Within(tol),
+                limit: target,
+            },
+        )
     }
 
     pub fn erratum(mut self, id: impl Into<String>) -> Self {
@@ -265,5 +426,30 @@ impl Serialize for RoundedEvidence<'_> {
             m.serialize_entry("reading", x)?;
         }
         m.end()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn comparisons_hold_fail_and_give_margins() {
+        let e = Evidence::new("x", "c")
+            .at_most("a ≤ 1", "s", 0.5, 1.0)
+            .below("b < 1", "s", 1.0, 1.0)
+            .at_least("c ≥ 2", "s", 3.0, 2.0)
+            .above("d > 0", "s", f64::NAN, 0.0)
+            .within("|p − 1| ≤ 0.1", "s", 1.05, 1.0, 0.1);
+        let holds: Vec<bool> = e.requirements.iter().map(|r| r.holds).collect();
+        assert_eq!(holds, [true, false, true, false, true]);
+        let m: Vec<f64> = e
+            .requirements
+            .iter()
+            .map(|r| r.comparison.map(|c| c.margin()).unwrap_or(f64::NAN))
+            .collect();
+        assert!((m[0] - 0.5).abs() < 1e-15 && m[1] == 0.0 && m[2] == 1.0);
+        assert!((m[4] - 0.05).abs() < 1e-12);
+        assert_eq!(e.verdict(), Verdict::Fail);
     }
 }

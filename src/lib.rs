@@ -6,15 +6,18 @@
 //! claims of chapters 3 and 5 as executable checks, each producing an [`Evidence`]
 //! record.
 //!
-//! ## Module map (layers; each knows only those above it in this list)
+//! ## Module map (layers; each uses only those above it in this list)
 //! | module | layer | thesis |
 //! |---|---|---|
-//! | [`model`] | models: traits, the chapter-4 catalogue, Brockett's systems | §4.1–4.4 |
-//! | [`numerics`] | integration, periodic quadrature, periodic orbits, order fits | — |
-//! | [`averaging`] | averaged fields, trajectories, the two-timescale steady state `h_T` | (4.10), (4.14), Thm 4.4.2 |
-//! | [`mfi`] | the flying insect: morphology, kinematics, aerodynamics, rigid body, mean-wrench maps, hover/cruise/turn control, thorax actuators, the sawtooth and PWM wings | ch. 3, §5.1–5.4 |
-//! | [`theorems`] | one function per theorem bullet → `Evidence` | Thm 4.2.1–4.4.2, Lemma 4.2.1, 4.4.1 |
-//! | [`evidence`], [`report`] | the records and their table/JSON forms | — |
+//! | [`error`], [`evidence`] | typed errors; the records | — |
+//! | [`numerics`] | the field traits, integration, periodic quadrature, periodic orbits, order fits, linear algebra, roots, branch and bound, LQR | — |
+//! | [`model`] | models: the chapter-4 catalogue, Brockett's systems, closures as models | §4.1–4.4 |
+//! | [`averaging`] | averaged fields, trajectories, the study driver, the two-timescale steady state `h_T` | (4.10), (4.14), Thm 4.4.2 |
+//! | [`mfi`] | the flying insect: morphology, kinematics, aerodynamics, rigid body, mean-wrench maps, hover/cruise/turn control, thorax actuators, the sawtooth and PWM wings, the shared scenarios | ch. 3, §5.1–5.4 |
+//! | [`theorems`] | the checks, one file per claim family, registered by record id → `Evidence` | Thm 4.2.1–4.4.2, Lemma 4.2.1, 4.4.1, ch. 3, 5 |
+//! | [`report`] | the records as a table and JSON | — |
+//!
+//! `tests/import_graph.rs` holds the crate to this order and to no import cycle.
 //!
 //! Conventions: SI units, radians, `t` in seconds; a periodic field states its
 //! period `T` explicitly (a printed forcing `sin(t/T)` has period `2πT`).

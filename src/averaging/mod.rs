@@ -4,8 +4,10 @@
 //! |---|---|
 //! | [`Averaged`] | `f̄(x) = (1/T)∫₀ᵀ f(x, t) dt`, Lemma 4.2.1 / eq. (4.14) |
 //! | [`Trajectory`] | a solution on a grid, cubic-Hermite interpolated between samples |
+//! | [`study`] | the study driver: exact vs averaged over a sweep of `T`, and the periodic orbits |
 //! | [`two_timescale::steady_state`] | the `T`-periodic steady state `h_T` of Theorem 4.4.2 |
 
+pub mod study;
 pub mod two_timescale;
 
 use crate::error::NumericsError;

@@ -130,10 +130,11 @@ fn failing_system<const N: usize, const M: usize, S: ColumnBounds<N, M>>(
     e.figure_with_floor("|f(0,0)|", f00, 1e-15)
         .figure("neighbourhood radius r (state and input)", RADIUS)
         .require("f(0, 0) = 0", "hypothesis of the condition", f00 == 0.0)
-        .require(
+        .at_least(
             "at every δ a point w, |w| = δ, with proven dist(w, f(N)) ≥ δ/4",
             "Brockett's condition fails: f(N) contains no ball about 0 (branch-and-bound certificate)",
-            worst_ratio >= 0.25,
+            worst_ratio,
+            0.25,
         )
 }
 

@@ -46,15 +46,17 @@ pub fn solution() -> Result<Evidence, Error> {
     .figure("T", f.period)
     .figure("max |printed − integrated| on [0,5]", dev_printed)
     .figure_with_floor("max |corrected − integrated| on [0,5]", dev_fixed, 1e-10)
-    .require(
+    .at_most(
         format!("corrected form matches the integration to {CLOSED_FORM_TOL:e}"),
         "integrator rtol 1e-10",
-        dev_fixed <= CLOSED_FORM_TOL,
+        dev_fixed,
+        CLOSED_FORM_TOL,
     )
-    .require(
+    .above(
         "printed form misses the integration by > 1e-3",
         "an erratum must be seen, not assumed",
-        dev_printed > 1e-3,
+        dev_printed,
+        1e-3,
     )
     .erratum("E1"))
 }
@@ -92,15 +94,17 @@ pub fn distance_bound() -> Result<Evidence, Error> {
     }
     Ok(e.figure("max sup|x−x̄| / (AT/π)", worst_corrected)
         .figure("max sup|x−x̄| / (AT/2π)", max_ratio)
-        .require(
+        .at_most(
             "sup|x − x̄| ≤ AT/π at every T",
             "corrected bound: |x_T| + |x_T(0)|e^{−t} ≤ 2A/ω",
-            worst_corrected <= 1.0,
+            worst_corrected,
+            1.0,
         )
-        .require(
+        .above(
             "the printed AT/2π is exceeded",
             "an erratum must be seen, not assumed",
-            max_ratio > 1.0,
+            max_ratio,
+            1.0,
         ))
 }
 
@@ -126,15 +130,17 @@ pub fn limit_cycle() -> Result<Evidence, Error> {
     Ok(
         e.figure_with_floor("max |x_T − closed form|", worst_form, 1e-10)
             .figure("max (sup|x_T| − 1e-9) / (AT/2π)", worst_ratio)
-            .require(
+            .at_most(
                 "orbit matches the closed form to 1e-9",
                 "shooting tol 1e-10, integrator rtol 1e-10",
-                worst_form <= 1e-9,
+                worst_form,
+                1e-9,
             )
-            .require(
+            .at_most(
                 "sup|x_T| − 1e-9 ≤ AT/2π",
                 "Example 4.1, as printed; 1e-9 integrator error",
-                worst_ratio <= 1.0,
+                worst_ratio,
+                1.0,
             ),
     )
 }
@@ -152,10 +158,11 @@ pub fn averaged_field() -> Result<Evidence, Error> {
         "the mean of −x + A sin(2πt/T) over a period is −x (4.2)",
     )
     .figure_with_floor("max |f̄_quadrature(x) + x|", worst, 1e-13)
-    .require(
+    .at_most(
         "agreement to 1e-12",
         "64-node trapezoid is exact for sin; round-off",
-        worst <= 1e-12,
+        worst,
+        1e-12,
     ))
 }
 

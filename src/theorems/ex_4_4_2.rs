@@ -97,10 +97,11 @@ fn row(r: &Row) -> Result<Evidence, Error> {
             "Table 4.1; tolerance from the O(1/Q²), O(T/τ_c) corrections",
             all_ok,
         )
-        .require(
+        .below(
             "|μ| < 1 at every point",
             "the closed loop converges to its orbit",
-            rho < 1.0,
+            rho,
+            1.0,
         );
     if !errata.is_empty() {
         e = e
@@ -163,15 +164,18 @@ pub fn records() -> Result<Vec<Evidence>, Error> {
         .figure("M = 1/(ω₀|T(jω₀)|)", f.input_gain())
         .figure("b", f.b)
         .figure("printed Q/ω₀", f.q() / f.omega0())
-        .require(
+        .within(
             "M = b to 1e-12",
             "|T(jω₀)| = 1/(bω₀) exactly",
-            (f.input_gain() - f.b).abs() <= 1e-12 * f.b,
+            f.input_gain(),
+            f.b,
+            1e-12 * f.b,
         )
-        .require(
+        .above(
             "M ≠ Q/ω₀",
             "an erratum must be seen",
-            (f.input_gain() - f.q() / f.omega0()).abs() > 0.1,
+            (f.input_gain() - f.q() / f.omega0()).abs(),
+            0.1,
         )
         .erratum("E5"),
     );

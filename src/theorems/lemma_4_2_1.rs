@@ -78,16 +78,18 @@ pub fn preserved_equilibrium() -> Result<Evidence, Error> {
             "hypothesis of bullet 4",
             worst_f0 == 0.0,
         )
-        .require(
+        .at_most(
             "the orbit found is the origin: sup|x_T| ≤ 1e-9",
             "shooting tolerance 1e-10",
-            worst_x <= 1e-9,
+            worst_x,
+            1e-9,
         )
-        .require("|μ| < 1", "bullet 4: exponentially stable", worst_rho < 1.0)
-        .require(
+        .below("|μ| < 1", "bullet 4: exponentially stable", worst_rho, 1.0)
+        .at_most(
             "decay rate −ln μ/(2πT) = 1 ± 1e-6",
             "linearization −2 sin²(t/T) has mean −1; integrator rtol 1e-10",
-            worst_rate <= 1e-6,
+            worst_rate,
+            1e-6,
         );
     Ok(e)
 }

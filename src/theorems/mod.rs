@@ -1,4 +1,7 @@
-//! Layer 3: one function per theorem bullet, returning [`Evidence`].
+//! The checks: one function per theorem bullet or claim, returning
+//! [`crate::evidence::Evidence`], registered by the record ids they produce
+//! ([`registry`]; each group module's `CHECKS` table). [`select`] is what
+//! `verify --only` uses.
 //!
 //! | module | thesis |
 //! |---|---|
@@ -12,6 +15,8 @@
 //! | [`mfi_model`] | chapter 3 and §5.1: the flight model, (5.16)–(5.18), §1.2 |
 //! | [`flight_control`] | §5.2: hover designed on (5.21), flown on the exact model |
 //! | [`sawtooth`] | §5.4.1: the sawtooth wing's mean wrench (5.38)–(5.39) |
+//! | [`pwm`] | §5.4.2: the PWM-driven wing, Table 5.1, (5.52)–(5.53) |
+//! | [`registry`] | `Check { ids, run }`, groups |
 //! | [`generic`] | the study any user's periodic system goes through |
 
 pub mod brockett;

@@ -81,10 +81,11 @@ pub fn linearization() -> Result<Vec<Evidence>, Error> {
             "the structure the text argues from",
             pattern_same,
         )
-        .require(
+        .below(
             "f_z/κ equals f₀ (to 1e-6)",
             "the one entry (5.38) gets right",
-            ((j[(2, 2)] - f0) / f0).abs() < 1e-6,
+            ((j[(2, 2)] - f0) / f0).abs(),
+            1e-6,
         );
     // (5.42): w = B v (order ν = (ρ_l, κ_l, γ_l, ρ_r, κ_r, γ_r)); B† = Bᵀ(BBᵀ)⁻¹, not (BᵀB)⁻¹Bᵀ.
     let sa = crate::mfi::sawtooth::sinc(a0 / 4.0);
@@ -111,7 +112,7 @@ pub fn linearization() -> Result<Vec<Evidence>, Error> {
     )
     .figure("rank of BᵀB", btb_rank as f64)
     .figure_with_floor("max |BB† − I|", bbd, 1e-15)
-    .require("BB† = I to 1e-14", "round-off", bbd <= 1e-14)
+    .at_most("BB† = I to 1e-14", "round-off", bbd, 1e-14)
     .require("BᵀB is singular (rank 5)", "an erratum must be seen", btb_rank == 5)
     .erratum("E12");
     // (5.43)–(5.44): v = v₀ + B†w gives w̄ = w̄(v₀) + (f₀w₁, 0, f₀w₂, τ₀w₃, τ₀w₄, τ₀w₅) + O(|w|²)
@@ -182,11 +183,9 @@ pub fn linearization() -> Result<Vec<Evidence>, Error> {
     )?
     .figure("fitted order with the printed B", fit_p.order)
     .figure("error with the printed B, |w| = 0.1", rp[0])
-    .require(
+    .within(
         "printed B: |order − 1| ≤ 0.1",
-        "the printed coefficients (sinc(A₀/4), signs) miss the linear term: an erratum must be seen (E12)",
-        (fit_p.order - 1.0).abs() <= 0.1,
-    )
+        "the printed coefficients (sinc(A₀/4), signs) miss the linear term: an erratum must be seen (E12)", fit_p.order, 1.0, 0.1)
     .erratum("E12")
     .reading("5 seeded random unit directions in w, |w| from 0.1 down by halves; f₀ = 32AA₀²/T², τ₀ = 32ARr̂₂A₀³/T² as (5.41) defines them");
     Ok(vec![e, e2, e3])
@@ -242,10 +241,12 @@ pub fn mean_wrench() -> Result<Vec<Evidence>, Error> {
     }
     let printed_wrong = dev_printed.iter().filter(|d| **d > 1e-3).count();
     let out = vec![
-        e.require(
+        e.within(
             "f̄(v₀) = mg ẑ to 1e-12",
             "A₀ chosen by f₀ = 32AA₀²/T² (5.41)",
-            (w0[2] / f0 - 1.0).abs() <= 1e-12,
+            w0[2] / f0,
+            1.0,
+            1e-12,
         )
         .require(
             "derived closed form = quadrature to 1e-12",

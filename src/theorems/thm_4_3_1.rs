@@ -49,10 +49,11 @@ pub fn ex_4_3_1_checks() -> Result<Vec<Evidence>, Error> {
             "the averaged closed loop of (4.16) with (4.18) is (1 − x)² − 1",
         )
         .figure_with_floor("max |f̄_quadrature − ((1−x)² − 1)|", worst, 1e-13)
-        .require(
+        .at_most(
             "agreement to 1e-12",
             "64-node trapezoid exact for cos²; round-off",
-            worst <= 1e-12,
+            worst,
+            1e-12,
         )
         .reading("u̇ = ∂g/∂t at frozen v"),
     );
@@ -119,9 +120,9 @@ pub fn ex_4_3_2_checks() -> Result<Vec<Evidence>, Error> {
         .figure_with_floor("max |f_gh(x, t) − ((1−x)² − 1)|", worst_t, 1e-12)
         .figure_with_floor("max sup|x_T| (orbit from x0 = 0.3)", worst_amp, 1e-10)
         .figure("max Floquet multiplier modulus", worst_rho)
-        .require("the field is t-independent to 1e-12", "round-off in 32v²/T²", worst_t <= 1e-12)
-        .require("sup|x_T| ≤ 1e-10", "integrator atol 1e-12, shooting tol 1e-10", worst_amp <= 1e-10)
-        .require("|μ| < 1", "Theorem 4.3.1: exponentially stable", worst_rho < 1.0)
+        .at_most("the field is t-independent to 1e-12", "round-off in 32v²/T²", worst_t, 1e-12)
+        .at_most("sup|x_T| ≤ 1e-10", "integrator atol 1e-12, shooting tol 1e-10", worst_amp, 1e-10)
+        .below("|μ| < 1", "Theorem 4.3.1: exponentially stable", worst_rho, 1.0)
         .reading("u̇ = ±4v/T on the two half-periods"),
     ])
 }
@@ -142,10 +143,11 @@ pub fn ex_4_3_3_checks() -> Result<Vec<Evidence>, Error> {
             "with (v₁, v₂) = φ⁻¹(−x, −y) the averaged PWM loop is x̄' = −x̄, ȳ' = −ȳ (4.24)–(4.25)",
         )
         .figure_with_floor("max |f̄_quadrature + x|", worst, 1e-12)
-        .require(
+        .at_most(
             "agreement to 1e-10",
             "Gauss–Legendre exact on the constant pieces; Newton-polished cubic roots",
-            worst <= 1e-10,
+            worst,
+            1e-10,
         )
         .reading("φ⁻¹ picks, of up to three real roots, the one with the smallest max(|v₁|, |v₂|)"),
     );

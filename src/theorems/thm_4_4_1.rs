@@ -61,10 +61,11 @@ pub fn records() -> Result<Vec<Evidence>, Error> {
         &fit,
     )
     .figure("max Re λ of the Jacobian at (x*, y*)", worst_re)
-    .require(
+    .below(
         "Re λ < 0 at every ε",
         "Theorem 4.4.1: locally exponentially stable",
-        worst_re < 0.0,
+        worst_re,
+        0.0,
     );
     let e = require_order(e, &fit, 1.0, sweep.span(), "Theorem 4.4.1: (x*, y*) = O(ε)");
     let z = Evidence::new(
@@ -74,12 +75,13 @@ pub fn records() -> Result<Vec<Evidence>, Error> {
     .reading("x' = −x + y + x², εy' = −y + ε(xy + y²); Newton started at (0.05, 0.05)")
     .figure_with_floor("max ‖(x*, y*)‖", zero_size, 1e-12)
     .figure("max Re λ of the Jacobian", zero_re)
-    .require(
+    .at_most(
         "‖(x*, y*)‖ ≤ 1e-12",
         "Newton tolerance 1e-14 on a unit-scale Jacobian",
-        zero_size <= 1e-12,
+        zero_size,
+        1e-12,
     )
-    .require("Re λ < 0", "Theorem 4.4.1", zero_re < 0.0);
+    .below("Re λ < 0", "Theorem 4.4.1", zero_re, 0.0);
     Ok(vec![e, z])
 }
 

@@ -30,7 +30,7 @@ pub fn trim() -> Result<Evidence, Error> {
             .figure("f₀/mg at 1 m/s", trim.thrust / m.f0())
             .figure("‖v_trim‖∞ at 1 m/s", trim.v.amax())
             .figure_with_floor("|R(Θ₀)f₀ẑ − (cv* + mgẑ)|/mg", balance, 1e-14)
-            .require("balance to 1e-14 mg", "round-off", balance <= 1e-14)
+            .at_most("balance to 1e-14 mg", "round-off", balance, 1e-14)
             .require("5 m/s is a typed error (infeasible trim)", "issue #4: bad input gets a typed error", infeasible),
     )
 }
@@ -61,9 +61,9 @@ pub fn linearization() -> Result<Evidence, Error> {
         .figure("|f_y|/m (trim; the lateral row), m/s²", fy.abs())
         .figure_with_floor("max |B_Θ̈ − (I N₂)⁻¹W_τ| (relative)", dev_in, 1e-6)
         .figure("max |B_Θ̈ − (N₂ I)⁻¹W_τ| (relative)", dev_ni)
-        .require("N₁ holds up to the lateral force: |A_vΘ − N₁| ≤ 2|f_y|/m + 1e-6", "N₁ assumes f = f₀ẑ exactly", dev_n1 <= 2.0 * fy.abs() + 1e-6)
-        .require("(I N₂)⁻¹W_τ to 1e-6", "central differences, h = 1e-7", dev_in <= 1e-6)
-        .require("(N₂ I)⁻¹W_τ as printed misses by > 1 %", "an erratum must be seen (I_x ≠ I_z)", dev_ni > 1e-2)
+        .at_most("N₁ holds up to the lateral force: |A_vΘ − N₁| ≤ 2|f_y|/m + 1e-6", "N₁ assumes f = f₀ẑ exactly", dev_n1, 2.0 * fy.abs() + 1e-6)
+        .at_most("(I N₂)⁻¹W_τ to 1e-6", "central differences, h = 1e-7", dev_in, 1e-6)
+        .above("(N₂ I)⁻¹W_τ as printed misses by > 1 %", "an erratum must be seen (I_x ≠ I_z)", dev_ni, 1e-2)
         .erratum("E11"),
     )
 }

@@ -71,9 +71,9 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
         .figure("wingbeat 2πf / bandwidth", wingbeat / design.bandwidth())
         .figure("max ‖v‖∞ on the exact closed loop (3 starts, 2 s)", vmax)
         .figure("max |K_h| entry", design.k.amax())
-        .require("residual ≤ 1e-12", "sign function + Newton–Kleinman (tests/lqr.rs)", design.lqr.relative_residual <= 1e-12)
-        .require("wingbeat ≥ 10 × bandwidth", "§4.5 rule of thumb 3–5×, with margin", wingbeat >= 10.0 * design.bandwidth())
-        .require("‖v‖∞ ≤ 1 throughout", "§5.2: v limited to the unit box", vmax <= 1.0)
+        .at_most("residual ≤ 1e-12", "sign function + Newton–Kleinman (tests/lqr.rs)", design.lqr.relative_residual, 1e-12)
+        .at_least("wingbeat ≥ 10 × bandwidth", "§4.5 rule of thumb 3–5×, with margin", wingbeat, 10.0 * design.bandwidth())
+        .at_most("‖v‖∞ ≤ 1 throughout", "§5.2: v limited to the unit box", vmax, 1.0)
         .reading("Bryson weights: 1 cm, 0.1 m/s, 20°, 10 rad/s, |v| ≤ 0.5; v = −K_h x updated continuously"),
     );
     // The periodic orbit near hover.
@@ -101,20 +101,23 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
     .figure("max |p| after 2 s over the starts, m", final_err)
     .figure("max |p − p̄_averaged| over the first 0.4 s, m", dist);
     e = e
-        .require(
+        .below(
             "every Floquet multiplier |μ| < 1",
             "Theorem 4.3.1",
-            orbit.spectral_radius() < 1.0,
+            orbit.spectral_radius(),
+            1.0,
         )
-        .require(
+        .below(
             "pitch ripple < 1°",
             "§5.2, Figure 5.5",
-            orbit.ripple(7).to_degrees() < 1.0,
+            orbit.ripple(7).to_degrees(),
+            1.0,
         )
-        .require(
+        .at_most(
             "one orbit from all starts (to 2·tol·(1 + ‖x‖∞)/(1 − ρ))",
             "uniqueness: a fixed point with residual r of a map contracting by ρ is within r/(1 − ρ) of the true one; shooting tol 1e-7",
-            spread <= 2.0 * sh.tol * (1.0 + orbit.x0.amax()) / (1.0 - orbit.spectral_radius()),
+            spread,
+            2.0 * sh.tol * (1.0 + orbit.x0.amax()) / (1.0 - orbit.spectral_radius()),
         )
         .require(
             "orbit within 1 mm and 1° of hover on average",
@@ -177,8 +180,8 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
         .figure("max Floquet multiplier modulus over the sweep", rho)
         .figure("50 Hz: sup‖x_T‖ over the fitted O(T) line", o50.amplitude() / line50)
         .figure("50 Hz: peak unclipped ‖v‖∞ on the orbit", sat50)
-        .require("|fitted order of sup‖x_T‖ − 1| ≤ 0.1", "Theorem 4.3.1: ‖x_T‖ ≤ kT", (f_sup.order - 1.0).abs() <= 0.1)
-        .require("rms log residual ≤ 0.05", "a clean power law", f_sup.rms_log_residual <= 0.05)
-        .require("|μ| < 1 at every frequency", "exponentially stable orbit", rho < 1.0)
+        .within("|fitted order of sup‖x_T‖ − 1| ≤ 0.1", "Theorem 4.3.1: ‖x_T‖ ≤ kT", f_sup.order, 1.0, 0.1)
+        .at_most("rms log residual ≤ 0.05", "a clean power law", f_sup.rms_log_residual, 0.05)
+        .below("|μ| < 1 at every frequency", "exponentially stable orbit", rho, 1.0)
         .reading("span 10 in T; at 50 Hz the orbit saturates the command and leaves the O(T) line (figures), and below 41 Hz the orbit is lost (sec-4.5/breaking-ratio); map refitted and K_h redesigned per frequency"))
 }

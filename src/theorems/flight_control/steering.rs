@@ -46,10 +46,10 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
     .figure("mean position offset on the orbit, m", Vector3::new(mean[0], mean[1], mean[2]).norm())
     .figure("max |μ|", orbit.spectral_radius())
     .figure("max ‖v‖∞ during the turn", vmax)
-    .require("heading within 1° of 45°", "the yaw mode of (5.21) is stabilized", (mean[8] - target).abs().to_degrees() < 1.0)
-    .require("|μ| < 1", "Theorem 4.3.1", orbit.spectral_radius() < 1.0)
-    .require("‖v‖∞ ≤ 1 during the turn", "§5.2", vmax <= 1.0)
-    .require("position held within 1 mm", "hover about the start point", Vector3::new(mean[0], mean[1], mean[2]).norm() < 1e-3))
+    .below("heading within 1° of 45°", "the yaw mode of (5.21) is stabilized", (mean[8] - target).abs().to_degrees(), 1.0)
+    .below("|μ| < 1", "Theorem 4.3.1", orbit.spectral_radius(), 1.0)
+    .at_most("‖v‖∞ ≤ 1 during the turn", "§5.2", vmax, 1.0)
+    .below("position held within 1 mm", "hover about the start point", Vector3::new(mean[0], mean[1], mean[2]).norm(), 1e-3))
 }
 
 /// The banked turn (§5.2): trim, LQR about it in the heading frame, the exact loop.
@@ -93,7 +93,7 @@ pub fn banked_turn() -> Result<Evidence, Error> {
     .figure("‖v_trim‖∞", trim.v.amax())
     .figure("max |dz/dt|, trim (averaged)", residual)
     .figure("|f_y(v_trim)|/m, m/s²", fy)
-    .require("the trim balances up to the lateral force: max |dz/dt| ≤ |f_y|/m + 1e-9", "derived trim (module docs of mfi::turn); f_y is not controllable (5.18)", residual <= fy + 1e-9)
+    .at_most("the trim balances up to the lateral force: max |dz/dt| ≤ |f_y|/m + 1e-9", "derived trim (module docs of mfi::turn); f_y is not controllable (5.18)", residual, fy + 1e-9)
     .figure("closed-loop bandwidth (averaged), rad/s", lqr.closed_loop.iter().map(|l| l.norm()).fold(0.0, f64::max))
     .figure("max |μ|", orbit.spectral_radius())
     .figure("mean bank on the orbit, deg", mean[3].to_degrees())
@@ -103,7 +103,7 @@ pub fn banked_turn() -> Result<Evidence, Error> {
     .figure("turn radius commanded, m", trim.radius())
     .figure("mean vertical speed, m/s", mean[2])
     .figure("peak unclipped ‖v‖∞", peak)
-    .require("|μ| < 1", "Theorem 4.3.1 about the turn trim (T-periodic in the heading frame)", orbit.spectral_radius() < 1.0)
+    .below("|μ| < 1", "Theorem 4.3.1 about the turn trim (T-periodic in the heading frame)", orbit.spectral_radius(), 1.0)
     .require(
         "banks into the turn: mean bank within 50 % of the trim's, same sign",
         "the trim's bank carries the centripetal force; tolerance measured, like eq-5.26/cruise",

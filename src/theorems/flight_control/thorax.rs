@@ -182,21 +182,18 @@ pub fn thorax_held_v() -> Result<Evidence, Error> {
     .figure("held v: max |μ| with actuators (wingbeat map)", ra)
     .figure("continuous v: max |μ| actuator-free", cont_free_orbit.spectral_radius())
     .require("held v: both orbits stable", "multipliers of the wingbeat map inside the unit circle", rf < 1.0 && ra < 1.0)
-    .require(
+    .within(
         "the two readings of v agree in stability: |μ| within 0.01",
-        "DESIGN: the readings differ in the orbit's offset, not its stability; 0.01 is a quarter of σT = 0.044 (σ the decay rate), the scale of an O(T) change in |μ| = e^{−σT}",
-        (rf - cont_free_orbit.spectral_radius()).abs() <= 0.01,
-    )
+        "DESIGN: the readings differ in the orbit's offset, not its stability; 0.01 is a quarter of σT = 0.044 (σ the decay rate), the scale of an O(T) change in |μ| = e^{−σT}", rf, cont_free_orbit.spectral_radius(), 0.01)
     .figure("held v: bound on the offsets' difference, m", held_bound)
-    .require(
+    .within(
         "held v: the offsets agree within the fixed points' error bound",
-        "on the held orbit the actuators sit on the steady state of the same v, so the orbits coincide; each fixed point is within tol(1 + ‖s‖∞)/(1 − ρ) of the true one (contraction)",
-        (held_act - held_free).abs() <= held_bound,
-    )
-    .require(
+        "on the held orbit the actuators sit on the steady state of the same v, so the orbits coincide; each fixed point is within tol(1 + ‖s‖∞)/(1 − ρ) of the true one (contraction)", held_act, held_free, held_bound)
+    .above(
         "continuous v separates them by > 1 cm",
         "the effect explained (2.6 cm measured, 1 cm a third of it): fails if the ripple mechanism goes away",
-        (ca - cf).abs() > 1e-2,
+        (ca - cf).abs(),
+        1e-2,
     )
     .reading("v computed from the body state at the start of each wingbeat and held; actuators start on the steady state; fixed points of the wingbeat map by Newton (tol 1e-7 = 10 × rtol)"))
 }

@@ -51,8 +51,8 @@ pub fn mean_wrench_convergence() -> Result<Evidence, Error> {
     .figure_with_floor("max relative change 48 → 96 nodes per period (20 random v)", change, 1e-10)
     .figure_with_floor("max relative change when the period starts at phase 0.37", shift, 1e-10)
     .figure("trapezoid 256 → 512 nodes, no splitting (relative)", trap_change)
-    .require("refinement changes < 1e-10", "issue #3", change < 1e-10)
-    .require("start-phase invariance < 1e-10", "the integrand is periodic", shift < 1e-10))
+    .below("refinement changes < 1e-10", "issue #3", change, 1e-10)
+    .below("start-phase invariance < 1e-10", "the integrand is periodic", shift, 1e-10))
 }
 
 /// §1.2: the accelerations the map can command within the unit box (all 64 vertices).

@@ -52,10 +52,10 @@ pub fn open_loop() -> Result<Evidence, Error> {
     .figure("exact: distance from the start after 15 wingbeats, m", drift)
     .figure_with_floor("averaged: max |state|", avg_drift, 1e-12)
     .figure("exact: max instantaneous |acceleration|/g", max_acc / m.gravity)
-    .require("the averaged state stays at 0 to 1e-9", "hover is an equilibrium of (5.6) at v = 0", avg_drift <= 1e-9)
+    .at_most("the averaged state stays at 0 to 1e-9", "hover is an equilibrium of (5.6) at v = 0", avg_drift, 1e-9)
     .require("the exact state moves by > 1e-6 m", "the wing forces are periodic, not constant", drift > 1e-6 && ripple_z > 0.0)
     .figure("averaged z̈/g with the printed gravity f_g = Rᵀ(0, 0, +mg)", printed_gravity)
-    .require("the printed gravity sign cannot hover (z̈ = 2g)", "an erratum must be seen (E8)", (printed_gravity - 2.0).abs() < 1e-9)
+    .below("the printed gravity sign cannot hover (z̈ = 2g)", "an erratum must be seen (E8)", (printed_gravity - 2.0).abs(), 1e-9)
     .erratum("E8")
     .reading("instantaneous wing forces include the body's velocity (3.10); body at rest, level, at t = 0"))
 }
@@ -122,15 +122,17 @@ pub fn integrator_plateau() -> Result<Evidence, Error> {
             .figure(format!("relative error, rtol 1e-8 ({name})"), err_used);
     }
     Ok(e
-        .require(
+        .below(
             "100× looser tolerance costs < 10× in error",
             "a smooth problem's global error scales with the tolerance (~100×); less means the kinks, not the tolerance, set the error",
-            worst_ratio < 10.0,
+            worst_ratio,
+            10.0,
         )
-        .require(
+        .at_most(
             "relative error ≤ 1e-5 per wingbeat at rtol 1e-8",
             "far below the O(T) effects measured (ripples ~1e-2 of the state)",
-            worst_used <= 1e-5,
+            worst_used,
+            1e-5,
         )
         .reading("error in the sup norm of the state after one wingbeat, relative to the state's largest component; reference Dop853 at rtol 1e-13, atol 1e-16"))
 }

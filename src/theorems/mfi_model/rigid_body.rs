@@ -40,8 +40,8 @@ pub fn euler_kinematics() -> Result<Vec<Evidence>, Error> {
         Evidence::new("eq-5.2/W", "ω^b = W(Θ)Θ̇ with W = [[1,0,−s_θ],[0,c_φ,s_φc_θ],[0,−s_φ,c_φc_θ]]; the printed W has ψ for φ")
             .figure_with_floor("max |WΘ̇ − vee(RᵀṘ)| (corrected)", dev_w, 1e-8)
             .figure("max |WΘ̇ − vee(RᵀṘ)| (printed)", dev_printed)
-            .require("corrected W matches finite differences to 1e-8", "central differences, h = 1e-6: error h² ≈ 1e-12 plus round-off ε/h ≈ 1e-10", dev_w <= 1e-8)
-            .require("printed W misses by > 1e-3", "an erratum must be seen", dev_printed > 1e-3)
+            .at_most("corrected W matches finite differences to 1e-8", "central differences, h = 1e-6: error h² ≈ 1e-12 plus round-off ε/h ≈ 1e-10", dev_w, 1e-8)
+            .above("printed W misses by > 1e-3", "an erratum must be seen", dev_printed, 1e-3)
             .erratum("E6"),
     ])
 }
@@ -91,6 +91,6 @@ pub fn newton_euler() -> Result<Evidence, Error> {
     )
     .figure_with_floor("max residual of (3.13), units f₀ and τ₀", worst, 1e-12)
     .figure_with_floor("max |Ẇ − finite difference of W|", wdot_dev, 1e-8)
-    .require("residual ≤ 1e-9", "round-off of a 3×3 solve on ill-scaled inertia (1e-9 kg·m²)", worst <= 1e-9)
-    .require("Ẇ matches central differences to 1e-8", "h = 1e-6: truncation h² plus round-off ε/h", wdot_dev <= 1e-8))
+    .at_most("residual ≤ 1e-9", "round-off of a 3×3 solve on ill-scaled inertia (1e-9 kg·m²)", worst, 1e-9)
+    .at_most("Ẇ matches central differences to 1e-8", "h = 1e-6: truncation h² plus round-off ε/h", wdot_dev, 1e-8))
 }

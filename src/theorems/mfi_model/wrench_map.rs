@@ -45,10 +45,11 @@ pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
                 "Figure 5.3: 'quite accurate' in the unit box",
                 controlled_ok,
             )
-            .require(
+            .below(
                 "w̄(0) = mg ẑ to 1e-9",
                 "wing area balanced (Morphology::balanced)",
-                (w0[2] / m.f0() - 1.0).abs() < 1e-9,
+                (w0[2] / m.f0() - 1.0).abs(),
+                1e-9,
             ),
     );
     // Entry by entry against (5.17).
@@ -131,10 +132,11 @@ pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
                 "rank 5 at the 1 % level",
                 s[4] / s[0] >= 0.1 && s[5] / s[0] <= 0.01,
             )
-            .require(
+            .at_most(
                 "WT = E on the five controlled rows to 1e-10",
                 "pseudoinverse of a well-conditioned 5×6 block",
-                res <= 1e-10,
+                res,
+                1e-10,
             ),
     );
     Ok(out)

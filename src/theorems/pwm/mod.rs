@@ -2,132 +2,19 @@
 //! three ways, the empirical map (5.52) with the scatter of Figure 5.9, and hover with
 //! PWM inputs (5.53) on the exact model with actuator dynamics.
 
+mod steady_state;
+
 use super::registry::{Check, Run};
 use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::mfi::control::{HoverWeights, design_hover};
 use crate::mfi::map::SEED;
-use crate::mfi::pwm::{PwmHover, PwmInsect, PwmParams, fit_pwm_map, jacobian_at_v0, printed_map};
-use crate::model::from_fn::PeriodicFn;
+use crate::mfi::pwm::{PwmHover, PwmInsect, fit_pwm_map, jacobian_at_v0, printed_map};
 use crate::numerics::integrate::IntegratorOptions;
 use crate::numerics::linalg::eigenvalues;
 use crate::numerics::newton::fixed_point;
-use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
-use crate::theorems::generic::order_evidence;
 use nalgebra::{SMatrix, SVector};
-
-/// A PWM waveform off the nominal one, to test the series where it has every harmonic.
-const TEST: PwmParams = PwmParams {
-    duty: 0.4,
-    amplitude: 0.1,
-    offset: 0.05,
-};
-
-/// The steady state of (5.45) under (5.48): closed form, shooting, Fourier series.
-pub fn steady_state() -> Result<Vec<Evidence>, Error> {
-    let ins = PwmInsect::blowfly()?;
-    let p = TEST;
-    let ss = ins.steady_state(&p)?;
-    let t = ins.period();
-    // Shooting on the actuator alone, switching at dT.
-    let act = ins.actuator;
-    let field = PeriodicFn::new(t, move |tt: f64, x: &SVector<f64, 2>| {
-        let (a, b) = act.rhs(x[0], x[1], ins.voltage(&p, tt));
-        SVector::<f64, 2>::new(a, b)
-    })?
-    .with_breakpoints(&[p.duty])?;
-    let orbit = find_periodic_orbit(&field, &SVector::zeros(), &ShootingOptions::default())?;
-    let scale = ss.x0.abs();
-    let shoot_dev = ((orbit.x0 - ss.x0).component_div(&scale)).amax();
-    // The series against the closed form on 1000 points.
-    let ns = [5.0, 10.0, 20.0, 40.0, 80.0, 160.0, 320.0];
-    // 1000 points plus the switches, where ḣ has its corners.
-    let mut grid: Vec<f64> = (0..1000).map(|k| k as f64 / 1000.0 * t).collect();
-    grid.extend([0.0, p.duty * t]);
-    let (mut eh, mut ed, mut within) = (Vec::new(), Vec::new(), true);
-    for n in ns {
-        let n = n as usize;
-        let (mut a, mut b) = (0.0f64, 0.0f64);
-        // The error peaks within ~T/(7N) of a switch: sample ±2T/N around each at T/(64N).
-        let mut local = grid.clone();
-        for c in [0.0, p.duty * t] {
-            local.extend((-128..=128).map(|j| c + j as f64 * t / (64.0 * n as f64)));
-        }
-        for &tt in &local {
-            let d = ss.at(tt) - ins.fourier(&p, n, tt, false);
-            a = a.max(d[0].abs());
-            b = b.max(d[1].abs());
-        }
-        let (bh, bd) = ins.fourier_tail_bounds(&p, n);
-        within &= a <= bh && b <= bd;
-        eh.push(a);
-        ed.push(b);
-    }
-    let printed = |n: usize| {
-        grid.iter()
-            .map(|&tt| (ss.at(tt)[1] - ins.fourier(&p, n, tt, true)[1]).abs())
-            .fold(0.0, f64::max)
-    };
-    let (printed_dev, printed_40) = (printed(320), printed(40));
-    let peak_rate = grid
-        .iter()
-        .map(|&tt| ss.at(tt)[1].abs())
-        .fold(0.0, f64::max);
-    // (5.45) as printed drives φ̈ with K·V: its DC gain is K/ω₀², (5.46)'s is K.
-    let dc_printed = act.gain / act.omega0.powi(2);
-    let dc_transfer = act.transfer(0.0).re;
-    let e = Evidence::new(
-        "table-5.1/steady-state",
-        "the periodic stroke under the PWM voltage (5.48): closed form (piecewise exponentials), shooting and the Fourier series of Table 5.1/(5.51) agree; the series converges as N⁻² for h and N⁻¹ for ḣ",
-    )
-    .figure("duty d, ν, δ of the test waveform", p.duty)
-    .figure("closed form vs shooting, max relative deviation", shoot_dev)
-    .figure("max Floquet multiplier of the actuator alone", orbit.spectral_radius())
-    .figure("printed ḣ column (ω₀ for nω₀), N = 320: max |ḣ error| / max |ḣ|", printed_dev / peak_rate)
-    .figure("DC gain of (5.45) as printed, rad/V", dc_printed)
-    .figure("DC gain of F(s) (5.46) and Table 5.1, rad/V", dc_transfer)
-    .require("closed form = shooting to 1e-8", "shooting tol 1e-10, integrator rtol 1e-10", shoot_dev <= 1e-8)
-    .require(
-        "series error within the tail bound for every N",
-        "|aₙ||F(jnω₀)| ≤ 4V_aK/(πn(n² − 1)), summed exactly",
-        within,
-    )
-    .require(
-        "printed ḣ: error above the tail bound and not shrinking from N = 40 to 320",
-        "a truncation error falls 8× over that range: an erratum must be seen (E13)",
-        printed_dev > ins.fourier_tail_bounds(&p, 320).1 && printed_dev > 0.5 * printed_40,
-    )
-    .require(
-        "DC gains differ by ω₀²",
-        "(5.45) vs (5.46): an erratum must be seen (E13)",
-        (dc_transfer / dc_printed - act.omega0.powi(2)).abs() <= 1e-6 * act.omega0.powi(2),
-    );
-    let main = e.erratum("E13").reading(
-        "(5.45) read with Kω₀²V (the transfer function (5.46) and Table 5.1 agree on DC gain K); aₙ = 4V_a sin(πdn)/(πn) is a signed amplitude; K = 1 rad/V, V₀ sets a 120° stroke",
-    );
-    let series = |id: &str, claim: &str, what: &str, vals: &[f64], p: f64, src: &str| {
-        order_evidence(Evidence::new(id, claim), "N", what, &ns, vals, p, src)
-    };
-    Ok(vec![
-        main,
-        series(
-            "table-5.1/series-order-h",
-            "the series (5.51) for h converges as N⁻² (coefficients fall as n⁻³)",
-            "sup|h − h_N|",
-            &eh,
-            -2.0,
-            "coefficients ~ n⁻³: tail ~ N⁻²",
-        )?,
-        series(
-            "table-5.1/series-order-hdot",
-            "the corrected series for ḣ converges as N⁻¹ (coefficients fall as n⁻²)",
-            "sup|ḣ − ḣ_N|",
-            &ed,
-            -1.0,
-            "coefficients ~ n⁻²: tail ~ N⁻¹",
-        )?,
-    ])
-}
+pub use steady_state::steady_state;
 
 /// The mean wrench over the steady state: refining the rule.
 pub fn mean_wrench_convergence() -> Result<Evidence, Error> {
@@ -144,7 +31,7 @@ pub fn mean_wrench_convergence() -> Result<Evidence, Error> {
     )
     .figure_with_floor("12 vs 48 nodes, max |Δ| in f₀, τ₀", d12, 1e-12)
     .figure_with_floor("16 vs 48 nodes, max |Δ| in f₀, τ₀", d16, 1e-12)
-    .require("16 vs 48 ≤ 1e-10", "issue #3's quadrature standard (1e-10 relative)", d16 <= 1e-10)
+    .at_most("16 vs 48 ≤ 1e-10", "issue #3's quadrature standard (1e-10 relative)", d16, 1e-10)
     .figure("balanced force constant A, N·s²", ins.force_constant)
     .figure("implied wing area (C = 3.5), mm²", ins.implied_wing_area() * 1e6)
     .figure("V₀ for a 120° stroke (K = 1 rad/V), V", ins.voltage)
@@ -221,11 +108,12 @@ pub fn map() -> Result<Evidence, Error> {
             "(5.52): zeros are 'much smaller than the largest entries in the same row'; 20 % and 5 % are this reading of 'much', not the thesis's numbers (the figures show the margins)",
             pattern,
         )
-        .require("f_z/ν = f₀ per wing to 1e-6", "f_z ∝ (1 + ν)² per wing: ∂/∂ν = 2·f₀/2 (derived)", fz_exact <= 1e-6)
-        .require(
+        .at_most("f_z/ν = f₀ per wing to 1e-6", "f_z ∝ (1 + ν)² per wing: ∂/∂ν = 2·f₀/2 (derived)", fz_exact, 1e-6)
+        .at_most(
             "|f_x/d|, |τ_z/d| ≤ 0.2 (sawtooth: 0.81, 1.0)",
             "§5.4.2: 'almost an order of magnitude smaller' than map (5.43) (a ≈ 0.9); 0.2 ≈ a quarter of the sawtooth's entries",
-            authority <= 0.2,
+            authority,
+            0.2,
         )
         .require(
             "some printed entries differ in sign, under either polarity",
@@ -323,9 +211,9 @@ pub fn hover() -> Result<Evidence, Error> {
     .figure("orbit |p|, m", z.fixed_rows::<3>(0).norm())
     .figure("orbit pitch ripple, deg", ripple.to_degrees())
     .figure("max ‖K x‖∞ before the ±0.2 clip", vmax)
-    .require("|μ| < 1", "exponential stability of the orbit (Floquet)", rho < 1.0)
-    .require("fixed point found to 1e-8", "Newton on the wingbeat map: one wingbeat's global error at rtol 1e-10 (~50 steps)", residual <= FIXED_POINT_TOL)
-    .require("bandwidth ≤ actuator rate / 3", "Lemma 4.4.1 and §5.4.2's rule: the slow system 'at least a few times' slower than the fast one (3 read as 'a few')", bw <= act_rate / 3.0)
+    .below("|μ| < 1", "exponential stability of the orbit (Floquet)", rho, 1.0)
+    .at_most("fixed point found to 1e-8", "Newton on the wingbeat map: one wingbeat's global error at rtol 1e-10 (~50 steps)", residual, FIXED_POINT_TOL)
+    .at_most("bandwidth ≤ actuator rate / 3", "Lemma 4.4.1 and §5.4.2's rule: the slow system 'at least a few times' slower than the fast one (3 read as 'a few')", bw, act_rate / 3.0)
     .reading("Bryson weights of the hover design with |v − v₀| ≤ 0.1; actuators start on the steady state of v₀; v computed at t = kT from the body state and held for the wingbeat"))
 }
 

@@ -17,19 +17,18 @@
 //! `(1 − x) sin²(t/T − φ)` but must equal (4.43)'s `(1 − x) sin(t/T − φ)` (erratum E4).
 //! The proof's sign of `p` (4.36) is `p = −(∂h_T/∂x) f`; with it `p̄ = 2(1 − x)y` as printed in (4.44).
 
-use super::generic::order_evidence;
+mod reduced;
+
 use super::registry::{Check, Run};
-use crate::averaging::Trajectory;
 use crate::averaging::two_timescale::steady_state;
 use crate::error::Error;
 use crate::evidence::Evidence;
-use crate::model::catalogue::{Ex441, Ex441SmallEps, Ex441SmallT, Offset442};
-use crate::numerics::compare::{sample_times, sup_distance};
+use crate::model::catalogue::{Ex441, Offset442};
 use crate::numerics::convergence::{Sweep, fit_power_law};
-use crate::numerics::integrate::{IntegratorOptions, Schedule, sample};
 use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
 use crate::numerics::quadrature::PeriodicRule;
 use nalgebra::{SMatrix, Vector1, Vector2};
+pub use reduced::reduced_systems_check;
 use std::f64::consts::PI;
 
 /// `h_T` by shooting on the fast system equals the closed form of Example 4.4.1.
@@ -51,8 +50,8 @@ pub fn steady_state_check() -> Result<Evidence, Error> {
     )
     .figure_with_floor("max |h_T(shooting) − closed form|", dev, 1e-10)
     .figure("Floquet multiplier of the fast system", orbit.spectral_radius())
-    .require("agreement to 1e-8", "integrator rtol 1e-10 over 256 samples", dev <= 1e-8)
-    .require("unique and stable: |μ| < 1", "A_z = −1 Hurwitz", orbit.spectral_radius() < 1.0))
+    .at_most("agreement to 1e-8", "integrator rtol 1e-10 over 256 samples", dev, 1e-8)
+    .below("unique and stable: |μ| < 1", "A_z = −1 Hurwitz", orbit.spectral_radius(), 1.0))
 }
 
 /// The averaged field and `p̄` of (4.44), by quadrature of the definitions in Theorem 4.4.2.
@@ -79,7 +78,7 @@ pub fn averaged_field_check() -> Result<Evidence, Error> {
         "f̄(x, y) = (1 − x)² + 2y² − 1 and p̄(x, y) = 2(1 − x)y, with p = −(∂h_T/∂x) f (the sign of (4.36))",
     )
     .figure_with_floor("max |quadrature − printed (4.44)|", worst, 1e-13)
-    .require("agreement to 1e-12", "64-node trapezoid exact for trigonometric polynomials of degree 3", worst <= 1e-12))
+    .at_most("agreement to 1e-12", "64-node trapezoid exact for trigonometric polynomials of degree 3", worst, 1e-12))
 }
 
 /// Lemma 4.4.1 on (4.42): `p̄(0, 0) = 0`, so `‖x_T‖ ≤ kT` and `‖z_T − h_T(l(0), t)‖ ≤ kT`
@@ -128,173 +127,20 @@ pub fn orbit_check() -> Result<Evidence, Error> {
             "Lemma 4.4.1 with p̄(0,0) = 0",
             fits_ok,
         )
-        .require(
+        .below(
             "sup|x_T|/T varies by less than 2× over ε ∈ {0.01, 0.05, 0.2}",
             "k independent of ε",
-            kmax / kmin < 2.0,
+            kmax / kmin,
+            2.0,
         )
-        .require(
+        .at_most(
             "sup|z_T − h_T|/T ≤ 1",
             "Lemma 4.4.1, second bound (measured constant ≈ 1/3)",
-            zk <= 1.0,
+            zk,
+            1.0,
         )
-        .require("|μ| < 1", "locally exponentially stable", rho < 1.0)
+        .below("|μ| < 1", "locally exponentially stable", rho, 1.0)
         .reading("period 2πT"))
-}
-
-fn reduced_errors(eps: f64, t: f64, o: &IntegratorOptions) -> Result<[f64; 3], Error> {
-    let f = Ex441::new(eps, t)?;
-    let x0 = 0.5;
-    let horizon = 4.0;
-    let times = sample_times(horizon, 2.0 * PI * t, 32, 2000);
-    let xs = sample(
-        &f,
-        &Schedule::of(&f)?,
-        0.0,
-        &Vector2::new(x0, 0.0),
-        &times,
-        o,
-    )?;
-    let x43 = sample(
-        &Ex441SmallEps(f),
-        &Schedule::none(),
-        0.0,
-        &Vector1::new(x0),
-        &times,
-        o,
-    )?;
-    // (4.44) starts off the slow manifold like the exact system: y(0) = z(0) − h_T(l(x0), 0).
-    let y0 = -f.slow_manifold(x0, 0.0);
-    let h44 = Trajectory::smooth(
-        &Ex441SmallT(f),
-        0.0,
-        &Vector2::new(x0, y0),
-        horizon,
-        20_000,
-        o,
-    )?;
-    let e43 = sup_distance(&times, &xs, &x43, |a, b| (a[0] - b[0]).abs()).0;
-    let e44 = times
-        .iter()
-        .zip(&xs)
-        .map(|(s, a)| (a[0] - h44.at(*s)[0]).abs())
-        .fold(0.0, f64::max);
-    // (4.45): x' = x² − 2x, x(t) = 2x0 e^{−2t} / (2 − x0 + x0 e^{−2t}).
-    let e45 = times
-        .iter()
-        .zip(&xs)
-        .map(|(s, a)| {
-            let q = (-2.0 * s).exp();
-            (a[0] - 2.0 * x0 * q / (2.0 - x0 + x0 * q)).abs()
-        })
-        .fold(0.0, f64::max);
-    Ok([e43, e44, e45])
-}
-
-/// The exact system (4.42) against (4.43), (4.44), (4.45) over a grid of (ε, T).
-pub fn reduced_systems_check() -> Result<Vec<Evidence>, Error> {
-    let o = IntegratorOptions::default();
-    let mut out = Vec::new();
-    // (4.43): error O(ε) at small fixed T.
-    let eps_sweep = Sweep::geometric(0.0025, 2.0, 7)?;
-    let t_fixed = 0.0005;
-    let e43: Vec<f64> = eps_sweep
-        .values()
-        .iter()
-        .map(|&e| reduced_errors(e, t_fixed, &o).map(|r| r[0]))
-        .collect::<Result<_, _>>()?;
-    out.push(order_evidence(
-        Evidence::new("ex-4.4.1/small-eps", "x of (4.42) follows (4.43) (z replaced by h_T) within O(ε), T = 0.0005 fixed, on [0, 4]")
-            .reading("x(0) = 0.5, z(0) = 0: the fast state starts off its steady state"),
-        "ε",
-        "sup|x − x₄₃|",
-        eps_sweep.values(),
-        &e43,
-        1.0,
-        "Theorem 4.4.2 (singular perturbation part)",
-    )?);
-    // (4.44): error O(T) at fixed ε.
-    let t_sweep = Sweep::geometric(0.0005, 2.0, 7)?;
-    let eps_fixed = 0.16;
-    let e44: Vec<f64> = t_sweep
-        .values()
-        .iter()
-        .map(|&t| reduced_errors(eps_fixed, t, &o).map(|r| r[1]))
-        .collect::<Result<_, _>>()?;
-    out.push(order_evidence(
-        Evidence::new(
-            "ex-4.4.1/small-T",
-            "x of (4.42) follows the averaged (4.44) within O(T), ε = 0.16 fixed, on [0, 4]",
-        ),
-        "T",
-        "sup|x − x₄₄|",
-        t_sweep.values(),
-        &e44,
-        1.0,
-        "Theorem 4.4.2 (averaging part)",
-    )?);
-    // (4.45): error O(ε + T) along ε = T.
-    let diag = Sweep::geometric(0.0025, 2.0, 7)?;
-    let e45: Vec<f64> = diag
-        .values()
-        .iter()
-        .map(|&s| reduced_errors(s, s, &o).map(|r| r[2]))
-        .collect::<Result<_, _>>()?;
-    out.push(order_evidence(
-        Evidence::new(
-            "ex-4.4.1/both-small",
-            "x of (4.42) follows (4.45) x' = (1 − x)² − 1 within O(ε + T), along ε = T",
-        )
-        .erratum("E4"),
-        "ε=T",
-        "sup|x − x₄₅|",
-        diag.values(),
-        &e45,
-        1.0,
-        "Theorem 4.4.2: k(ε + T)",
-    )?);
-    out.push(grid_check(&o)?);
-    Ok(out)
-}
-
-/// The grid: which reduced system is close where.
-fn grid_check(o: &IntegratorOptions) -> Result<Evidence, Error> {
-    let mut g = Evidence::new(
-        "ex-4.4.1/grid",
-        "over a grid of (ε, T): (4.43) is within O(ε), (4.44) within O(T), (4.45) within k(ε + T)",
-    );
-    let (mut k43, mut k44, mut k45) = (0.0f64, 0.0f64, 0.0f64);
-    for eps in [0.005, 0.02, 0.08] {
-        for t in [0.0025, 0.01, 0.04] {
-            let [a, b, c] = reduced_errors(eps, t, o)?;
-            let tag = format!("ε={eps}, T={t}");
-            g = g
-                .detail(format!("sup|x − x₄₃| at {tag}"), a)
-                .detail(format!("sup|x − x₄₄| at {tag}"), b)
-                .detail(format!("sup|x − x₄₅| at {tag}"), c);
-            k43 = k43.max(a / eps);
-            k44 = k44.max(b / t);
-            k45 = k45.max(c / (eps + t));
-        }
-    }
-    Ok(g.figure("max sup|x − x₄₃|/ε", k43)
-        .figure("max sup|x − x₄₄|/T", k44)
-        .figure("max sup|x − x₄₅|/(ε + T)", k45)
-        .require(
-            "sup|x − x₄₅| ≤ ε + T on the grid",
-            "Theorem 4.4.2, k(ε + T); the theorem gives no k: one k = 1 must serve all 9 points",
-            k45 <= 1.0,
-        )
-        .require(
-            "sup|x − x₄₃| ≤ ε on the grid",
-            "singular-perturbation error O(ε), k = 1",
-            k43 <= 1.0,
-        )
-        .require(
-            "sup|x − x₄₄| ≤ 2T on the grid",
-            "averaging error O(T), k = 2",
-            k44 <= 2.0,
-        ))
 }
 
 /// Theorem 4.4.2 with `p̄(0, 0) ≠ 0`: the orbit's centre moves by `O(ε)`.
@@ -324,20 +170,23 @@ pub fn offset_check() -> Result<Evidence, Error> {
     Ok(e.figure("max |mean x_T − x*| / T²", worst_mean)
         .figure("max sup|x_T| / (ε + T)", worst_k)
         .figure("min x*/ε", min_shift)
-        .require(
+        .at_most(
             "|mean x_T − x*| ≤ T² on the grid",
             "the O(T²) law of thm-4.4.2/offset/second-order (order 1.99, constant 0.47 over T ∈ [0.005, 0.32]), with the constant's margin 2",
-            worst_mean <= 1.0,
+            worst_mean,
+            1.0,
         )
-        .require(
+        .at_most(
             "sup|x_T| ≤ 2(ε + T)",
             "Theorem 4.4.2: k(ε + T) (measured k ≈ 1)",
-            worst_k <= 2.0,
+            worst_k,
+            2.0,
         )
-        .require(
+        .at_least(
             "x*/ε ≥ 0.25 for ε ≤ T/2: the shift is of order ε, not smaller",
             "p̄(0,0) = a²/2 ≠ 0",
-            min_shift >= 0.25,
+            min_shift,
+            0.25,
         ))
 }
 
