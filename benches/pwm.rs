@@ -3,9 +3,8 @@
 //! each wingbeat on the exact 16-state model with actuator dynamics.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use flapping_flight::mfi::control::{HoverWeights, design_hover};
-use flapping_flight::mfi::map::SEED;
-use flapping_flight::mfi::pwm::{PwmHover, PwmInsect, fit_pwm_map};
+use flapping_flight::mfi::pwm::PwmInsect;
+use flapping_flight::mfi::scenario::PwmHoverScenario;
 use flapping_flight::numerics::integrate::IntegratorOptions;
 use nalgebra::SVector;
 use std::hint::black_box;
@@ -16,16 +15,7 @@ fn benches(c: &mut Criterion) {
     c.bench_function("PWM mean wrench (5.36)-(5.37) over the steady state", |b| {
         b.iter(|| ins.mean_wrench(black_box(&v)).unwrap())
     });
-    let fit = fit_pwm_map(&ins, 200, SEED).unwrap();
-    let weights = HoverWeights {
-        input: 0.1,
-        ..HoverWeights::default()
-    };
-    let d = design_hover(&ins.morphology, &fit.w, &weights).unwrap();
-    let lp = PwmHover {
-        insect: ins,
-        k: d.k,
-    };
+    let lp = PwmHoverScenario::blowfly().unwrap().hover_loop();
     let o = IntegratorOptions::default();
     let mut x = SVector::<f64, 12>::zeros();
     x[7] = 0.05;

@@ -108,3 +108,63 @@ fn figure_5_9_writes_the_pwm_scatter_as_csv() {
     assert_eq!(text.lines().count(), 1 + 200 * 6);
     assert!(text.starts_with("sample,component,predicted_fitted,predicted_printed,exact"));
 }
+
+#[test]
+fn verify_only_an_id_prefix_runs_only_those_checks() {
+    let out = bin()
+        .args(["verify", "--quiet", "--only", "eq-5.24"])
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = String::from_utf8_lossy(&out.stdout);
+    let ids: Vec<&str> = table
+        .lines()
+        .filter_map(|l| {
+            l.strip_prefix("PASS  ")
+                .or_else(|| l.strip_prefix("FAIL  "))
+        })
+        .collect();
+    assert_eq!(
+        ids,
+        ["eq-5.24/cruise-trim", "eq-5.24/linearization"],
+        "{table}"
+    );
+    assert!(table.contains("2 passed, 0 failed"), "{table}");
+}
+
+#[test]
+fn verify_only_one_record_of_a_shared_check_prints_that_record() {
+    let out = bin()
+        .args(["verify", "--quiet", "--only", "lemma-4.2.1/iii/ex-4.1"])
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(table.contains("PASS  lemma-4.2.1/iii/ex-4.1"), "{table}");
+    assert!(table.contains("1 passed, 0 failed"), "{table}");
+}
+
+#[test]
+fn verify_only_nothing_matching_is_an_error_listing_what_exists() {
+    for pattern in ["nomatch", "thm-4.3", "example 4.1"] {
+        let out = bin()
+            .args(["verify", "--quiet", "--only", pattern])
+            .output()
+            .expect("runs");
+        assert_eq!(out.status.code(), Some(2), "`{pattern}` should be refused");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("no group or record id matches") && err.contains("Example 4.1"),
+            "{err}"
+        );
+        assert!(out.stdout.is_empty(), "nothing runs for `{pattern}`");
+    }
+}

@@ -10,6 +10,7 @@
 use super::control::{HoverDesign, HoverLoop, HoverWeights, design_hover};
 use super::map::{MapFit, SEED, fit_map};
 use super::morphology::Morphology;
+use super::pwm::{PwmHover, PwmInsect, fit_pwm_map};
 use crate::error::Error;
 use nalgebra::SVector;
 
@@ -83,6 +84,44 @@ impl HoverScenario {
     /// Wingbeat `2πf` over the closed-loop bandwidth `max|λ|` (§4.5's separation).
     pub fn wingbeat_over_bandwidth(&self) -> f64 {
         2.0 * std::f64::consts::PI * self.morphology.wingbeat_frequency / self.design.bandwidth()
+    }
+}
+
+/// The PWM-driven blowfly (§5.4.2) with its map (5.52) fitted on [`MAP_SAMPLES`] samples
+/// of `‖v − v₀‖∞ ≤ 0.2` (seed [`SEED`]) and the hover gain of (5.53): LQR on (5.21)
+/// with the Bryson weights but `|v − v₀| ≤ 0.1`, the box the map is fitted in.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PwmHoverScenario {
+    pub insect: PwmInsect,
+    pub fit: MapFit,
+    pub weights: HoverWeights,
+    pub design: HoverDesign,
+}
+
+impl PwmHoverScenario {
+    /// The PWM blowfly hover of `eq-5.53/pwm-hover`.
+    pub fn blowfly() -> Result<Self, Error> {
+        let insect = PwmInsect::blowfly()?;
+        let fit = fit_pwm_map(&insect, MAP_SAMPLES, SEED)?;
+        let weights = HoverWeights {
+            input: 0.1,
+            ..HoverWeights::default()
+        };
+        let design = design_hover(&insect.morphology, &fit.w, &weights)?;
+        Ok(Self {
+            insect,
+            fit,
+            weights,
+            design,
+        })
+    }
+
+    /// The exact PWM insect with actuator dynamics under `v = v₀ − K_h x`, held per wingbeat.
+    pub fn hover_loop(&self) -> PwmHover {
+        PwmHover {
+            insect: self.insect,
+            k: self.design.k,
+        }
     }
 }
 

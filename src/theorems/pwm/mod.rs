@@ -7,9 +7,9 @@ mod steady_state;
 use super::registry::{Check, Run};
 use crate::error::Error;
 use crate::evidence::Evidence;
-use crate::mfi::control::{HoverWeights, design_hover};
 use crate::mfi::map::SEED;
-use crate::mfi::pwm::{PwmHover, PwmInsect, fit_pwm_map, jacobian_at_v0, printed_map};
+use crate::mfi::pwm::{PwmInsect, fit_pwm_map, jacobian_at_v0, printed_map};
+use crate::mfi::scenario::{MAP_SAMPLES, PwmHoverScenario};
 use crate::numerics::integrate::IntegratorOptions;
 use crate::numerics::linalg::eigenvalues;
 use crate::numerics::newton::fixed_point;
@@ -41,7 +41,7 @@ pub fn mean_wrench_convergence() -> Result<Evidence, Error> {
 /// (5.52): the fitted map against the print, with the exact Jacobian beside it.
 pub fn map() -> Result<Evidence, Error> {
     let ins = PwmInsect::blowfly()?;
-    let fit = fit_pwm_map(&ins, 200, SEED)?;
+    let fit = fit_pwm_map(&ins, MAP_SAMPLES, SEED)?;
     let j = jacobian_at_v0(&ins)?;
     let (f0, t0) = (ins.morphology.f0(), ins.tau0());
     let unit = |i: usize| if i < 3 { f0 } else { t0 };
@@ -132,17 +132,8 @@ const FIXED_POINT_TOL: f64 = 1e-8;
 
 /// Hover with PWM inputs on the exact model with actuator dynamics (5.53).
 pub fn hover() -> Result<Evidence, Error> {
-    let ins = PwmInsect::blowfly()?;
-    let fit = fit_pwm_map(&ins, 200, SEED)?;
-    let weights = HoverWeights {
-        input: 0.1,
-        ..HoverWeights::default()
-    };
-    let design = design_hover(&ins.morphology, &fit.w, &weights)?;
-    let lp = PwmHover {
-        insect: ins,
-        k: design.k,
-    };
+    let sc = PwmHoverScenario::blowfly()?;
+    let (ins, design, lp) = (sc.insect, &sc.design, sc.hover_loop());
     let o = IntegratorOptions::default();
     let mut x = SVector::<f64, 12>::zeros();
     x[0] = 2e-3;
