@@ -1,19 +1,66 @@
 //! The spine: every check produces one [`Evidence`] record.
 //!
 //! A record holds a stable id (e.g. `lemma-4.2.1/iii/ex-4.2.1`), the claim in
-//! words, the figures measured (name → number, in insertion order), the bound
-//! they are held to, and a verdict. `proofs/` asserts verdicts and snapshots
-//! the rounded records; `verify` prints and writes them as JSON.
+//! words, the figures measured (name → number, in insertion order), the
+//! requirements they are held to, and a verdict. `proofs/` asserts verdicts and
+//! snapshots the rounded records; `verify` prints and writes them as JSON.
+//!
+//! **What a verdict rests on.** Each [`Requirement`] has a [`Kind`]:
+//! - `proved`: an enclosure computed with rigorous rounding;
+//! - `numerical`: a measured figure against a bound from the thesis or a derivation,
+//!   with the figure's numerical `error`: it passes only if its margin exceeds the
+//!   error, fails only if it misses by more than the error, and is `inconclusive`
+//!   in between (or when it has no error estimate);
+//! - `regression`: a value locked to notice change, not a claim of the thesis;
+//! - `demonstration`: an erratum shown, or a construction that holds by design.
+//!
+//! A record fails if any requirement fails (or a figure is NaN), is inconclusive if
+//! any is inconclusive, and passes otherwise. Its [`Evidence::kind`] is that of its
+//! strongest requirement: a record with no `numerical` or `proved` requirement is
+//! not evidence for the thesis, and `verify` counts it apart.
 
 use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
 
-/// Pass or fail.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+/// The outcome of a requirement or a record.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Verdict {
     Pass,
+    Inconclusive,
     Fail,
+}
+
+impl Verdict {
+    /// `PASS`, `INCONCLUSIVE`, `FAIL`, as the table prints them.
+    pub fn label(self) -> &'static str {
+        match self {
+            Verdict::Pass => "PASS",
+            Verdict::Inconclusive => "INCONCLUSIVE",
+            Verdict::Fail => "FAIL",
+        }
+    }
+}
+
+/// What kind of evidence a requirement is (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Kind {
+    Regression,
+    Demonstration,
+    Numerical,
+    Proved,
+}
+
+impl Kind {
+    pub fn label(self) -> &'static str {
+        match self {
+            Kind::Proved => "proved",
+            Kind::Numerical => "numerical",
+            Kind::Regression => "regression",
+            Kind::Demonstration => "demonstration",
+        }
+    }
 }
 
 /// One measured number.
@@ -26,21 +73,100 @@ pub struct Figure {
     /// A point of a sweep or grid behind a fitted figure: kept in JSON and goldens, left
     /// out of `verify`'s table, which shows the fit.
     pub detail: bool,
+    /// An error estimate (a difference of two runs at round-off or tolerance level):
+    /// kept in JSON and the table, left out of goldens, where its digits would not be
+    /// stable across platforms.
+    pub diagnostic: bool,
 }
 
 /// One requirement a check holds its figures to.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Requirement {
     /// The bound, in words and symbols, without measured numbers (stable for goldens).
     pub bound: String,
     /// Where the bound comes from: the theorem, a convergence study, the integrator.
     pub source: String,
+    /// Whether the bound holds at the measured value (its error aside).
     pub holds: bool,
+    pub kind: Kind,
     /// The compared numbers, when the requirement is one comparison (built by
-    /// [`Evidence::at_most`] and its siblings): what margins are computed from.
-    /// Not yet written to JSON or goldens.
-    #[serde(skip)]
+    /// [`Evidence::at_most`] and its siblings): what the margin is computed from.
     pub comparison: Option<Comparison>,
+    /// The numerical uncertainty of the compared figure, in its units (≥ 0), and how
+    /// it was estimated.
+    pub error: Option<(f64, String)>,
+    /// Why this claim is not established whatever the comparison says (a tolerance
+    /// chosen from the measurement, a contradiction pending its explanation): the
+    /// requirement is then inconclusive, and says why.
+    pub not_established: Option<String>,
+}
+
+impl Requirement {
+    /// How far inside the bound the value lies (negative: outside), if a comparison.
+    pub fn margin(&self) -> Option<f64> {
+        self.comparison.map(|c| c.margin())
+    }
+
+    /// The requirement's outcome (module docs).
+    pub fn outcome(&self) -> Verdict {
+        if self.not_established.is_some() {
+            return Verdict::Inconclusive;
+        }
+        if !self.holds && self.kind != Kind::Numerical {
+            return Verdict::Fail;
+        }
+        match self.kind {
+            Kind::Numerical => match (self.margin(), &self.error) {
+                (Some(m), Some((err, _))) if m.is_finite() && err.is_finite() && *err >= 0.0 => {
+                    if m > *err {
+                        Verdict::Pass
+                    } else if m < -*err || (!self.holds && *err == 0.0) {
+                        Verdict::Fail
+                    } else {
+                        Verdict::Inconclusive
+                    }
+                }
+                // A NaN value, or a bound that fails outright with no error bar to hide in.
+                _ if !self.holds => Verdict::Fail,
+                // A claim without a margin and an error bar is not established.
+                _ => Verdict::Inconclusive,
+            },
+            _ => Verdict::Pass,
+        }
+    }
+}
+
+impl Serialize for Requirement {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let num = |x: f64| -> serde_json::Value {
+            serde_json::Number::from_f64(x)
+                .map(serde_json::Value::Number)
+                .unwrap_or_else(|| serde_json::Value::String(round_sig(x, 3, 0.0)))
+        };
+        let mut m = s.serialize_map(None)?;
+        m.serialize_entry("bound", &self.bound)?;
+        m.serialize_entry("source", &self.source)?;
+        m.serialize_entry("kind", &self.kind)?;
+        m.serialize_entry("holds", &self.holds)?;
+        m.serialize_entry("outcome", &self.outcome())?;
+        if let Some(c) = &self.comparison {
+            m.serialize_entry("value", &num(c.value))?;
+            m.serialize_entry("relation", c.relation.symbol())?;
+            m.serialize_entry("limit", &num(c.limit))?;
+            if let Relation::Within(tol) = c.relation {
+                m.serialize_entry("tolerance", &num(tol))?;
+            }
+            m.serialize_entry("margin", &num(c.margin()))?;
+        }
+        if let Some((err, how)) = &self.error {
+            m.serialize_entry("error", &num(*err))?;
+            m.serialize_entry("error_source", how)?;
+        }
+        if let Some(why) = &self.not_established {
+            m.serialize_entry("not_established", why)?;
+        }
+        m.end()
+    }
 }
 
 /// A requirement as data: `value` against `limit` by `relation`.
@@ -59,6 +185,19 @@ pub enum Relation {
     AtLeast,
     Above,
     Within(f64),
+}
+
+impl Relation {
+    /// `≤`, `<`, `≥`, `>`, `≈` (within a tolerance).
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Relation::AtMost => "<=",
+            Relation::Below => "<",
+            Relation::AtLeast => ">=",
+            Relation::Above => ">",
+            Relation::Within(_) => "within",
+        }
+    }
 }
 
 impl Comparison {
@@ -120,6 +259,7 @@ impl Evidence {
             value,
             floor: DEFAULT_FLOOR,
             detail: false,
+            diagnostic: false,
         });
         self
     }
@@ -131,6 +271,19 @@ impl Evidence {
             value,
             floor: DEFAULT_FLOOR,
             detail: true,
+            diagnostic: false,
+        });
+        self
+    }
+
+    /// Records a [`Figure::diagnostic`]: an error estimate, not in goldens.
+    pub fn diagnostic(mut self, name: impl Into<String>, value: f64) -> Self {
+        self.figures.push(Figure {
+            name: name.into(),
+            value,
+            floor: DEFAULT_FLOOR,
+            detail: false,
+            diagnostic: true,
         });
         self
     }
@@ -142,11 +295,15 @@ impl Evidence {
             value,
             floor,
             detail: false,
+            diagnostic: false,
         });
         self
     }
 
-    /// Adds a requirement; a NaN anywhere in `holds`' computation should make it `false`.
+    /// Adds a requirement that is a plain condition; a NaN anywhere in `holds`'
+    /// computation should make it `false`. It is `numerical` without a margin, so
+    /// inconclusive, until [`Evidence::kind`] names it a demonstration or regression:
+    /// a thesis claim is a comparison ([`Evidence::at_most`] …) with an error.
     pub fn require(
         mut self,
         bound: impl Into<String>,
@@ -157,8 +314,51 @@ impl Evidence {
             bound: bound.into(),
             source: source.into(),
             holds,
+            kind: Kind::Numerical,
             comparison: None,
+            error: None,
+            not_established: None,
         });
+        self
+    }
+
+    /// Applies `f` to the record: for requirements added in a loop inside a builder chain.
+    pub fn with(self, f: impl FnOnce(Self) -> Self) -> Self {
+        f(self)
+    }
+
+    /// Names the kind of the last requirement added.
+    pub fn kind(mut self, kind: Kind) -> Self {
+        if let Some(r) = self.requirements.last_mut() {
+            r.kind = kind;
+        }
+        self
+    }
+
+    /// The last requirement is a demonstration (an erratum shown, a construction).
+    pub fn demonstration(self) -> Self {
+        self.kind(Kind::Demonstration)
+    }
+
+    /// The last requirement is a regression lock, not a claim of the thesis.
+    pub fn regression(self) -> Self {
+        self.kind(Kind::Regression)
+    }
+
+    /// The last requirement is a thesis claim this check does not establish, and why:
+    /// it is reported inconclusive (listed in docs/inconclusive.md), never pass.
+    pub fn not_established(mut self, why: impl Into<String>) -> Self {
+        if let Some(r) = self.requirements.last_mut() {
+            r.not_established = Some(why.into());
+        }
+        self
+    }
+
+    /// The numerical error of the last requirement's figure, and how it was estimated.
+    pub fn error(mut self, error: f64, how: impl Into<String>) -> Self {
+        if let Some(r) = self.requirements.last_mut() {
+            r.error = Some((error.abs(), how.into()));
+        }
         self
     }
 
@@ -174,7 +374,10 @@ impl Evidence {
             bound: bound.into(),
             source: source.into(),
             holds: comparison.holds(),
+            kind: Kind::Numerical,
             comparison: Some(comparison),
+            error: None,
+            not_established: None,
         });
         self
     }
@@ -290,13 +493,27 @@ impl Evidence {
         self
     }
 
-    /// Pass iff there is at least one requirement, all hold, and every figure is finite
-    /// or explicitly infinite (a NaN figure always fails).
+    /// Fail if there is no requirement, a figure is NaN, or a requirement fails;
+    /// inconclusive if a requirement is; pass otherwise.
     pub fn verdict(&self) -> Verdict {
-        let ok = !self.requirements.is_empty()
-            && self.requirements.iter().all(|r| r.holds)
-            && self.figures.iter().all(|f| !f.value.is_nan());
-        if ok { Verdict::Pass } else { Verdict::Fail }
+        if self.requirements.is_empty() || self.figures.iter().any(|f| f.value.is_nan()) {
+            return Verdict::Fail;
+        }
+        self.requirements
+            .iter()
+            .map(|r| r.outcome())
+            .max()
+            .unwrap_or(Verdict::Fail)
+    }
+
+    /// The strongest kind among the requirements (`proved` > `numerical` >
+    /// `demonstration` > `regression`): what the record is evidence of.
+    pub fn kind_of_record(&self) -> Kind {
+        self.requirements
+            .iter()
+            .map(|r| r.kind)
+            .max()
+            .unwrap_or(Kind::Regression)
     }
 
     pub fn passed(&self) -> bool {
@@ -359,8 +576,11 @@ struct FiguresMap<'a>(&'a [Figure], Option<usize>);
 
 impl Serialize for FiguresMap<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut m = s.serialize_map(Some(self.0.len()))?;
+        let mut m = s.serialize_map(None)?;
         for f in self.0 {
+            if self.1.is_some() && f.diagnostic {
+                continue;
+            }
             match self.1 {
                 Some(d) => m.serialize_entry(&f.name, &round_sig(f.value, d, f.floor))?,
                 None => {
@@ -383,6 +603,7 @@ impl Serialize for Evidence {
         m.serialize_entry("id", &self.id)?;
         m.serialize_entry("claim", &self.claim)?;
         m.serialize_entry("verdict", &self.verdict())?;
+        m.serialize_entry("kind", &self.kind_of_record())?;
         m.serialize_entry("figures", &FiguresMap(&self.figures, None))?;
         m.serialize_entry("bound", &self.bound_text())?;
         m.serialize_entry("requirements", &self.requirements)?;
@@ -405,17 +626,20 @@ impl Serialize for RoundedEvidence<'_> {
         m.serialize_entry("id", &e.id)?;
         m.serialize_entry("claim", &e.claim)?;
         m.serialize_entry("verdict", &e.verdict())?;
+        m.serialize_entry("kind", &e.kind_of_record())?;
         m.serialize_entry("figures", &FiguresMap(&e.figures, Some(self.digits)))?;
         let req: Vec<String> = e
             .requirements
             .iter()
             .map(|r| {
-                format!(
-                    "[{}] {} ({})",
-                    if r.holds { "ok" } else { "FAILS" },
-                    r.bound,
-                    r.source
-                )
+                let tag = match r.outcome() {
+                    Verdict::Pass => "ok",
+                    Verdict::Inconclusive => "INCONCLUSIVE",
+                    Verdict::Fail => "FAILS",
+                };
+                // Margins and errors are in JSON and the table, not here: an error at
+                // round-off level is not stable across platforms.
+                format!("[{tag} {}] {} ({})", r.kind.label(), r.bound, r.source)
             })
             .collect();
         m.serialize_entry("requirements", &req)?;

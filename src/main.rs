@@ -20,7 +20,9 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run every check and print the table of evidence.
+    /// Run every check and print the table of evidence. Exit status: 0 when every
+    /// record passes, 1 when one fails, 3 when none fails but one is inconclusive,
+    /// 2 for bad usage or an unwritable output file.
     Verify {
         /// Also write the records as a JSON list to FILE.
         #[arg(long, value_name = "FILE")]
@@ -45,6 +47,10 @@ enum Command {
         out: std::path::PathBuf,
     },
 }
+
+/// Exit status of `verify` when nothing fails but something is inconclusive
+/// (0: all pass; 1: something fails; 2: bad usage or an unwritable file).
+const INCONCLUSIVE: u8 = 3;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -120,10 +126,14 @@ fn main() -> ExitCode {
                 eprintln!("error: cannot write `{}`: {e}", path.display());
                 return ExitCode::from(2);
             }
-            if errors.is_empty() && records.iter().all(|e| e.passed()) {
-                ExitCode::SUCCESS
-            } else {
+            use flapping_flight::evidence::Verdict;
+            let worst = records.iter().map(|e| e.verdict()).max();
+            if !errors.is_empty() || worst == Some(Verdict::Fail) {
                 ExitCode::FAILURE
+            } else if worst == Some(Verdict::Inconclusive) {
+                ExitCode::from(INCONCLUSIVE)
+            } else {
+                ExitCode::SUCCESS
             }
         }
     }

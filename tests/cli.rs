@@ -126,6 +126,7 @@ fn verify_only_an_id_prefix_runs_only_those_checks() {
         .filter_map(|l| {
             l.strip_prefix("PASS  ")
                 .or_else(|| l.strip_prefix("FAIL  "))
+                .and_then(|rest| rest.split_whitespace().next())
         })
         .collect();
     assert_eq!(

@@ -2,21 +2,52 @@
 //! unique, and `verify --only` selects by group name, id or id prefix, and refuses a
 //! pattern that matches nothing.
 
+use flapping_flight::evidence::{Evidence, Kind, Verdict};
 use flapping_flight::theorems::{self, id_matches, select};
 use std::collections::BTreeSet;
+
+/// Every numerical requirement carries a finite margin and error, and no record passes
+/// with a numerical requirement whose error reaches its margin.
+fn verdict_rests_on_numbers(e: &Evidence) {
+    for r in &e.requirements {
+        if r.kind == Kind::Numerical {
+            let m = r.margin().unwrap_or(f64::NAN);
+            let err = r.error.as_ref().map_or(f64::NAN, |(x, _)| *x);
+            assert!(
+                m.is_finite() && err.is_finite(),
+                "{}: numerical requirement `{}` lacks a finite margin ({m}) or error ({err})",
+                e.id,
+                r.bound
+            );
+            if e.verdict() == Verdict::Pass {
+                assert!(
+                    m > err,
+                    "{}: passes with `{}` margin {m} ≤ error {err}",
+                    e.id,
+                    r.bound
+                );
+            }
+        }
+    }
+}
 
 #[test]
 fn every_check_produces_the_ids_it_declares() {
     let mut seen = BTreeSet::new();
     for g in theorems::all() {
         for c in g.checks {
-            let got: Vec<String> = c
+            let got = c
                 .run()
-                .unwrap_or_else(|e| panic!("{} {:?}: {e}", g.name, c.ids))
-                .into_iter()
-                .map(|e| e.id)
-                .collect();
-            assert_eq!(got, c.ids, "{}: declared ids differ from produced", g.name);
+                .unwrap_or_else(|e| panic!("{} {:?}: {e}", g.name, c.ids));
+            assert_eq!(
+                got.iter().map(|e| e.id.as_str()).collect::<Vec<_>>(),
+                c.ids,
+                "{}: declared ids differ from produced",
+                g.name
+            );
+            for e in &got {
+                verdict_rests_on_numbers(e);
+            }
             for id in c.ids {
                 assert!(seen.insert(*id), "id {id} declared twice");
             }

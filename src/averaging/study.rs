@@ -8,7 +8,9 @@ use crate::model::{PeriodicField, VectorField};
 use crate::numerics::compare::{sample_times, sup_distance};
 use crate::numerics::convergence::Sweep;
 use crate::numerics::integrate::{IntegratorOptions, Schedule, sample};
-use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
+use crate::numerics::periodic_orbit::{
+    ShootingOptions, find_periodic_orbit, spectral_radius_with_error,
+};
 use nalgebra::SVector;
 
 /// What to measure, and where.
@@ -77,8 +79,15 @@ pub struct StudyPoint {
     /// `sup_t ‖x_T(t) − x*‖`.
     pub amplitude: f64,
     pub spectral_radius: f64,
+    /// The error of `spectral_radius` (monodromy at two tolerances,
+    /// [`crate::numerics::periodic_orbit::spectral_radius_with_error`]).
+    pub spectral_radius_error: f64,
     /// Largest distance between orbits found from the different guesses.
     pub uniqueness_spread: f64,
+    /// How far apart two converged shootings of one orbit can land:
+    /// `2·tol·(1 + ‖x‖∞)·‖(M − I)⁻¹‖∞` (each fixed point is within its residual
+    /// times `‖(M − I)⁻¹‖` of the true one). Infinite when `M − I` is singular.
+    pub uniqueness_bound: f64,
 }
 
 /// All points of a study.
@@ -126,9 +135,24 @@ where
             .map(|o| (o.x0 - first.x0).norm())
             .fold(0.0, f64::max);
         let amplitude = first.amplitude_about(&s.equilibrium);
-        let rho = orbits
+        let worst = orbits
             .iter()
-            .map(|o| o.spectral_radius())
+            .max_by(|a, b| a.spectral_radius().total_cmp(&b.spectral_radius()))
+            .unwrap_or(first);
+        let rho = spectral_radius_with_error(&f, worst, &s.shooting, 100.0)?;
+        let uniqueness_bound = orbits
+            .iter()
+            .map(|o| {
+                let a = o.monodromy - nalgebra::SMatrix::<f64, N, N>::identity();
+                a.try_inverse()
+                    .map(|inv| {
+                        let norm = (0..N)
+                            .map(|i| (0..N).map(|j| inv[(i, j)].abs()).sum::<f64>())
+                            .fold(0.0, f64::max);
+                        2.0 * s.shooting.tol * (1.0 + o.x0.amax()) * norm
+                    })
+                    .unwrap_or(f64::INFINITY)
+            })
             .fold(0.0, f64::max);
         points.push(StudyPoint {
             parameter: p,
@@ -136,8 +160,10 @@ where
             finite_error,
             long_error: sup_l.max(amplitude),
             amplitude,
-            spectral_radius: rho,
+            spectral_radius: rho.value,
+            spectral_radius_error: rho.error,
             uniqueness_spread: spread,
+            uniqueness_bound,
         });
     }
     Ok(StudyResult {

@@ -83,6 +83,10 @@ pub struct PowerLawFit {
     pub constant: f64,
     /// RMS of the residuals of `ln e` about the line (0 for an exact power law).
     pub rms_log_residual: f64,
+    /// Standard error of the fitted order from the regression,
+    /// `√(Σ r_i²/(n − 2) / Σ (ln T_i − mean)²)`: how far the scatter of the points lets
+    /// the slope move. 0 for an exact power law (the points' own errors then decide).
+    pub order_std_error: f64,
     /// `ln(e_{i+1}/e_i) / ln(T_{i+1}/T_i)` between successive points.
     pub local_slopes: Vec<f64>,
     /// `max_i e_i / T_i^p`: the constant that bounds every point.
@@ -137,13 +141,13 @@ pub fn fit_power_law(params: &[f64], values: &[f64]) -> Result<PowerLawFit, Nume
     let sxy: f64 = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
     let p = sxy / sxx;
     let lnk = my - p * mx;
-    let rms = (lx
+    let ssr = lx
         .iter()
         .zip(&ly)
         .map(|(x, y)| (y - lnk - p * x).powi(2))
-        .sum::<f64>()
-        / n)
-        .sqrt();
+        .sum::<f64>();
+    let rms = (ssr / n).sqrt();
+    let order_std_error = (ssr / (n - 2.0) / sxx).sqrt();
     let local_slopes = lx
         .windows(2)
         .zip(ly.windows(2))
@@ -158,6 +162,7 @@ pub fn fit_power_law(params: &[f64], values: &[f64]) -> Result<PowerLawFit, Nume
         order: p,
         constant: lnk.exp(),
         rms_log_residual: rms,
+        order_std_error,
         local_slopes,
         max_constant,
     })

@@ -76,6 +76,38 @@ impl<const N: usize> PeriodicOrbit<N> {
             .fold(0.0, f64::max)
     }
 
+    /// `sup_t ‖x_T(t) − center‖₂` as an interval: the sampled maximum refined, and an
+    /// upper end that bounds what lies between samples (see
+    /// [`super::compare::sup_bound`]): every interval whose bound could exceed the
+    /// samples' maximum is re-integrated on 16 sub-intervals from its left sample.
+    pub fn amplitude_bounds<F: PeriodicField<N>>(
+        &self,
+        f: &F,
+        center: &SVector<f64, N>,
+        opts: &IntegratorOptions,
+    ) -> Result<super::compare::SupBound, NumericsError> {
+        let schedule = Schedule::of(f)?;
+        let g: Vec<f64> = self.samples.iter().map(|x| (x - center).norm()).collect();
+        let speed: Vec<f64> = self
+            .times
+            .iter()
+            .zip(&self.samples)
+            .map(|(t, x)| f.eval(*t, x).norm())
+            .collect();
+        super::compare::sup_bound(&self.times, &g, &speed, |k| {
+            let (t0, t1) = (self.times[k], self.times[k + 1]);
+            let ts: Vec<f64> = (0..=16).map(|j| t0 + (t1 - t0) * j as f64 / 16.0).collect();
+            let xs = sample(f, &schedule, t0, &self.samples[k], &ts, opts)?;
+            let gs = xs.iter().map(|x| (x - center).norm()).collect();
+            let ss = ts
+                .iter()
+                .zip(&xs)
+                .map(|(t, x)| f.eval(*t, x).norm())
+                .collect();
+            Ok((ts, gs, ss))
+        })
+    }
+
     /// `sup_t ‖x_T(t)‖₂`: the size of the limit cycle about the origin (Lemma 4.2.1, bullet 3).
     pub fn amplitude(&self) -> f64 {
         self.amplitude_about(&SVector::zeros())
@@ -101,6 +133,39 @@ impl<const N: usize> PeriodicOrbit<N> {
                 * (0.5 * (self.times[k + 1] - self.times[k]));
         }
         acc / self.period
+    }
+
+    /// Error of the fixed point `x0` (and so of any figure of the orbit's states, in
+    /// their units, to first order): `tol·(1 + ‖x0‖∞)·‖(M − I)⁻¹‖∞`, the Newton residual
+    /// bound `tol` carried through the inverse of `M − I`. Infinite if `M − I` is singular.
+    pub fn fixed_point_error(&self, tol: f64) -> f64 {
+        let a = self.monodromy - SMatrix::<f64, N, N>::identity();
+        a.try_inverse().map_or(f64::INFINITY, |inv| {
+            let norm = (0..N)
+                .map(|i| (0..N).map(|j| inv[(i, j)].abs()).sum::<f64>())
+                .fold(0.0, f64::max);
+            tol * (1.0 + self.x0.amax()) * norm
+        })
+    }
+
+    /// Sampling error of [`PeriodicOrbit::ripple`]: the ripple from every sample against
+    /// the ripple from every other one (a peak between samples is missed by about four
+    /// times less on the finer grid, so the difference bounds the finer grid's miss).
+    pub fn ripple_error(&self, i: usize) -> f64 {
+        let half = self.samples.iter().step_by(2).map(|x| x[i]);
+        let (lo, hi) = half.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+        (self.ripple(i) - (hi - lo)).abs()
+    }
+
+    /// `min_i |μ_i − 1|`: how far the orbit is from a multiplier at 1 (a non-isolated
+    /// orbit, or a continuum of them, has one there).
+    pub fn distance_from_one(&self) -> f64 {
+        self.multipliers
+            .iter()
+            .map(|z| (z - Complex::new(1.0, 0.0)).norm())
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Slowest exponential rate of approach, `−ln ρ(M)/T` (1/s).
@@ -183,5 +248,76 @@ pub fn find_periodic_orbit<const N: usize, F: PeriodicField<N>>(
         residual: res,
         times,
         samples,
+    })
+}
+
+/// The spectral radius of an orbit's monodromy with an error bar.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpectralRadius {
+    /// `max |μ|` from the orbit's monodromy.
+    pub value: f64,
+    /// Its numerical error (see [`spectral_radius_with_error`]).
+    pub error: f64,
+    /// `max |μ|` from the monodromy at the tighter tolerance.
+    pub tight: f64,
+}
+
+impl SpectralRadius {
+    /// Stable only if `ρ + error < 1`, unstable only if `ρ − error > 1`; `None` when
+    /// the error bar straddles 1 (marginal: a conservative system, a non-isolated orbit).
+    pub fn stable(&self) -> Option<bool> {
+        if self.value + self.error < 1.0 {
+            Some(true)
+        } else if self.value - self.error > 1.0 {
+            Some(false)
+        } else {
+            None
+        }
+    }
+}
+
+/// `max |μ|` of `orbit` with its error: the monodromy is recomputed at the orbit's
+/// state with the integrator's tolerances divided by `tighten` (≥ 2), and the error is
+/// `|ρ(M_tight) − ρ(M)| + rtol·‖M‖∞ + N·ε·‖M‖∞`. The second term is the accuracy the
+/// looser monodromy can claim whatever the difference shows (two tolerances can agree
+/// by chance), the third the eigenvalue solver's round-off. Not rigorous: an estimate
+/// of the kind DESIGN.md asks of a `numerical` figure.
+pub fn spectral_radius_with_error<const N: usize, F: PeriodicField<N>>(
+    f: &F,
+    orbit: &PeriodicOrbit<N>,
+    opts: &ShootingOptions,
+    tighten: f64,
+) -> Result<SpectralRadius, NumericsError> {
+    if !(tighten.is_finite() && tighten >= 2.0) {
+        return Err(NumericsError::InvalidArgument {
+            name: "tighten",
+            value: tighten,
+            reason: "must be finite and ≥ 2",
+        });
+    }
+    let schedule = Schedule::of(f)?;
+    let o = IntegratorOptions {
+        rtol: opts.integrator.rtol / tighten,
+        atol: opts.integrator.atol / tighten,
+        ..opts.integrator
+    };
+    let (_, m) = flow_with_sensitivity(
+        f,
+        &schedule,
+        orbit.t0,
+        &orbit.x0,
+        orbit.t0 + orbit.period,
+        &o,
+    )?;
+    let rho = orbit.spectral_radius();
+    let tight = eigenvalues(&m).iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let norm = (0..N)
+        .map(|i| (0..N).map(|j| orbit.monodromy[(i, j)].abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let error = (tight - rho).abs() + opts.integrator.rtol * norm + N as f64 * f64::EPSILON * norm;
+    Ok(SpectralRadius {
+        value: rho,
+        error,
+        tight,
     })
 }

@@ -130,12 +130,14 @@ fn failing_system<const N: usize, const M: usize, S: ColumnBounds<N, M>>(
     e.figure_with_floor("|f(0,0)|", f00, 1e-15)
         .figure("neighbourhood radius r (state and input)", RADIUS)
         .require("f(0, 0) = 0", "hypothesis of the condition", f00 == 0.0)
+        .demonstration()
         .at_least(
             "at every δ a point w, |w| = δ, with proven dist(w, f(N)) ≥ δ/4",
             "Brockett's condition fails: f(N) contains no ball about 0 (branch-and-bound certificate)",
             worst_ratio,
             0.25,
         )
+        .error(1e-12, "floating-point rounding of the bound's sums (not enclosed): a few ε × O(1) values, relative to δ, with a large factor")
 }
 
 /// The three systems.
@@ -169,11 +171,20 @@ pub fn records() -> Result<Vec<Evidence>, Error> {
         )
         .figure_with_floor("max over w of dist(w, f(N))/δ attained", worst_reach, 1e-6)
         .figure("best lower bound found", best_lower)
-        .require(
-            "no miss is certified (lower bound ≤ 0) and every w is reached to 2e-2·δ",
-            "the image contains the ball; 2e-2·δ is the box resolution a 20 000-box budget reaches in 4-D",
-            worst_reach <= 2e-2 && best_lower <= 0.0,
-        ),
+        .at_most(
+            "no miss is certified: the best lower bound ≤ 0",
+            "the image contains the ball, so no certificate can exist",
+            best_lower,
+            0.0,
+        )
+        .error(1e-12, "floating-point rounding of the bound's sums (not enclosed)")
+        .at_most(
+            "every w is reached to 2e-2·δ",
+            "2e-2·δ is the box resolution a 20 000-box budget reaches in 4-D: chosen from the search, a regression",
+            worst_reach,
+            2e-2,
+        )
+        .regression(),
     );
     Ok(out)
 }

@@ -14,7 +14,7 @@ use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::model::VectorField;
 use crate::model::catalogue::Ex41;
-use crate::numerics::compare::sample_times;
+use crate::numerics::compare::{sample_times, sup_along};
 use crate::numerics::convergence::Sweep;
 use crate::numerics::integrate::{IntegratorOptions, Schedule, sample};
 use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
@@ -52,12 +52,14 @@ pub fn solution() -> Result<Evidence, Error> {
         dev_fixed,
         CLOSED_FORM_TOL,
     )
+    .error(1e-10, "the integrator's global error on this O(1) solution over [0, 5] at rtol 1e-10 (measured deviation 4e-15)")
     .above(
         "printed form misses the integration by > 1e-3",
         "an erratum must be seen, not assumed",
         dev_printed,
         1e-3,
     )
+    .demonstration()
     .erratum("E1"))
 }
 
@@ -70,17 +72,25 @@ pub fn distance_bound() -> Result<Evidence, Error> {
         "with x(0) = x̄(0), |x(t) − x̄(t)| ≤ AT/π (the thesis prints AT/2π, which the exact solution exceeds)",
     )
     .erratum("E3");
-    let (mut worst_corrected, mut max_ratio) = (0.0f64, 0.0f64);
+    let (mut worst_corrected, mut max_ratio, mut worst_upper) = (0.0f64, 0.0f64, 0.0f64);
     for &t in sweep.values() {
         let f = Ex41::new(1.0, t)?;
         let x0 = 1.0;
         let times = sample_times(6.0, t, 64, 0);
         let xs = sample(&f, &Schedule::of(&f)?, 0.0, &V1::new(x0), &times, &o)?;
-        let sup = times
-            .iter()
-            .zip(&xs)
-            .map(|(s, x)| (x[0] - (-s).exp() * x0).abs())
-            .fold(0.0, f64::max);
+        // x̄ = e^{−t}x0: the sup of |x − x̄| as an interval (its upper end bounds what
+        // lies between samples), with |d/dt (x − x̄)| = |f(t, x) + e^{−t}x0|.
+        let b = sup_along(
+            &f,
+            &Schedule::of(&f)?,
+            &times,
+            &xs,
+            |s, x| (x[0] - (-s).exp() * x0).abs(),
+            |s, x| (f.eval(s, x)[0] + (-s).exp() * x0).abs(),
+            &o,
+        )?;
+        let sup = b.lower;
+        worst_upper = worst_upper.max(b.upper / (f.amplitude * t / PI));
         let printed = f.amplitude * t / (2.0 * PI);
         max_ratio = max_ratio.max(sup / printed);
         worst_corrected = worst_corrected.max(sup / (2.0 * printed));
@@ -93,19 +103,25 @@ pub fn distance_bound() -> Result<Evidence, Error> {
         );
     }
     Ok(e.figure("max sup|x−x̄| / (AT/π)", worst_corrected)
+        .figure("max upper end of sup|x−x̄| / (AT/π)", worst_upper)
         .figure("max sup|x−x̄| / (AT/2π)", max_ratio)
         .at_most(
-            "sup|x − x̄| ≤ AT/π at every T",
+            "sup|x − x̄| ≤ AT/π at every T (the sup's upper end)",
             "corrected bound: |x_T| + |x_T(0)|e^{−t} ≤ 2A/ω",
-            worst_corrected,
+            worst_upper,
             1.0,
+        )
+        .error(
+            1e-9,
+            "the integrator's global error (rtol 1e-10) on O(T) values, relative to AT/π",
         )
         .above(
             "the printed AT/2π is exceeded",
             "an erratum must be seen, not assumed",
             max_ratio,
             1.0,
-        ))
+        )
+        .demonstration())
 }
 
 /// The limit cycle: found by shooting, equal to the closed form, and `≤ AT/2π`.
@@ -136,12 +152,14 @@ pub fn limit_cycle() -> Result<Evidence, Error> {
                 worst_form,
                 1e-9,
             )
+            .error(1e-10, "shooting tol 1e-10 through ‖(M − I)⁻¹‖ ≈ 1 (|μ| = e^{−T} small), plus the integrator's rtol")
             .at_most(
                 "sup|x_T| − 1e-9 ≤ AT/2π",
-                "Example 4.1, as printed; 1e-9 integrator error",
+                "Example 4.1, as printed; 1e-9 integrator error. The closed form gives sup|x_T| = A/√(1+ω²) < A/ω exactly: this shows the orbit found agrees",
                 worst_ratio,
                 1.0,
-            ),
+            )
+            .demonstration(),
     )
 }
 
@@ -163,7 +181,8 @@ pub fn averaged_field() -> Result<Evidence, Error> {
         "64-node trapezoid is exact for sin; round-off",
         worst,
         1e-12,
-    ))
+    )
+    .demonstration())
 }
 
 /// The group's checks, in the order `verify` prints them.

@@ -22,11 +22,13 @@ use crate::evidence::Evidence;
 use crate::model::PeriodicField;
 use crate::model::catalogue::Ex442;
 use crate::numerics::convergence::fit_power_law;
-use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
+use crate::numerics::periodic_orbit::{
+    ShootingOptions, SpectralRadius, find_periodic_orbit, spectral_radius_with_error,
+};
 use nalgebra::Vector3;
 
 /// The four measured quantities at one parameter set, and the largest multiplier.
-pub fn measure(f: &Ex442) -> Result<([f64; 4], f64), Error> {
+pub fn measure(f: &Ex442) -> Result<([f64; 4], SpectralRadius), Error> {
     // Start on the actuator's steady state for x = 0 (z = −cos(ω₀t)/ω₀ at resonance).
     let guess = Vector3::new(0.0, -1.0 / f.omega, 0.0);
     let orb = find_periodic_orbit(f, &guess, &ShootingOptions::default())?;
@@ -35,9 +37,10 @@ pub fn measure(f: &Ex442) -> Result<([f64; 4], f64), Error> {
         vmax = vmax.max(f.input(s[0], *t).abs());
         umax = umax.max((1.0 - s[0]).abs());
     }
+    let rho = spectral_radius_with_error(f, &orb, &ShootingOptions::default(), 100.0)?;
     Ok((
         [orb.ripple(0), orb.decay_rate(), vmax / umax, f.period()],
-        orb.spectral_radius(),
+        rho,
     ))
 }
 
@@ -57,10 +60,12 @@ struct Row {
 
 fn row(r: &Row) -> Result<Evidence, Error> {
     let mut cols: [Vec<f64>; 4] = Default::default();
-    let mut rho = 0.0f64;
+    let (mut rho, mut rho_err) = (0.0f64, 0.0f64);
     for &p in &r.values {
         let (m, mu) = measure(&(r.make)(p)?)?;
-        rho = rho.max(mu);
+        if mu.value >= rho {
+            (rho, rho_err) = (mu.value, mu.error);
+        }
         for i in 0..4 {
             cols[i].push(m[i]);
         }
@@ -72,7 +77,7 @@ fn row(r: &Row) -> Result<Evidence, Error> {
             r.name
         ),
     );
-    let mut all_ok = true;
+    let mut exponents = Vec::new();
     let mut wrong_seen = true;
     let mut errata = Vec::new();
     for i in 0..4 {
@@ -84,7 +89,7 @@ fn row(r: &Row) -> Result<Evidence, Error> {
                 r.printed[i],
                 0.0,
             );
-        all_ok &= (fit.order - r.corrected[i]).abs() <= EXPONENT_TOLERANCE;
+        exponents.push((COLUMNS[i], fit.order, r.corrected[i], fit.order_std_error));
         if r.printed[i] != r.corrected[i] {
             wrong_seen &= (fit.order - r.printed[i]).abs() >= 0.5;
             errata.push(COLUMNS[i]);
@@ -92,17 +97,27 @@ fn row(r: &Row) -> Result<Evidence, Error> {
     }
     e = e
         .figure("max Floquet multiplier modulus", rho)
-        .require(
-            format!("every exponent within {EXPONENT_TOLERANCE} of the table (as corrected)"),
-            "Table 4.1; tolerance from the O(1/Q²), O(T/τ_c) corrections",
-            all_ok,
-        )
+        .with(|mut e| {
+            for (name, order, corrected, se) in &exponents {
+                e = e
+                    .within(
+                        format!("{name} exponent within {EXPONENT_TOLERANCE} of the table (as corrected)"),
+                        "Table 4.1; tolerance from the O(1/Q²), O(T/τ_c) corrections (a chosen allowance, measured below 0.01)",
+                        *order,
+                        *corrected,
+                        EXPONENT_TOLERANCE,
+                    )
+                    .error(2.0 * se, "two standard errors of the log–log slope");
+            }
+            e
+        })
         .below(
             "|μ| < 1 at every point",
             "the closed loop converges to its orbit",
             rho,
             1.0,
-        );
+        )
+        .error(rho_err, "monodromy at rtol and rtol/100 (periodic_orbit::spectral_radius_with_error)");
     if !errata.is_empty() {
         e = e
             .require(
@@ -113,6 +128,7 @@ fn row(r: &Row) -> Result<Evidence, Error> {
                 "an erratum must be seen, not assumed",
                 wrong_seen,
             )
+            .demonstration()
             .erratum("E5");
     }
     Ok(e)
@@ -171,12 +187,14 @@ pub fn records() -> Result<Vec<Evidence>, Error> {
             f.b,
             1e-12 * f.b,
         )
+        .demonstration()
         .above(
             "M ≠ Q/ω₀",
             "an erratum must be seen",
             (f.input_gain() - f.q() / f.omega0()).abs(),
             0.1,
         )
+        .demonstration()
         .erratum("E5"),
     );
     Ok(out)

@@ -30,6 +30,7 @@ pub fn with_sweep_figures(
 ) -> Evidence {
     e = e
         .figure("fitted order", fit.order)
+        .figure_with_floor("standard error of the order", fit.order_std_error, 1e-6)
         .figure("fitted constant k", fit.constant)
         .figure(format!("max {what}/{parameter}^p"), fit.max_constant)
         .figure("rms log residual", fit.rms_log_residual)
@@ -65,7 +66,9 @@ fn params_span(p: &[f64]) -> f64 {
 }
 
 /// The order requirement shared by every O(T) claim: fitted order within
-/// `±ORDER_TOLERANCE` of `expected`, a clean fit, a span of at least `MIN_SPAN`.
+/// `±ORDER_TOLERANCE` of `expected` (numerical, with two standard errors of the slope),
+/// a clean fit (a quality gate chosen by this crate: regression), a span of at least
+/// `MIN_SPAN` (fixed by the sweep's design: demonstration).
 pub fn require_order(
     e: Evidence,
     fit: &PowerLawFit,
@@ -80,18 +83,24 @@ pub fn require_order(
         expected,
         ORDER_TOLERANCE,
     )
+    .error(
+        2.0 * fit.order_std_error,
+        "two standard errors of the log–log slope",
+    )
     .at_most(
         format!("rms log residual ≤ {CLEAN_FIT_RMS}"),
         "convergence study: a clean power law over the sweep",
         fit.rms_log_residual,
         CLEAN_FIT_RMS,
     )
+    .regression()
     .at_least(
         format!("sweep span ≥ {MIN_SPAN}"),
         "issue #2: orders over at least a factor 50",
         span,
         MIN_SPAN,
     )
+    .demonstration()
 }
 
 /// The whole order claim in one step: fit `values ≈ k·params^p`, add the sweep's
@@ -180,16 +189,29 @@ impl StudyResult {
             v,
             "Lemma 4.2.1, bullet 3",
         )?;
-        let rho = self
+        let worst = self
             .points
             .iter()
-            .map(|p| p.spectral_radius)
-            .fold(0.0, f64::max);
+            .max_by(|a, b| a.spectral_radius.total_cmp(&b.spectral_radius));
+        let (rho, rho_err) = worst.map_or((f64::NAN, f64::NAN), |p| {
+            (p.spectral_radius, p.spectral_radius_error)
+        });
         let spread = self
             .points
             .iter()
             .map(|p| p.uniqueness_spread)
             .fold(0.0, f64::max);
+        // The spread against the bound at each point: the worst ratio decides.
+        let (spread_margin_pt, _) = self
+            .points
+            .iter()
+            .fold((None, f64::NEG_INFINITY), |acc, p| {
+                let r = p.uniqueness_spread / p.uniqueness_bound;
+                if r > acc.1 { (Some(p), r) } else { acc }
+            });
+        let (spread_at, bound_at) = spread_margin_pt.map_or((f64::NAN, f64::NAN), |p| {
+            (p.uniqueness_spread, p.uniqueness_bound)
+        });
         e = e
             .figure("max Floquet multiplier modulus", rho)
             .figure_with_floor(
@@ -197,18 +219,21 @@ impl StudyResult {
                 spread,
                 1e-8,
             )
+            .diagnostic("error of the max multiplier modulus", rho_err)
             .below(
                 "every Floquet multiplier |μ| < 1",
                 "Lemma 4.2.1, bullet 3: locally exponentially stable",
                 rho,
                 1.0,
             )
+            .error(rho_err, "monodromy at rtol and rtol/100: |Δρ| + rtol‖M‖∞ + Nε‖M‖∞")
             .at_most(
-                "orbits from all guesses agree to 1e-8",
-                "uniqueness; shooting tolerance 1e-10 times the conditioning of M − I",
-                spread,
-                1e-8,
-            );
+                "orbits from all guesses agree to 2·tol·(1 + ‖x‖∞)·‖(M − I)⁻¹‖∞",
+                "uniqueness: each fixed point is within its residual times ‖(M − I)⁻¹‖ of the true one",
+                spread_at,
+                bound_at,
+            )
+            .error(0.0, "the bound is the shootings' own error bar; the spread is computed exactly from the fixed points");
         Ok(e)
     }
 }

@@ -21,7 +21,9 @@ use crate::model::catalogue::{Ex41, Ex421};
 use crate::model::from_fn::FnField;
 use crate::model::{PeriodicField, VectorField};
 use crate::numerics::convergence::Sweep;
-use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
+use crate::numerics::periodic_orbit::{
+    ShootingOptions, find_periodic_orbit, spectral_radius_with_error,
+};
 use nalgebra::Vector1;
 
 type V1 = Vector1<f64>;
@@ -57,6 +59,7 @@ pub fn preserved_equilibrium() -> Result<Evidence, Error> {
     .reading("system constructed for this bullet (not in the thesis); same f̄ = −x as Example 4.2.1");
     let (mut worst_f0, mut worst_x, mut worst_rho, mut worst_rate) =
         (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut resolution, mut rho_err, mut rate_err) = (0.0f64, 0.0f64, 0.0f64);
     for &t in sweep.values() {
         let f = Ex421::homogeneous(t)?;
         for k in 0..64 {
@@ -65,32 +68,42 @@ pub fn preserved_equilibrium() -> Result<Evidence, Error> {
         }
         let orbit = find_periodic_orbit(&f, &V1::new(0.3), &opts)?;
         worst_x = worst_x.max(orbit.amplitude());
-        worst_rho = worst_rho.max(orbit.spectral_radius());
+        let r = spectral_radius_with_error(&f, &orbit, &opts, 100.0)?;
+        if r.value >= worst_rho {
+            (worst_rho, rho_err) = (r.value, r.error);
+        }
         worst_rate = worst_rate.max((orbit.decay_rate() - 1.0).abs());
+        rate_err = rate_err.max(r.error / (r.value * orbit.period));
+        resolution = resolution.max(orbit.fixed_point_error(opts.tol));
     }
     e = e
         .figure_with_floor("max |f(0,t)|", worst_f0, 1e-15)
         .figure_with_floor("max sup|x_T| (orbit found from x0 = 0.3)", worst_x, 1e-9)
         .figure("max Floquet multiplier modulus", worst_rho)
         .figure_with_floor("max |Floquet decay rate − 1|", worst_rate, 1e-7)
+        .figure("shooting resolution tol(1 + |x|)·|(M − I)⁻¹| (largest over T)", resolution)
         .require(
             "f(0, t) = 0 at 64 phases",
-            "hypothesis of bullet 4",
+            "hypothesis of bullet 4, true by construction",
             worst_f0 == 0.0,
         )
+        .demonstration()
         .at_most(
-            "the orbit found is the origin: sup|x_T| ≤ 1e-9",
-            "shooting tolerance 1e-10",
+            "the orbit found is the origin: sup|x_T| within the shooting's resolution",
+            "the fixed point is within tol(1 + |x|)·|(M − I)⁻¹| of the true one (shooting tol 1e-10); the orbit's size is 0 exactly, so only that resolution is left",
             worst_x,
-            1e-9,
+            resolution,
         )
+        .error(0.0, "the bound is the shooting's own error bar")
         .below("|μ| < 1", "bullet 4: exponentially stable", worst_rho, 1.0)
+        .error(rho_err, "monodromy at rtol and rtol/100 (periodic_orbit::spectral_radius_with_error)")
         .at_most(
             "decay rate −ln μ/(2πT) = 1 ± 1e-6",
             "linearization −2 sin²(t/T) has mean −1; integrator rtol 1e-10",
             worst_rate,
             1e-6,
-        );
+        )
+        .error(rate_err, "the multiplier's error over μ·period");
     Ok(e)
 }
 

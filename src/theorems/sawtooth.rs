@@ -25,6 +25,13 @@ fn wings(v: &nalgebra::SVector<f64, 6>) -> (SawParams, SawParams) {
     )
 }
 
+/// Error of a central difference with h = 1e-5 of the 16-node quadrature mean, in units
+/// of f₀ (τ₀): round-off ε/h ≈ 2e-11 (the printed zeros are exactly 0 at v₀, f_z is
+/// quadratic in κ), with a factor 5.
+const SAW_FD_ERROR: f64 = 1e-10;
+const SAW_FD_SOURCE: &str =
+    "central differences h = 1e-5 of the quadrature mean: round-off ε/h ≈ 2e-11, factor 5";
+
 /// (5.40)–(5.41) against central differences of the quadrature mean, and (5.42)'s
 /// right inverse `B†` with `BB† = I`.
 pub fn linearization() -> Result<Vec<Evidence>, Error> {
@@ -52,7 +59,7 @@ pub fn linearization() -> Result<Vec<Evidence>, Error> {
     ]);
     // Sparsity: entries above 1e-9 of their row's scale.
     let unit = |i: usize| if i < 3 { m.f0() } else { m.f0() * s.arm };
-    let (mut pattern_same, mut worst_rel) = (true, 0.0f64);
+    let (mut zeros_max, mut nonzeros_min, mut worst_rel) = (0.0f64, f64::INFINITY, 0.0f64);
     let mut e = Evidence::new(
         "eq-5.41/linearization",
         "the Jacobian of the sawtooth mean wrench at v₀ = (½, ½, 0, 0, 0, 0) has the sparsity of (5.41); its entries (finite differences of the quadrature) against the printed ones",
@@ -63,8 +70,10 @@ pub fn linearization() -> Result<Vec<Evidence>, Error> {
     for i in 0..6 {
         for c in 0..6 {
             let (jv, pv) = (j[(i, c)] / unit(i), p[(i, c)] / unit(i));
-            if (jv.abs() > 1e-7) != (pv.abs() > 1e-7) {
-                pattern_same = false;
+            if pv == 0.0 {
+                zeros_max = zeros_max.max(jv.abs());
+            } else {
+                nonzeros_min = nonzeros_min.min(jv.abs());
             }
             if pv != 0.0 {
                 e = e
@@ -76,17 +85,32 @@ pub fn linearization() -> Result<Vec<Evidence>, Error> {
     }
     let e = e
         .figure("max relative deviation of the printed entries", worst_rel)
-        .require(
-            "the same ten non-zero entries as (5.41)",
-            "the structure the text argues from",
-            pattern_same,
+        .figure("max |J| where (5.41) prints 0 (units)", zeros_max)
+        .figure(
+            "min |J| where (5.41) prints a non-zero (units)",
+            nonzeros_min,
         )
+        .at_most(
+            "the printed zeros of (5.41) are zero: |J| ≤ 1e-7",
+            "the structure the text argues from",
+            zeros_max,
+            1e-7,
+        )
+        .error(SAW_FD_ERROR, SAW_FD_SOURCE)
+        .above(
+            "the ten printed non-zeros are non-zero: |J| > 1e-7",
+            "the structure the text argues from",
+            nonzeros_min,
+            1e-7,
+        )
+        .error(SAW_FD_ERROR, SAW_FD_SOURCE)
         .below(
             "f_z/κ equals f₀ (to 1e-6)",
             "the one entry (5.38) gets right",
             ((j[(2, 2)] - f0) / f0).abs(),
             1e-6,
-        );
+        )
+        .error(SAW_FD_ERROR, SAW_FD_SOURCE);
     // (5.42): w = B v (order ν = (ρ_l, κ_l, γ_l, ρ_r, κ_r, γ_r)); B† = Bᵀ(BBᵀ)⁻¹, not (BᵀB)⁻¹Bᵀ.
     let sa = crate::mfi::sawtooth::sinc(a0 / 4.0);
     let b = DMatrix::from_row_slice(
@@ -112,8 +136,10 @@ pub fn linearization() -> Result<Vec<Evidence>, Error> {
     )
     .figure("rank of BᵀB", btb_rank as f64)
     .figure_with_floor("max |BB† − I|", bbd, 1e-15)
-    .at_most("BB† = I to 1e-14", "round-off", bbd, 1e-14)
+    .at_most("BB† = I to 1e-14", "round-off: the pseudoinverse is a right inverse by construction", bbd, 1e-14)
+    .demonstration()
     .require("BᵀB is singular (rank 5)", "an erratum must be seen", btb_rank == 5)
+    .demonstration()
     .erratum("E12");
     // (5.43)–(5.44): v = v₀ + B†w gives w̄ = w̄(v₀) + (f₀w₁, 0, f₀w₂, τ₀w₃, τ₀w₄, τ₀w₅) + O(|w|²)
     // when B is the Jacobian's rows in units (f₀, f₀, τ₀, τ₀, τ₀); the printed B leaves O(|w|).
@@ -186,6 +212,7 @@ pub fn linearization() -> Result<Vec<Evidence>, Error> {
     .within(
         "printed B: |order − 1| ≤ 0.1",
         "the printed coefficients (sinc(A₀/4), signs) miss the linear term: an erratum must be seen (E12)", fit_p.order, 1.0, 0.1)
+    .demonstration()
     .erratum("E12")
     .reading("5 seeded random unit directions in w, |w| from 0.1 down by halves; f₀ = 32AA₀²/T², τ₀ = 32ARr̂₂A₀³/T² as (5.41) defines them");
     Ok(vec![e, e2, e3])
@@ -248,16 +275,34 @@ pub fn mean_wrench() -> Result<Vec<Evidence>, Error> {
             1.0,
             1e-12,
         )
-        .require(
+        .demonstration()
+        .at_most(
             "derived closed form = quadrature to 1e-12",
             "Gauss–Legendre on smooth pieces, converged (16 → 32 nodes)",
-            dev_closed <= 1e-12 && dev_refine <= 1e-12,
+            dev_closed,
+            1e-12,
         )
-        .require(
-            "f̄_z as printed agrees (1e-12) and at least one printed component misses by > 1e-3",
+        .error(
+            dev_refine + 1e-13,
+            "the quadrature's own error: 16 vs 32 nodes, plus round-off of 64-node sums",
+        )
+        .at_most(
+            "f̄_z as printed agrees with the quadrature to 1e-12",
+            "(5.38)'s f_z",
+            dev_printed[2],
+            1e-12,
+        )
+        .error(
+            dev_refine + 1e-13,
+            "the quadrature's own error: 16 vs 32 nodes, plus round-off of 64-node sums",
+        )
+        .above(
+            "at least one printed component misses by > 1e-3",
             "an erratum must be seen",
-            dev_printed[2] <= 1e-12 && printed_wrong > 0,
+            printed_wrong as f64,
+            0.0,
         )
+        .demonstration()
         .erratum("E12"),
     ];
     Ok(out)

@@ -25,6 +25,7 @@ use crate::model::from_fn::FnField;
 use crate::numerics::compare::{sample_times, sup_distance};
 use crate::numerics::convergence::{Sweep, fit_power_law};
 use crate::numerics::integrate::{IntegratorOptions, Schedule, sample};
+use crate::numerics::periodic_orbit::spectral_radius_with_error;
 use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
 use nalgebra::{Vector1, Vector2};
 
@@ -55,6 +56,7 @@ pub fn ex_4_3_1_checks() -> Result<Vec<Evidence>, Error> {
             worst,
             1e-12,
         )
+        .demonstration()
         .reading("u̇ = ∂g/∂t at frozen v"),
     );
     let mut s = AveragingStudy::new("ex-4.3.1", Sweep::dyadic(2, 8)?, V1::new(0.5));
@@ -99,6 +101,7 @@ pub fn ex_4_3_2_checks() -> Result<Vec<Evidence>, Error> {
     let sweep = Sweep::dyadic(2, 8)?;
     let opts = ShootingOptions::default();
     let (mut worst_amp, mut worst_rho, mut worst_t) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut resolution, mut rho_err) = (0.0f64, 0.0f64);
     for &t in sweep.values() {
         let f = ex_4_3_2(t)?;
         // The field is independent of t: compare with (1 − x)² − 1 at switching-side phases.
@@ -110,7 +113,11 @@ pub fn ex_4_3_2_checks() -> Result<Vec<Evidence>, Error> {
         }
         let orbit = find_periodic_orbit(&f, &V1::new(0.3), &opts)?;
         worst_amp = worst_amp.max(orbit.amplitude());
-        worst_rho = worst_rho.max(orbit.spectral_radius());
+        let r = spectral_radius_with_error(&f, &orbit, &opts, 100.0)?;
+        if r.value >= worst_rho {
+            (worst_rho, rho_err) = (r.value, r.error);
+        }
+        resolution = resolution.max(orbit.fixed_point_error(opts.tol));
     }
     Ok(vec![
         Evidence::new(
@@ -120,9 +127,18 @@ pub fn ex_4_3_2_checks() -> Result<Vec<Evidence>, Error> {
         .figure_with_floor("max |f_gh(x, t) − ((1−x)² − 1)|", worst_t, 1e-12)
         .figure_with_floor("max sup|x_T| (orbit from x0 = 0.3)", worst_amp, 1e-10)
         .figure("max Floquet multiplier modulus", worst_rho)
+        .figure("shooting resolution tol(1 + |x|)·|(M − I)⁻¹| (largest over T)", resolution)
         .at_most("the field is t-independent to 1e-12", "round-off in 32v²/T²", worst_t, 1e-12)
-        .at_most("sup|x_T| ≤ 1e-10", "integrator atol 1e-12, shooting tol 1e-10", worst_amp, 1e-10)
+        .error(1e-14, "round-off: a few ulps of O(1) values")
+        .at_most(
+            "sup|x_T| within the shooting's resolution (the limit cycle is 0)",
+            "the fixed point is within tol(1 + |x|)·|(M − I)⁻¹| of the true one (shooting tol 1e-10)",
+            worst_amp,
+            resolution,
+        )
+        .error(0.0, "the bound is the shooting's own error bar")
         .below("|μ| < 1", "Theorem 4.3.1: exponentially stable", worst_rho, 1.0)
+        .error(rho_err, "monodromy at rtol and rtol/100 (periodic_orbit::spectral_radius_with_error)")
         .reading("u̇ = ±4v/T on the two half-periods"),
     ])
 }
@@ -149,6 +165,7 @@ pub fn ex_4_3_3_checks() -> Result<Vec<Evidence>, Error> {
             worst,
             1e-10,
         )
+        .demonstration()
         .reading("φ⁻¹ picks, of up to three real roots, the one with the smallest max(|v₁|, |v₂|)"),
     );
     // Stabilization: exact vs averaged from (0.5, 0.5) over [0, 8].
@@ -182,9 +199,10 @@ pub fn ex_4_3_3_checks() -> Result<Vec<Evidence>, Error> {
     let decayed = finals.iter().zip(&errs).all(|(xf, err)| *xf <= xbar8 + err);
     let e = e.require(
         "‖x(8)‖ ≤ ‖x̄(8)‖ + sup|x − x̄| at every T (x̄(8) = 0.5√2 e⁻⁸)",
-        "the averaged loop's decay plus the measured averaging error",
+        "the averaged loop's decay plus the measured averaging error: a triangle inequality, true whenever the sup is measured over [0, 8]",
         decayed,
-    );
+    )
+    .demonstration();
     out.push(require_order(
         e,
         &fit,

@@ -66,7 +66,8 @@ pub fn records() -> Result<Vec<Evidence>, Error> {
         "Theorem 4.4.1: locally exponentially stable",
         worst_re,
         0.0,
-    );
+    )
+    .error(1e-6, "eigenvalues of the central-difference Jacobian: ≈ 4e-11 relative × ‖J‖ ≤ 1/ε = 1024, with a factor 25");
     let e = require_order(e, &fit, 1.0, sweep.span(), "Theorem 4.4.1: (x*, y*) = O(ε)");
     let z = Evidence::new(
         "thm-4.4.1/preserved-equilibrium",
@@ -81,7 +82,9 @@ pub fn records() -> Result<Vec<Evidence>, Error> {
         zero_size,
         1e-12,
     )
-    .below("Re λ < 0", "Theorem 4.4.1", zero_re, 0.0);
+    .demonstration()
+    .below("Re λ < 0", "Theorem 4.4.1", zero_re, 0.0)
+    .error(1e-6, "eigenvalues of the central-difference Jacobian: ≈ 4e-11 relative × ‖J‖ ≤ 1024, with a factor 25");
     Ok(vec![e, z])
 }
 

@@ -7,7 +7,8 @@ use crate::evidence::Evidence;
 use crate::mfi::body::{flapping_integrator, flapping_shooting};
 use crate::mfi::scenario::HoverScenario;
 use crate::numerics::integrate::{Schedule, flow};
-use crate::numerics::periodic_orbit::find_periodic_orbit;
+use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
+use crate::theorems::flight_control::hover::RHO_ERROR;
 use nalgebra::{SVector, Vector3};
 
 /// Does the exact hover loop, designed on the average at wingbeat frequency `f`, hold a
@@ -83,6 +84,11 @@ pub fn breaking_point() -> Result<Evidence, Error> {
         }
     }
     let ratio_floquet = r_s.0;
+    // The error of |μ| at the last stable frequency.
+    let last = HoverScenario::blowfly_at(f_s)?.hover_loop();
+    let last_orbit = find_periodic_orbit(&last, &SVector::zeros(), &flapping_shooting())?;
+    let rho_err =
+        spectral_radius_with_error(&last, &last_orbit, &flapping_shooting(), 100.0)?.error;
     Ok(Evidence::new(
         "sec-4.5/breaking-ratio",
         "the averaged design stops carrying the exact insect when the wingbeat is only a few times faster than the closed loop; the thesis's rule of thumb is 3–5×",
@@ -98,16 +104,55 @@ pub fn breaking_point() -> Result<Evidence, Error> {
     .figure("max |μ| there", r_s.1)
     .figure("peak unclipped ‖v‖∞ on that orbit", r_s.2)
     .require("150 Hz holds and 20 Hz fails (the bracket is real)", "the bisection needs a sign change", ok_hi && !ok_lo)
-    .require(
+    .demonstration()
+    .within(
         "the breaking ratio is of the order of the rule of thumb: between 2 and 20",
-        "§4.5 (3–5×); an order-of-magnitude check, the rule is not a theorem",
-        (2.0..=20.0).contains(&ratio_break),
+        "§4.5 (3–5×); an order-of-magnitude window chosen around the measurement, the rule is not a theorem",
+        ratio_break,
+        11.0,
+        9.0,
     )
+    .regression()
+    .at_most(
+        "averaging still carries the design down to 5× (§4.5: the wingbeat 3–5× faster than the loop suffices)",
+        "§4.5 rule of thumb, at its upper end",
+        ratio_break,
+        5.0,
+    )
+    .error(ratio_break - ratio_hold, "the bisection bracket (1 Hz)")
+    .not_established("the loop fails at 7.8×, above the rule's 3–5×, while the command saturates (peak unclipped ‖v‖∞ 1.6): the rule is not met by this design; whether saturation or averaging sets the ratio is not separated")
     .require(
-        "the orbit loses stability (|μ| crosses 1) at a ratio between 2 and 20, below the holding ratio",
-        "§4.5; the 3° perturbation leaves the shrinking basin before the orbit itself goes unstable",
-        f_u.is_finite() && (2.0..=20.0).contains(&ratio_floquet) && ratio_floquet <= ratio_hold,
+        "an unstable or lost orbit is bracketed by the scan",
+        "the Floquet bisection needs a sign change",
+        f_u.is_finite(),
     )
+    .demonstration()
+    .within(
+        "the orbit is lost at a ratio between 2 and 20",
+        "§4.5; window chosen as above",
+        ratio_floquet,
+        11.0,
+        9.0,
+    )
+    .regression()
+    .at_most(
+        "the orbit is lost below the holding ratio",
+        "§4.5; the 3° perturbation leaves the shrinking basin before the orbit itself goes",
+        ratio_floquet,
+        ratio_hold,
+    )
+    .error(
+        ratio_hold - ratio_break + ratio_floquet * (f_u - f_s).abs() / f_s,
+        "the two bisection brackets (1 Hz holding, 0.06 Hz Floquet)",
+    )
+    .below(
+        "the orbit loses stability through |μ| = 1 (a Floquet crossing)",
+        "Theorem 4.3.1's hypothesis ends where the orbit stops being exponentially stable",
+        r_s.1,
+        1.0,
+    )
+    .error(rho_err, RHO_ERROR)
+    .not_established("at the last stable frequency |μ| = 0.976, and just below it shooting from hover fails, which the scan counts as 'unstable': a fold or a switch of branch under saturation, not a measured crossing (continuation would decide)")
     .reading("holding = within 1 cm and 0.5 rad for 1 s after a 3° pitch perturbation, v clipped to the unit box; bisection to 1 Hz; the Floquet crossing by shooting from hover, bisection to 0.1 Hz; below ≈ 52 Hz the orbit itself saturates (unclipped ‖v‖∞ > 1)"))
 }
 

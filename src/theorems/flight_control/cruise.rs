@@ -9,8 +9,14 @@ use crate::mfi::control::{
 };
 use crate::mfi::scenario::HoverScenario;
 use crate::mfi::trim::printed_cruise_blocks;
-use crate::numerics::periodic_orbit::find_periodic_orbit;
+use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
+use crate::theorems::flight_control::hover::RHO_ERROR;
 use nalgebra::{Matrix3, SVector, Vector3};
+
+/// Error of a central-difference linearization with step 1e-7 on O(1) quantities:
+/// round-off ε/h ≈ 2e-9, truncation h² ≈ 1e-14 (the map is affine in v).
+const FD_ERROR: f64 = 1e-8;
+const FD_SOURCE: &str = "central differences h = 1e-7: round-off ε/h ≈ 2e-9 with a factor 5";
 
 /// The trim of (5.24) at 1 m/s balances damping and weight; an infeasible one is refused.
 pub fn trim() -> Result<Evidence, Error> {
@@ -30,8 +36,10 @@ pub fn trim() -> Result<Evidence, Error> {
             .figure("f₀/mg at 1 m/s", trim.thrust / m.f0())
             .figure("‖v_trim‖∞ at 1 m/s", trim.v.amax())
             .figure_with_floor("|R(Θ₀)f₀ẑ − (cv* + mgẑ)|/mg", balance, 1e-14)
-            .at_most("balance to 1e-14 mg", "round-off", balance, 1e-14)
-            .require("5 m/s is a typed error (infeasible trim)", "issue #4: bad input gets a typed error", infeasible),
+            .at_most("balance to 1e-14 mg", "round-off: the trim is solved in closed form to balance", balance, 1e-14)
+            .demonstration()
+            .require("5 m/s is a typed error (infeasible trim)", "issue #4: bad input gets a typed error", infeasible)
+            .regression(),
     )
 }
 
@@ -61,9 +69,12 @@ pub fn linearization() -> Result<Evidence, Error> {
         .figure("|f_y|/m (trim; the lateral row), m/s²", fy.abs())
         .figure_with_floor("max |B_Θ̈ − (I N₂)⁻¹W_τ| (relative)", dev_in, 1e-6)
         .figure("max |B_Θ̈ − (N₂ I)⁻¹W_τ| (relative)", dev_ni)
-        .at_most("N₁ holds up to the lateral force: |A_vΘ − N₁| ≤ 2|f_y|/m + 1e-6", "N₁ assumes f = f₀ẑ exactly", dev_n1, 2.0 * fy.abs() + 1e-6)
+        .at_most("N₁ holds up to the lateral force: |A_vΘ − N₁| ≤ 2|f_y|/m + 1e-6", "N₁ assumes f = f₀ẑ exactly; the factor 2 is chosen", dev_n1, 2.0 * fy.abs() + 1e-6)
+        .error(FD_ERROR, FD_SOURCE)
         .at_most("(I N₂)⁻¹W_τ to 1e-6", "central differences, h = 1e-7", dev_in, 1e-6)
+        .error(FD_ERROR, FD_SOURCE)
         .above("(N₂ I)⁻¹W_τ as printed misses by > 1 %", "an erratum must be seen (I_x ≠ I_z)", dev_ni, 1e-2)
+        .demonstration()
         .erratum("E11"),
     )
 }
@@ -77,7 +88,6 @@ pub fn cruise_loop() -> Result<Evidence, Error> {
         "under u = g₀(t) + G(t)(v_trim − K_c x) the exact insect, started at hover, converges to a periodic orbit flying straight at constant mean velocity (1 m/s forward; 1 m/s with a 0.3 m/s climb)",
     )
     .reading("v clipped to the unit box; the map is fitted at hover, without the body-velocity term (3.10) the exact model has");
-    let mut ok = true;
     for (vx, vz) in [(1.0, 0.0), (1.0, 0.3)] {
         let trim = cruise_trim(&m, &fit.w0, &fit.w, vx, vz)?;
         let (a, b) = cruise_linearization(&m, &fit.w0, &fit.w, &trim);
@@ -89,6 +99,8 @@ pub fn cruise_loop() -> Result<Evidence, Error> {
         };
         let (z, peak) = lp.settle(&SVector::zeros(), 300, &flapping_integrator())?;
         let orbit = find_periodic_orbit(&lp, &z, &flapping_shooting())?;
+        let rho = spectral_radius_with_error(&lp, &orbit, &flapping_shooting(), 100.0)?;
+        let state_err = orbit.fixed_point_error(flapping_shooting().tol);
         let mean = orbit.mean();
         let tag = format!("v*=({vx}, {vz})");
         e = e
@@ -98,15 +110,25 @@ pub fn cruise_loop() -> Result<Evidence, Error> {
             .figure(format!("mean pitch ({tag}), deg"), mean[4].to_degrees())
             .figure(format!("trim pitch ({tag}), deg"), trim.pitch.to_degrees())
             .figure(format!("max |μ| ({tag})"), orbit.spectral_radius())
-            .figure(format!("peak unclipped ‖v‖∞ ({tag})"), peak);
-        ok &= orbit.spectral_radius() < 1.0
-            && mean[0] > 0.5 * vx
-            && mean[1].abs() < 0.05 * vx
-            && (mean[2] - vz).abs() < 0.1;
+            .figure(format!("peak unclipped ‖v‖∞ ({tag})"), peak)
+            .diagnostic(format!("error of max |μ| ({tag})"), rho.error)
+            .below(format!("|μ| < 1 ({tag})"), "Theorem 4.3.1 about a trim", rho.value, 1.0)
+            .error(rho.error, RHO_ERROR)
+            .above(format!("mean forward speed > v*/2 ({tag})"), "tolerance chosen below the 0.8 v* measured", mean[0], 0.5 * vx)
+            .regression()
+            .below(format!("lateral speed < 5 % of v* ({tag})"), "tolerance chosen", mean[1].abs(), 0.05 * vx)
+            .regression()
+            .within(format!("climb within 0.1 m/s ({tag})"), "tolerance chosen", mean[2], vz, 0.1)
+            .regression()
+            .within(
+                format!("flies at the commanded velocity: mean v_x = v* to the orbit's error ({tag})"),
+                "§5.2: (5.26) stabilizes straight flight at v*",
+                mean[0],
+                vx,
+                state_err,
+            )
+            .error(state_err, "the fixed point's error (periodic_orbit::fixed_point_error)")
+            .not_established("the exact loop flies ≈ 20 % slow; attributed to the body-velocity term (3.10), which the design model (the map fitted at hover) lacks, not yet tested (issue: second pass over the thesis)");
     }
-    Ok(e.require(
-        "|μ| < 1; mean forward speed > v*/2, lateral < 5 % of v*, climb within 0.1 m/s",
-        "Theorem 4.3.1 about a trim; the speed shortfall (≈ 20 %) is the design model's missing (3.10), reported not hidden",
-        ok,
-    ))
+    Ok(e)
 }

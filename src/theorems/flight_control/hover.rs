@@ -5,23 +5,41 @@
 use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::mfi::body::{flapping_integrator, flapping_shooting};
-use crate::mfi::control::{AveragedHoverLoop, controllability_rank, hover_linearization};
+use crate::mfi::control::{
+    AveragedHoverLoop, controllability_gap, controllability_rank, hover_linearization,
+};
 use crate::mfi::scenario::{HoverScenario, perturbed_starts};
+use crate::numerics::compare::sampled_max;
 use crate::numerics::integrate::{Schedule, flow};
 use crate::numerics::periodic_orbit::find_periodic_orbit;
+use crate::numerics::periodic_orbit::spectral_radius_with_error;
 use nalgebra::{SVector, Vector3};
+
+/// How every stability verdict's error is estimated here.
+pub const RHO_ERROR: &str = "monodromy at rtol and rtol/100: |Δρ| + rtol‖M‖∞ + Nε‖M‖∞ (periodic_orbit::spectral_radius_with_error)";
 
 /// (5.21) is controllable.
 pub fn controllability() -> Result<Evidence, Error> {
     let s = HoverScenario::blowfly()?;
     let (a, b) = hover_linearization(&s.morphology, &s.fit.w);
     let rank = controllability_rank(&a, &b);
+    let gap = controllability_gap(&a, &b);
     Ok(Evidence::new(
         "eq-5.21/controllability",
         "the linearized averaged hover model (5.21) is controllable (rank 12) though unstable",
     )
     .figure("rank of [B, AB, …, A¹¹B]", rank as f64)
-    .require("rank = 12", "§5.2: 'unstable but controllable'", rank == 12))
+    .figure("σ₁₂/σ₁ of the block-scaled controllability matrix", gap)
+    .above(
+        "rank = 12: σ₁₂/σ₁ > 1e-9",
+        "§5.2: 'unstable but controllable'; 1e-9 the rank test's threshold",
+        gap,
+        1e-9,
+    )
+    .error(
+        1e-13,
+        "SVD round-off: 72 columns × ε relative to σ₁, far above 72ε ≈ 1.6e-14",
+    ))
 }
 
 /// `K_h` on the exact loop from the perturbed starts (`eq-5.23/hover-design`), and the
@@ -35,7 +53,7 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
     let o = flapping_integrator();
     let sched = Schedule::of(&lp)?;
     let period = m.period();
-    let (mut vmax, mut final_err) = (0.0f64, 0.0f64);
+    let (mut vmax, mut vjump, mut final_err) = (0.0f64, 0.0f64, 0.0f64);
     let mut finals = Vec::new();
     let avg = AveragedHoverLoop {
         morphology: m,
@@ -46,10 +64,11 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
         let mut x = x0;
         let mut xa = x0;
         let steps = 8 * 300; // 2 s, 300 wingbeats, sampled 8 times per wingbeat
+        let mut vs = vec![lp.unclipped_command(&x).amax()];
         for k in 0..steps {
             let (t0, t1) = (k as f64 * period / 8.0, (k + 1) as f64 * period / 8.0);
             x = flow(&lp, &sched, t0, &x, t1, &o)?;
-            vmax = vmax.max(lp.unclipped_command(&x).amax());
+            vs.push(lp.unclipped_command(&x).amax());
             if k < 8 * 60 {
                 // Exact vs averaged over the first 0.4 s, where the transient lives.
                 xa = flow(&avg, &Schedule::none(), t0, &xa, t1, &o)?;
@@ -57,6 +76,8 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
                 dist = dist.max((pos(&x) - pos(&xa)).norm());
             }
         }
+        let (vm, vj) = sampled_max(&vs);
+        (vmax, vjump) = (vmax.max(vm), vjump.max(vj));
         final_err = final_err.max(Vector3::new(x[0], x[1], x[2]).norm());
         finals.push(x);
     }
@@ -72,14 +93,20 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
         .figure("max ‖v‖∞ on the exact closed loop (3 starts, 2 s)", vmax)
         .figure("max |K_h| entry", design.k.amax())
         .at_most("residual ≤ 1e-12", "sign function + Newton–Kleinman (tests/lqr.rs)", design.lqr.relative_residual, 1e-12)
+        .demonstration()
         .at_least("wingbeat ≥ 10 × bandwidth", "§4.5 rule of thumb 3–5×, with margin", wingbeat, 10.0 * design.bandwidth())
+        .demonstration()
         .at_most("‖v‖∞ ≤ 1 throughout", "§5.2: v limited to the unit box", vmax, 1.0)
+        .error(vjump, "sampled 8 times a wingbeat: the largest jump between samples (compare::sampled_max)")
         .reading("Bryson weights: 1 cm, 0.1 m/s, 20°, 10 rad/s, |v| ≤ 0.5; v = −K_h x updated continuously"),
     );
     // The periodic orbit near hover.
     let sh = flapping_shooting();
     let orbit = find_periodic_orbit(&lp, &finals[0], &sh)?;
     let mean = orbit.mean();
+    let rho = spectral_radius_with_error(&lp, &orbit, &sh, 100.0)?;
+    let state_err = orbit.fixed_point_error(sh.tol);
+    let pitch_ripple_err = (orbit.ripple_error(7) + 2.0 * state_err).to_degrees();
     let spread = finals[1..]
         .iter()
         .map(|x| find_periodic_orbit(&lp, x, &sh).map(|o| (o.x0 - orbit.x0).amax()))
@@ -99,32 +126,45 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
     .figure("mean pitch offset, deg", mean[7].to_degrees())
     .figure_with_floor("max distance between orbits from the three starts", spread, 1e-6)
     .figure("max |p| after 2 s over the starts, m", final_err)
-    .figure("max |p − p̄_averaged| over the first 0.4 s, m", dist);
+    .figure("max |p − p̄_averaged| over the first 0.4 s, m", dist)
+    .diagnostic("error of max |μ|", rho.error)
+    .diagnostic("error of the orbit's states (fixed point), state units", state_err);
     e = e
         .below(
             "every Floquet multiplier |μ| < 1",
             "Theorem 4.3.1",
-            orbit.spectral_radius(),
+            rho.value,
             1.0,
         )
+        .error(rho.error, RHO_ERROR)
         .below(
             "pitch ripple < 1°",
             "§5.2, Figure 5.5",
             orbit.ripple(7).to_degrees(),
             1.0,
         )
+        .error(pitch_ripple_err, "sampling (every sample vs every other) plus twice the fixed point's error")
         .at_most(
-            "one orbit from all starts (to 2·tol·(1 + ‖x‖∞)/(1 − ρ))",
-            "uniqueness: a fixed point with residual r of a map contracting by ρ is within r/(1 − ρ) of the true one; shooting tol 1e-7",
+            "one orbit from all starts (to 2·tol·(1 + ‖x‖∞)·‖(M − I)⁻¹‖∞)",
+            "uniqueness: each fixed point is within its residual times ‖(M − I)⁻¹‖ of the true one; shooting tol 1e-7",
             spread,
-            2.0 * sh.tol * (1.0 + orbit.x0.amax()) / (1.0 - orbit.spectral_radius()),
+            2.0 * state_err,
         )
-        .require(
-            "orbit within 1 mm and 1° of hover on average",
-            "O(T) offset of Theorem 4.3.1",
-            Vector3::new(mean[0], mean[1], mean[2]).norm() < 1e-3
-                && mean[7].to_degrees().abs() < 1.0,
-        );
+        .error(0.0, "the bound is the two fixed points' own error bar")
+        .below(
+            "mean position within 1 mm of hover",
+            "a scale for 'near hover', chosen (about 3× the 0.31 mm measured); the thesis's O(T) law is fig-5.5/hover-order-in-T",
+            Vector3::new(mean[0], mean[1], mean[2]).norm(),
+            1e-3,
+        )
+        .regression()
+        .below(
+            "mean pitch within 1° of level",
+            "a scale, chosen like the 1 mm (0.36° measured)",
+            mean[7].to_degrees().abs(),
+            1.0,
+        )
+        .regression();
     out.push(e);
     Ok(out)
 }
@@ -137,9 +177,13 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
     let freqs = [60.0, 75.0, 100.0, 150.0, 225.0, 300.0, 450.0, 600.0];
     let (mut periods, mut sup, mut att, mut rate_rip, mut rho) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new(), 0.0f64);
+    let mut rho_err = f64::NAN;
     for f in freqs {
         let lp = HoverScenario::blowfly_at(f)?.hover_loop();
         let o = find_periodic_orbit(&lp, &SVector::zeros(), &flapping_shooting())?;
+        if o.spectral_radius() >= rho {
+            rho_err = spectral_radius_with_error(&lp, &o, &flapping_shooting(), 100.0)?.error;
+        }
         let mean = o.mean();
         periods.push(1.0 / f);
         sup.push(o.amplitude());
@@ -180,8 +224,12 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
         .figure("max Floquet multiplier modulus over the sweep", rho)
         .figure("50 Hz: sup‖x_T‖ over the fitted O(T) line", o50.amplitude() / line50)
         .figure("50 Hz: peak unclipped ‖v‖∞ on the orbit", sat50)
+        .diagnostic("error of max |μ| (at the frequency where it is largest)", rho_err)
         .within("|fitted order of sup‖x_T‖ − 1| ≤ 0.1", "Theorem 4.3.1: ‖x_T‖ ≤ kT", f_sup.order, 1.0, 0.1)
+        .error(2.0 * f_sup.order_std_error, "two standard errors of the log–log slope")
         .at_most("rms log residual ≤ 0.05", "a clean power law", f_sup.rms_log_residual, 0.05)
+        .regression()
         .below("|μ| < 1 at every frequency", "exponentially stable orbit", rho, 1.0)
+        .error(rho_err, RHO_ERROR)
         .reading("span 10 in T; at 50 Hz the orbit saturates the command and leaves the O(T) line (figures), and below 41 Hz the orbit is lost (sec-4.5/breaking-ratio); map refitted and K_h redesigned per frequency"))
 }

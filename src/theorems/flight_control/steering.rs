@@ -6,8 +6,10 @@ use crate::evidence::Evidence;
 use crate::mfi::body::{flapping_integrator, flapping_shooting};
 use crate::mfi::control::{HoverLoop, HoverWeights};
 use crate::mfi::scenario::HoverScenario;
+use crate::numerics::compare::sampled_max;
 use crate::numerics::integrate::{Schedule, flow};
-use crate::numerics::periodic_orbit::find_periodic_orbit;
+use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
+use crate::theorems::flight_control::hover::RHO_ERROR;
 use nalgebra::{SVector, Vector3};
 
 /// Steering on the spot: turn to a 45° heading from hover, flown on the exact model.
@@ -22,7 +24,7 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
     let o = flapping_integrator();
     let sched = Schedule::of(&lp)?;
     let mut x = SVector::<f64, 12>::zeros();
-    let mut vmax = 0.0f64;
+    let mut vs = vec![lp.unclipped_command(&x).amax()];
     let mut t90 = f64::NAN;
     for i in 0..(8 * 300) {
         let (t0, t1) = (
@@ -30,12 +32,14 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
             (i + 1) as f64 * m.period() / 8.0,
         );
         x = flow(&lp, &sched, t0, &x, t1, &o)?;
-        vmax = vmax.max(lp.unclipped_command(&x).amax());
+        vs.push(lp.unclipped_command(&x).amax());
         if t90.is_nan() && x[8] >= 0.9 * target {
             t90 = t1;
         }
     }
+    let (vmax, vjump) = sampled_max(&vs);
     let orbit = find_periodic_orbit(&lp, &x, &flapping_shooting())?;
+    let rho = spectral_radius_with_error(&lp, &orbit, &flapping_shooting(), 100.0)?;
     let mean = orbit.mean();
     Ok(Evidence::new(
         "sec-5.2/yaw-on-the-spot",
@@ -46,10 +50,15 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
     .figure("mean position offset on the orbit, m", Vector3::new(mean[0], mean[1], mean[2]).norm())
     .figure("max |μ|", orbit.spectral_radius())
     .figure("max ‖v‖∞ during the turn", vmax)
-    .below("heading within 1° of 45°", "the yaw mode of (5.21) is stabilized", (mean[8] - target).abs().to_degrees(), 1.0)
-    .below("|μ| < 1", "Theorem 4.3.1", orbit.spectral_radius(), 1.0)
+    .diagnostic("error of max |μ|", rho.error)
+    .below("heading within 1° of 45°", "the yaw mode of (5.21) is stabilized; 1° a chosen scale (the thesis: 'feasible', no number)", (mean[8] - target).abs().to_degrees(), 1.0)
+    .regression()
+    .below("|μ| < 1", "Theorem 4.3.1", rho.value, 1.0)
+    .error(rho.error, RHO_ERROR)
     .at_most("‖v‖∞ ≤ 1 during the turn", "§5.2", vmax, 1.0)
-    .below("position held within 1 mm", "hover about the start point", Vector3::new(mean[0], mean[1], mean[2]).norm(), 1e-3))
+    .error(vjump, "sampled 8 times a wingbeat, from t = 0: the largest jump between samples (compare::sampled_max)")
+    .below("position held within 1 mm", "hover about the start point; 1 mm a chosen scale (by yaw symmetry this is the hover orbit's 0.31 mm)", Vector3::new(mean[0], mean[1], mean[2]).norm(), 1e-3)
+    .regression())
 }
 
 /// The banked turn (§5.2): trim, LQR about it in the heading frame, the exact loop.
@@ -76,6 +85,8 @@ pub fn banked_turn() -> Result<Evidence, Error> {
     z0[0] = speed;
     let (z, peak) = lp.settle(&z0, 300, &flapping_integrator())?;
     let orbit = find_periodic_orbit(&lp, &z, &flapping_shooting())?;
+    let rho = spectral_radius_with_error(&lp, &orbit, &flapping_shooting(), 100.0)?;
+    let state_err = orbit.fixed_point_error(flapping_shooting().tol);
     let mean = orbit.mean();
     let mean_speed = mean[0].hypot(mean[1]);
     // On a periodic orbit of the heading frame ψ̃ is periodic: the mean yaw rate is Ω exactly,
@@ -94,6 +105,7 @@ pub fn banked_turn() -> Result<Evidence, Error> {
     .figure("max |dz/dt|, trim (averaged)", residual)
     .figure("|f_y(v_trim)|/m, m/s²", fy)
     .at_most("the trim balances up to the lateral force: max |dz/dt| ≤ |f_y|/m + 1e-9", "derived trim (module docs of mfi::turn); f_y is not controllable (5.18)", residual, fy + 1e-9)
+    .demonstration()
     .figure("closed-loop bandwidth (averaged), rad/s", lqr.closed_loop.iter().map(|l| l.norm()).fold(0.0, f64::max))
     .figure("max |μ|", orbit.spectral_radius())
     .figure("mean bank on the orbit, deg", mean[3].to_degrees())
@@ -103,16 +115,45 @@ pub fn banked_turn() -> Result<Evidence, Error> {
     .figure("turn radius commanded, m", trim.radius())
     .figure("mean vertical speed, m/s", mean[2])
     .figure("peak unclipped ‖v‖∞", peak)
-    .below("|μ| < 1", "Theorem 4.3.1 about the turn trim (T-periodic in the heading frame)", orbit.spectral_radius(), 1.0)
-    .require(
-        "banks into the turn: mean bank within 50 % of the trim's, same sign",
-        "the trim's bank carries the centripetal force; tolerance measured, like eq-5.26/cruise",
-        mean[3] * trim.bank > 0.0 && (mean[3] - trim.bank).abs() <= 0.5 * trim.bank.abs(),
+    .diagnostic("error of max |μ|", rho.error)
+    .diagnostic("error of the orbit's states (fixed point), state units", state_err)
+    .below("|μ| < 1", "Theorem 4.3.1 about the turn trim (T-periodic in the heading frame)", rho.value, 1.0)
+    .error(rho.error, RHO_ERROR)
+    .above(
+        "banks into the turn: mean bank has the trim's sign",
+        "§5.2: the insect rolls to the side of the turn",
+        mean[3] * trim.bank.signum(),
+        0.0,
     )
-    .require(
-        "radius within 50 % of V/Ω, altitude held (|v_z| < 0.05 m/s), heading lag < 10°",
-        "the design model lacks the body-velocity term (3.10), as in cruise (≈ 20 % slow); tolerance measured",
-        (radius - trim.radius()).abs() <= 0.5 * trim.radius() && mean[2].abs() < 0.05 && mean[5].abs() < 10f64.to_radians(),
+    .error(state_err, "the fixed point's error (periodic_orbit::fixed_point_error)")
+    .within(
+        "mean bank within 50 % of the trim's",
+        "tolerance measured, like eq-5.26/cruise (16 % off)",
+        mean[3],
+        trim.bank,
+        0.5 * trim.bank.abs(),
     )
+    .regression()
+    .within(
+        "radius within 50 % of V/Ω",
+        "tolerance measured (21 % short)",
+        radius,
+        trim.radius(),
+        0.5 * trim.radius(),
+    )
+    .regression()
+    .below("altitude held: |v̄_z| < 0.05 m/s", "tolerance chosen", mean[2].abs(), 0.05)
+    .regression()
+    .below("heading lag < 10°", "tolerance chosen", mean[5].abs().to_degrees(), 10.0)
+    .regression()
+    .within(
+        "flies the commanded circle: radius = V/Ω to the orbit's error",
+        "§5.2, steering by banking while translating",
+        radius,
+        trim.radius(),
+        state_err / rate,
+    )
+    .error(state_err / rate, "the fixed point's error in speed, over Ω")
+    .not_established("the orbit's radius is 21 % short of V/Ω, like cruise's 20 % shortfall; attributed to the body-velocity term (3.10) missing from the design model, not yet tested (issue: second pass over the thesis)")
     .reading("errors in the frame turning at Ω (yaw symmetry makes the loop T-periodic there); v clipped to the unit box; Bryson weights of the cruise design"))
 }

@@ -6,9 +6,18 @@ use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::mfi::body::{flapping_integrator, flapping_shooting};
 use crate::mfi::scenario::{HoverScenario, faster_weights};
+use crate::numerics::compare::sampled_max;
 use crate::numerics::integrate::{Schedule, flow};
-use crate::numerics::periodic_orbit::find_periodic_orbit;
+use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
+use crate::theorems::flight_control::hover::RHO_ERROR;
 use nalgebra::{SVector, Vector3};
+
+/// The error of multipliers from Newton's central-difference Jacobian of a wingbeat map
+/// integrated at rtol ≥ 1e-10 (`numerics::newton::fixed_point`): the PWM check's
+/// convergence study (eq-5.53/pwm-hover) found them scattered by up to 5e-3 over
+/// steps 1e-7–1e-4 at rtol 1e-10.
+const FD_MULTIPLIER_ERROR: f64 = 5e-3;
+const FD_MULTIPLIER_SOURCE: &str = "Newton's finite-difference Jacobian of the map at rtol 1e-8: multipliers scatter by up to 5e-3 (the convergence study of eq-5.53/pwm-hover)";
 
 /// Lemma 4.4.1 on the full model: hover through the thorax actuators (5.27)–(5.31).
 pub fn thorax_hover() -> Result<Evidence, Error> {
@@ -37,16 +46,38 @@ pub fn thorax_hover() -> Result<Evidence, Error> {
         let mut st = act.on_steady_state(0.0, &x0);
         let o = flapping_integrator();
         let sched = Schedule::of(&act)?;
-        let mut tmax = 0.0f64;
-        for k in 0..300 {
-            let (t0, t1) = (k as f64 * m.period(), (k + 1) as f64 * m.period());
+        // The largest torque magnitude at (t, state), the feedforward (5.31) of all angles.
+        let peak_torque = |t: f64, s: &SVector<f64, 20>| {
+            let x = SVector::<f64, 12>::from_fn(|i, _| s[i]);
+            act.torques(t, &x)
+                .iter()
+                .fold(0.0f64, |a, q| a.max(q.abs()))
+        };
+        let mut torques = vec![peak_torque(0.0, &st)];
+        for k in 0..300 * 8 {
+            let (t0, t1) = (
+                k as f64 * m.period() / 8.0,
+                (k + 1) as f64 * m.period() / 8.0,
+            );
             st = flow(&act, &sched, t0, &st, t1, &o)?;
-            let x = SVector::<f64, 12>::from_fn(|i, _| st[i]);
-            for q in act.torques(t1, &x) {
-                tmax = tmax.max(q.abs());
-            }
+            torques.push(peak_torque(t1, &st));
         }
         let orbit = find_periodic_orbit(&act, &st, &flapping_shooting())?;
+        let on_orbit: Vec<f64> = orbit
+            .times
+            .iter()
+            .zip(&orbit.samples)
+            .map(|(t, s)| peak_torque(*t, s))
+            .collect();
+        let (t_transient, e_transient) = sampled_max(&torques);
+        let (t_orbit, e_orbit) = sampled_max(&on_orbit);
+        let (tmax, tmax_err) = if t_orbit >= t_transient {
+            (t_orbit, e_orbit)
+        } else {
+            (t_transient, e_transient)
+        };
+        let rho = spectral_radius_with_error(&act, &orbit, &flapping_shooting(), 100.0)?;
+        let rho_free = spectral_radius_with_error(&hover, &free, &flapping_shooting(), 100.0)?;
         let tag = format!("bandwidth {:.0} rad/s", d.bandwidth());
         let mean = orbit.mean();
         e = e
@@ -74,25 +105,62 @@ pub fn thorax_hover() -> Result<Evidence, Error> {
                 format!("mean pitch actuator-free, deg ({tag})"),
                 free.mean()[7].to_degrees(),
             )
-            .figure(format!("peak actuator torque, N·m ({tag})"), tmax);
+            .figure(format!("peak actuator torque, N·m ({tag})"), tmax)
+            .diagnostic(
+                format!("error of max |μ| with actuators ({tag})"),
+                rho.error,
+            );
         results.push((
-            orbit.spectral_radius(),
-            free.spectral_radius(),
-            tmax,
+            rho,
+            rho_free,
+            (tmax, tmax_err),
             d.bandwidth() / actuator_rate,
         ));
     }
     let (slow, fast) = (results[0], results[1]);
-    Ok(e.require(
-        "separated (bandwidth ≤ actuator rate/3): stable with actuators, torque ≤ 10 µN·m",
-        "Lemma 4.4.1; §3.3.3 torque limit",
-        slow.3 <= 1.0 / 3.0 && slow.0 < 1.0 && slow.2 <= thorax.torque_limit,
-    )
-    .require(
-        "not separated (ratio ≈ 1): unstable with actuators, stable without",
-        "Lemma 4.4.1 needs the separation; §5.3",
-        fast.3 >= 0.5 && fast.0 > 1.0 && fast.1 < 1.0,
-    ))
+    Ok(e
+        .at_most(
+            "separated: bandwidth ≤ actuator rate/3",
+            "the design's precondition: §4.5/§5.4.2's 'a few times' read as 3",
+            slow.3,
+            1.0 / 3.0,
+        )
+        .demonstration()
+        .below(
+            "separated: stable with actuators (|μ| < 1)",
+            "Lemma 4.4.1",
+            slow.0.value,
+            1.0,
+        )
+        .error(slow.0.error, RHO_ERROR)
+        .at_most(
+            "separated: peak actuator torque ≤ 10 µN·m",
+            "§3.3.3 torque limit",
+            slow.2.0,
+            thorax.torque_limit,
+        )
+        .error(slow.2.1, "sampled 8 times a wingbeat in the transient and 256 times on the orbit: the largest jump between samples")
+        .at_least(
+            "not separated: ratio ≥ 0.5",
+            "the design's precondition (ratio ≈ 1)",
+            fast.3,
+            0.5,
+        )
+        .demonstration()
+        .above(
+            "not separated: unstable with actuators (|μ| > 1)",
+            "Lemma 4.4.1 needs the separation; §5.3: 'likely to fail' (a remark, not a theorem)",
+            fast.0.value,
+            1.0,
+        )
+        .error(fast.0.error, RHO_ERROR)
+        .below(
+            "not separated: stable without actuators (|μ| < 1)",
+            "Theorem 4.3.1",
+            fast.1.value,
+            1.0,
+        )
+        .error(fast.1.error, RHO_ERROR))
 }
 
 /// Why the actuated loop's orbit sits centimetres off hover: the within-wingbeat ripple
@@ -181,19 +249,25 @@ pub fn thorax_held_v() -> Result<Evidence, Error> {
     .figure("held v: max |μ| actuator-free (wingbeat map)", rf)
     .figure("held v: max |μ| with actuators (wingbeat map)", ra)
     .figure("continuous v: max |μ| actuator-free", cont_free_orbit.spectral_radius())
-    .require("held v: both orbits stable", "multipliers of the wingbeat map inside the unit circle", rf < 1.0 && ra < 1.0)
+    .below("held v: the actuator-free orbit is stable", "multipliers of the wingbeat map inside the unit circle", rf, 1.0)
+    .error(FD_MULTIPLIER_ERROR, FD_MULTIPLIER_SOURCE)
+    .below("held v: the actuated orbit is stable", "multipliers of the wingbeat map inside the unit circle", ra, 1.0)
+    .error(FD_MULTIPLIER_ERROR, FD_MULTIPLIER_SOURCE)
     .within(
         "the two readings of v agree in stability: |μ| within 0.01",
-        "DESIGN: the readings differ in the orbit's offset, not its stability; 0.01 is a quarter of σT = 0.044 (σ the decay rate), the scale of an O(T) change in |μ| = e^{−σT}", rf, cont_free_orbit.spectral_radius(), 0.01)
+        "DESIGN: the readings differ in the orbit's offset, not its stability; 0.01 is a quarter of σT = 0.044 (σ the decay rate), a chosen scale", rf, cont_free_orbit.spectral_radius(), 0.01)
+    .regression()
     .figure("held v: bound on the offsets' difference, m", held_bound)
     .within(
         "held v: the offsets agree within the fixed points' error bound",
-        "on the held orbit the actuators sit on the steady state of the same v, so the orbits coincide; each fixed point is within tol(1 + ‖s‖∞)/(1 − ρ) of the true one (contraction)", held_act, held_free, held_bound)
+        "on the held orbit the actuators sit on the steady state of the same v, so the orbits coincide by construction; each fixed point is within tol(1 + ‖s‖∞)/(1 − ρ) of the true one (contraction)", held_act, held_free, held_bound)
+    .demonstration()
     .above(
         "continuous v separates them by > 1 cm",
         "the effect explained (2.6 cm measured, 1 cm a third of it): fails if the ripple mechanism goes away",
         (ca - cf).abs(),
         1e-2,
     )
+    .regression()
     .reading("v computed from the body state at the start of each wingbeat and held; actuators start on the steady state; fixed points of the wingbeat map by Newton (tol 1e-7 = 10 × rtol)"))
 }

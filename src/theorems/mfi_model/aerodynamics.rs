@@ -9,6 +9,11 @@ use crate::mfi::morphology::Morphology;
 use crate::mfi::wrench::torque_3_17;
 use nalgebra::{SVector, Vector3};
 
+/// Round-off of a few flops on forces of order f₀, with a factor 10: the error of the
+/// identity checks below (measured deviations 2–7e-16).
+const ROUND_OFF: &str =
+    "round-off: a few flops × ε on O(1) quantities (units f₀, τ₀), with a factor 10";
+
 /// Drag opposes the motion and lift points up on both half-strokes; the printed
 /// (3.11)–(3.12) disagree with (3.3) once `C_T ≠ 0`.
 pub fn lift_drag() -> Result<Evidence, Error> {
@@ -69,9 +74,15 @@ pub fn lift_drag() -> Result<Evidence, Error> {
     .figure_with_floor("max |lift − (F_N cos α − F_T sin α)|/f₀", dev33, 1e-12)
     .figure("max |lift − (3.12) as printed|/f₀ (β = 1, C_T ≠ 0)", dev311)
     .at_least("translational drag ≥ 0 wherever the wing moves", "drag opposes the motion (§3.3.1)", min_drag, 0.0)
-    .require("translational lift ≥ 0 on both half-strokes", "the wing flips and keeps lifting", min_lift_down >= 0.0 && min_lift_up >= 0.0)
+    .demonstration()
+    .at_least("translational lift ≥ 0 on the downstroke", "the wing flips and keeps lifting", min_lift_down, 0.0)
+    .demonstration()
+    .at_least("translational lift ≥ 0 on the upstroke", "the wing flips and keeps lifting", min_lift_up, 0.0)
+    .demonstration()
     .at_most("the vector force has the (3.3) decomposition to 1e-12 f₀", "round-off", dev33, 1e-12)
+    .error(1e-14, ROUND_OFF)
     .above("(3.12) as printed misses it by > 1e-4 f₀", "an erratum must be seen, not assumed", dev311, 1e-4)
+    .demonstration()
     .reading("rotational force (3.8) is signed with α̇: just after a reversal the wing pitches down (α̇ < 0) and the net normal force can briefly push forward and down")
     .erratum("E9"))
 }
@@ -106,8 +117,11 @@ pub fn torque() -> Result<Evidence, Error> {
     .figure("max |τ_y (3.17) as printed − Σ p × F|/τ₀", dev_y_printed)
     .figure_with_floor("max |τ_y corrected − Σ p × F|/τ₀", dev_y_fixed, 1e-12)
     .at_most("τ_x, τ_z agree to 1e-12 τ₀", "round-off", dev_xz, 1e-12)
+    .error(1e-14, ROUND_OFF)
     .at_most("corrected τ_y agrees to 1e-12 τ₀", "round-off", dev_y_fixed, 1e-12)
+    .error(1e-14, ROUND_OFF)
     .above("printed τ_y misses by > 1e-3 τ₀", "an erratum must be seen", dev_y_printed, 1e-3)
+    .demonstration()
     .reading("p = r̂₂R(σ_φ sin φ, ±cos φ, 0), σ_φ = stroke_sign")
     .erratum("E7"))
 }

@@ -52,13 +52,23 @@ pub fn mean_wrench_convergence() -> Result<Evidence, Error> {
     .figure_with_floor("max relative change when the period starts at phase 0.37", shift, 1e-10)
     .figure("trapezoid 256 → 512 nodes, no splitting (relative)", trap_change)
     .below("refinement changes < 1e-10", "issue #3", change, 1e-10)
-    .below("start-phase invariance < 1e-10", "the integrand is periodic", shift, 1e-10))
+    .error(1e-13, "round-off of 96-node sums on O(1) integrands (units f₀), with a factor 10; the 96-node mean is converged far beyond the change")
+    .below("start-phase invariance < 1e-10", "the integrand is periodic", shift, 1e-10)
+    .error(1e-13, "as above: round-off of the two 48-node sums"))
 }
+
+/// Error of a maximum over the unit box taken at its 64 vertices: the map is affine to
+/// R² ≥ 0.95 on the controlled rows with residuals ≤ 0.013 f₀ (eq-5.16/fit), so the box's
+/// maximum of |f̄| exceeds the vertices' by at most about that residual.
+const VERTEX_ERROR: &str =
+    "the vertices stand for the box: the affine map's largest residual (eq-5.16/fit)";
 
 /// §1.2: the accelerations the map can command within the unit box (all 64 vertices).
 pub fn accelerations() -> Result<Evidence, Error> {
     let m = Morphology::blowfly()?;
     let (mut fmax, mut net) = (0.0f64, 0.0f64);
+    let fit = crate::mfi::scenario::fitted_map(&m)?;
+    let fmax_err = fit.max_residual[..3].iter().copied().fold(0.0, f64::max) / m.f0();
     let mut ang = [0.0f64; 3];
     for k in 0..64u32 {
         let v = SVector::<f64, 6>::from_fn(|i, _| if (k >> i) & 1 == 1 { 1.0 } else { -1.0 });
@@ -80,14 +90,17 @@ pub fn accelerations() -> Result<Evidence, Error> {
     .figure("max pitch acceleration, deg/s²", ang[1])
     .figure("max yaw acceleration, deg/s²", ang[2])
     .figure("assumed I_xx, kg·m²", m.inertia[0])
-    .require("max |f̄|/(mg) within [1.1, 1.3]", "§1.2", (1.1..=1.3).contains(&fmax))
-    .require(
+    .at_least("max |f̄|/(mg) ≥ 1.1", "§1.2: 1.1–1.3 mg", fmax, 1.1)
+    .error(fmax_err, VERTEX_ERROR)
+    .at_most("max |f̄|/(mg) ≤ 1.3", "§1.2: 1.1–1.3 mg", fmax, 1.3)
+    .error(fmax_err, VERTEX_ERROR)
+    .within(
         "the largest angular acceleration within a factor 2 of 60,000 deg/s²",
-        "§1.2; scales as 1/I, and I is assumed",
-        {
-            let a = ang.iter().copied().fold(0.0, f64::max);
-            (30_000.0..=120_000.0).contains(&a)
-        },
+        "§1.2; scales as 1/I, and I is assumed: a regression of the assumed inertia, not evidence for §1.2",
+        ang.iter().copied().fold(0.0, f64::max).log2(),
+        60_000f64.log2(),
+        1.0,
     )
+    .regression()
     .reading("accelerations at the vertices of the unit box: the map is affine to R² ≥ 0.98, so its extremes are there"))
 }

@@ -53,9 +53,12 @@ pub fn open_loop() -> Result<Evidence, Error> {
     .figure_with_floor("averaged: max |state|", avg_drift, 1e-12)
     .figure("exact: max instantaneous |acceleration|/g", max_acc / m.gravity)
     .at_most("the averaged state stays at 0 to 1e-9", "hover is an equilibrium of (5.6) at v = 0", avg_drift, 1e-9)
-    .require("the exact state moves by > 1e-6 m", "the wing forces are periodic, not constant", drift > 1e-6 && ripple_z > 0.0)
+    .demonstration()
+    .above("the exact state moves by > 1e-6 m", "the wing forces are periodic, not constant", drift, 1e-6)
+    .error(1e-8, "integrator error over 15 wingbeats at rtol 1e-8 (eq-5.4: ≈ 4e-7 relative per wingbeat on mm-scale states)")
     .figure("averaged z̈/g with the printed gravity f_g = Rᵀ(0, 0, +mg)", printed_gravity)
     .below("the printed gravity sign cannot hover (z̈ = 2g)", "an erratum must be seen (E8)", (printed_gravity - 2.0).abs(), 1e-9)
+    .demonstration()
     .erratum("E8")
     .reading("instantaneous wing forces include the body's velocity (3.10); body at rest, level, at t = 0"))
 }
@@ -79,6 +82,12 @@ pub fn integrator_plateau() -> Result<Evidence, Error> {
         atol: 1e-16,
         ..IntegratorOptions::default()
     };
+    // The reference's own error: the reference against a run at rtol 1e-12.
+    let check = IntegratorOptions {
+        rtol: 1e-12,
+        atol: 1e-15,
+        ..IntegratorOptions::default()
+    };
     let tight = IntegratorOptions::default();
     let used = flapping_integrator();
     let mut e = Evidence::new(
@@ -86,6 +95,7 @@ pub fn integrator_plateau() -> Result<Evidence, Error> {
         "the exact flapping model's global error over a wingbeat plateaus: the kinks that move with the body's velocity (3.10) limit it, so the flapping models integrate at rtol 1e-8 instead of 1e-10",
     );
     let mut worst_ratio = 0.0f64;
+    let (mut ratio_err, mut ref_err) = (0.0f64, 0.0f64);
     let mut worst_used = 0.0f64;
     type Run<'a> = &'a dyn Fn(&IntegratorOptions) -> Result<SVector<f64, 12>, Error>;
     let runs: [(&str, Run); 2] = [
@@ -115,11 +125,19 @@ pub fn integrator_plateau() -> Result<Evidence, Error> {
         let scale = x_ref.amax().max(1e-30);
         let err_tight = (run(&tight)? - x_ref).amax() / scale;
         let err_used = (run(&used)? - x_ref).amax() / scale;
-        worst_ratio = worst_ratio.max(err_used / err_tight.max(1e-300));
+        let err_ref = (run(&check)? - x_ref).amax() / scale;
+        let ratio = err_used / err_tight.max(1e-300);
+        if ratio >= worst_ratio {
+            // Each error is known to ± the reference's error.
+            ratio_err = ratio * (err_ref / err_tight.max(1e-300) + err_ref / err_used.max(1e-300));
+        }
+        worst_ratio = worst_ratio.max(ratio);
+        ref_err = ref_err.max(err_ref);
         worst_used = worst_used.max(err_used);
         e = e
             .figure(format!("relative error, rtol 1e-10 ({name})"), err_tight)
-            .figure(format!("relative error, rtol 1e-8 ({name})"), err_used);
+            .figure(format!("relative error, rtol 1e-8 ({name})"), err_used)
+            .diagnostic(format!("reference vs rtol 1e-12 ({name})"), err_ref);
     }
     Ok(e
         .below(
@@ -128,12 +146,14 @@ pub fn integrator_plateau() -> Result<Evidence, Error> {
             worst_ratio,
             10.0,
         )
+        .error(ratio_err, "each error is known to ± the reference's own error (reference at rtol 1e-13 vs 1e-12)")
         .at_most(
             "relative error ≤ 1e-5 per wingbeat at rtol 1e-8",
             "far below the O(T) effects measured (ripples ~1e-2 of the state)",
             worst_used,
             1e-5,
         )
+        .error(ref_err, "the reference's own error (reference at rtol 1e-13 vs 1e-12)")
         .reading("error in the sup norm of the state after one wingbeat, relative to the state's largest component; reference Dop853 at rtol 1e-13, atol 1e-16"))
 }
 

@@ -36,12 +36,17 @@ pub fn euler_kinematics() -> Result<Vec<Evidence>, Error> {
         Evidence::new("eq-5.2/rotation", "R(Θ) of (5.2) is orthonormal with det 1 (printed R is right)")
             .figure_with_floor("max |RᵀR − I|", orth, 1e-14)
             .figure_with_floor("max |det R − 1|", det, 1e-14)
-            .require("orthonormal to 1e-14", "round-off", orth <= 1e-14 && det <= 1e-14),
+            .at_most("RᵀR = I to 1e-14", "round-off", orth, 1e-14)
+            .error(1e-15, "round-off: 3 products of unit entries, about 4ε")
+            .at_most("det R = 1 to 1e-14", "round-off", det, 1e-14)
+            .error(1e-15, "round-off: about 4ε"),
         Evidence::new("eq-5.2/W", "ω^b = W(Θ)Θ̇ with W = [[1,0,−s_θ],[0,c_φ,s_φc_θ],[0,−s_φ,c_φc_θ]]; the printed W has ψ for φ")
             .figure_with_floor("max |WΘ̇ − vee(RᵀṘ)| (corrected)", dev_w, 1e-8)
             .figure("max |WΘ̇ − vee(RᵀṘ)| (printed)", dev_printed)
             .at_most("corrected W matches finite differences to 1e-8", "central differences, h = 1e-6: error h² ≈ 1e-12 plus round-off ε/h ≈ 1e-10", dev_w, 1e-8)
+            .error(1e-9, "the finite difference's own error: ε‖R‖‖Θ̇‖/h ≈ 4e-10 plus h²‖Θ̇‖³/6, with a factor 2")
             .above("printed W misses by > 1e-3", "an erratum must be seen", dev_printed, 1e-3)
+            .demonstration()
             .erratum("E6"),
     ])
 }
@@ -92,5 +97,7 @@ pub fn newton_euler() -> Result<Evidence, Error> {
     .figure_with_floor("max residual of (3.13), units f₀ and τ₀", worst, 1e-12)
     .figure_with_floor("max |Ẇ − finite difference of W|", wdot_dev, 1e-8)
     .at_most("residual ≤ 1e-9", "round-off of a 3×3 solve on ill-scaled inertia (1e-9 kg·m²)", worst, 1e-9)
-    .at_most("Ẇ matches central differences to 1e-8", "h = 1e-6: truncation h² plus round-off ε/h", wdot_dev, 1e-8))
+    .error(1e-13, "round-off: cond(I W)·n·ε ≈ 1e-14 for |θ| ≤ 0.5 rad, with a factor 10")
+    .at_most("Ẇ matches central differences to 1e-8", "h = 1e-6: truncation h² plus round-off ε/h", wdot_dev, 1e-8)
+    .error(1e-9, "the finite difference's own error: ε‖W‖‖Θ̇‖/h ≈ 1e-10, with a factor 10"))
 }

@@ -4,9 +4,15 @@
 
 use crate::error::Error;
 use crate::evidence::Evidence;
-use crate::mfi::map::{decoupling, jacobian_at_zero, normalized, printed_w, singular_values};
+use crate::mfi::map::{
+    SEED, decoupling, fit_map, jacobian_at_zero, normalized, printed_w, singular_values,
+};
 use crate::mfi::morphology::Morphology;
-use crate::mfi::scenario::fitted_map;
+use crate::mfi::scenario::{MAP_SAMPLES, fitted_map};
+
+/// Sampling error of a singular-value ratio of the fitted W: the same ratio from a fit on
+/// another 200 samples.
+const SV_ERROR: &str = "the fit's sampling error: the ratio from another 200 samples (seed 518)";
 
 /// (5.16)–(5.18): the fitted map, its quality, the printed W, five degrees of freedom.
 pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
@@ -25,7 +31,9 @@ pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
     )
     .figure("w₀_z/f₀ (fit)", fit.w0[2] / m.f0())
     .figure("w̄(0)_z/f₀ (exact)", w0[2] / m.f0());
-    let mut controlled_ok = true;
+    // The fit's sampling error: the same fit on another 200 samples (seed + 1).
+    let other = fit_map(&m, MAP_SAMPLES, SEED + 1)?;
+    let mut r2_reqs = Vec::new();
     for (i, name) in names.iter().enumerate() {
         e = e.figure(format!("R² {name}"), fit.r_squared[i]);
         let unit = if i < 3 { m.f0() } else { m.tau0() };
@@ -34,23 +42,33 @@ pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
             fit.max_residual[i] / unit,
         );
         if i != 1 {
-            controlled_ok &= fit.r_squared[i] >= 0.95;
+            r2_reqs.push((
+                *name,
+                fit.r_squared[i],
+                (fit.r_squared[i] - other.r_squared[i]).abs(),
+            ));
         }
     }
     let dev = (wn - jn).amax();
-    out.push(
-        e.figure("max |W_fit − ∂w̄/∂v(0)| (units f₀, τ₀)", dev)
-            .require(
-                "R² ≥ 0.95 on f_x, f_z, τ_x, τ_y, τ_z",
-                "Figure 5.3: 'quite accurate' in the unit box",
-                controlled_ok,
+    let mut e = e.figure("max |W_fit − ∂w̄/∂v(0)| (units f₀, τ₀)", dev);
+    for (name, r2, err) in r2_reqs {
+        e = e
+            .at_least(
+                format!("R² ≥ 0.95 on {name}"),
+                "Figure 5.3: 'quite accurate' in the unit box; 0.95 is this crate's reading of 'quite accurate'",
+                r2,
+                0.95,
             )
-            .below(
-                "w̄(0) = mg ẑ to 1e-9",
-                "wing area balanced (Morphology::balanced)",
-                (w0[2] / m.f0() - 1.0).abs(),
-                1e-9,
-            ),
+            .error(err, "the fit's sampling error: |R² − R² on another 200 samples (seed 518)|");
+    }
+    out.push(
+        e.below(
+            "w̄(0) = mg ẑ to 1e-9",
+            "wing area balanced (Morphology::balanced): solved to hold",
+            (w0[2] / m.f0() - 1.0).abs(),
+            1e-9,
+        )
+        .demonstration(),
     );
     // Entry by entry against (5.17).
     let mut e = Evidence::new(
@@ -108,13 +126,17 @@ pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
     for (k, d) in disagreements.iter().enumerate() {
         e = e.reading(format!("disagreement {}: {d}", k + 1));
     }
-    out.push(e.require(
-        "the fitted W disagrees with (5.17) exactly in the six entries of E10 (sign, size within 2×, negligible = below 0.2 × row max)",
-        "the measurement decides; E10 documents each disagreement",
-        agree,
-    ));
+    out.push(
+        e.require(
+            "the fitted W disagrees with (5.17) exactly in the six entries of E10 (sign, size within 2×, negligible = below 0.2 × row max)",
+            "the measurement decides; E10 documents each disagreement: a lock on the set found, reviewed against the print",
+            agree,
+        )
+        .regression(),
+    );
     // The 5-DOF claim.
     let s = singular_values(&wn);
+    let so = singular_values(&normalized(&m, &other.w));
     let (t, res, lateral) = decoupling(&wn)?;
     let mut e = Evidence::new(
         "eq-5.18/five-dof",
@@ -127,17 +149,27 @@ pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
         e.figure_with_floor("max |WT − E| on the five rows", res, 1e-12)
             .figure("max |lateral force per unit ṽ| (units f₀)", lateral.amax())
             .figure("max |T| entry", t.amax())
-            .require(
-                "σ₅/σ₁ ≥ 0.1 and σ₆/σ₁ ≤ 0.01",
-                "rank 5 at the 1 % level",
-                s[4] / s[0] >= 0.1 && s[5] / s[0] <= 0.01,
+            .at_least(
+                "σ₅/σ₁ ≥ 0.1",
+                "five significant singular values (rank 5 at the 1 % level, (5.18))",
+                s[4] / s[0],
+                0.1,
             )
+            .error((s[4] / s[0] - so[4] / so[0]).abs(), SV_ERROR)
+            .at_most(
+                "σ₆/σ₁ ≤ 0.01",
+                "the sixth is negligible: rank 5 at the 1 % level, (5.18); 1 % a chosen level",
+                s[5] / s[0],
+                0.01,
+            )
+            .error((s[5] / s[0] - so[5] / so[0]).abs(), SV_ERROR)
             .at_most(
                 "WT = E on the five controlled rows to 1e-10",
-                "pseudoinverse of a well-conditioned 5×6 block",
+                "pseudoinverse of a well-conditioned 5×6 block: holds by construction",
                 res,
                 1e-10,
-            ),
+            )
+            .demonstration(),
     );
     Ok(out)
 }
@@ -198,7 +230,9 @@ pub fn sensitivity() -> Result<Evidence, Error> {
         "the dominant entries of W keep their signs, and change size by tens of per cent, across the unstated assumptions (r̂₂, ĉ, hinge offset, stroke-plane tilt)",
     );
     let mut base_signs = [0.0f64; 6];
-    let mut signs_kept = true;
+    // The smallest entry times the baseline's sign over all variants: > 0 iff every
+    // sign is kept.
+    let mut least_signed = f64::INFINITY;
     for (k, (name, m)) in variants.iter().enumerate() {
         let m = m.balanced()?;
         let w = normalized(&m, &fitted_map(&m)?.w);
@@ -206,15 +240,26 @@ pub fn sensitivity() -> Result<Evidence, Error> {
             e = e.figure(format!("{label} ({name})"), w[(*r, *c)]);
             if k == 0 {
                 base_signs[j] = w[(*r, *c)].signum();
-            } else if w[(*r, *c)].signum() != base_signs[j] {
-                signs_kept = false;
             }
+            least_signed = least_signed.min(base_signs[j] * w[(*r, *c)]);
         }
     }
-    Ok(e.require(
+    let base_fit = fitted_map(&variants[0].1.balanced()?)?;
+    let base_other = fit_map(&variants[0].1.balanced()?, MAP_SAMPLES, SEED + 1)?;
+    let entry_err = entries
+        .iter()
+        .map(|(r, c, _)| {
+            (normalized(&base, &base_fit.w)[(*r, *c)] - normalized(&base, &base_other.w)[(*r, *c)])
+                .abs()
+        })
+        .fold(0.0, f64::max);
+    Ok(e.figure("least entry × its baseline sign over the variants", least_signed)
+    .above(
         "every dominant entry keeps its sign in every variant",
         "the reading of (5.17) must not hang on an unstated parameter",
-        signs_kept,
+        least_signed,
+        0.0,
     )
+    .error(entry_err, "the fit's sampling error of the entries: baseline fit vs another 200 samples (seed 518)")
     .reading("wing area re-balanced (w̄(0) = mg ẑ) for each variant; forces in f₀ do not depend on r̂₂ once balanced (U ∝ r̂₂ and A_w absorbs it), torques in τ₀ scale with r̂₂"))
 }

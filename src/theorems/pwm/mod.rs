@@ -32,6 +32,7 @@ pub fn mean_wrench_convergence() -> Result<Evidence, Error> {
     .figure_with_floor("12 vs 48 nodes, max |Δ| in f₀, τ₀", d12, 1e-12)
     .figure_with_floor("16 vs 48 nodes, max |Δ| in f₀, τ₀", d16, 1e-12)
     .at_most("16 vs 48 ≤ 1e-10", "issue #3's quadrature standard (1e-10 relative)", d16, 1e-10)
+    .error(1e-13, "round-off of 48-node sums on O(1) integrands; the 48-node mean's own error is below the 16-node one's")
     .figure("balanced force constant A, N·s²", ins.force_constant)
     .figure("implied wing area (C = 3.5), mm²", ins.implied_wing_area() * 1e6)
     .figure("V₀ for a 120° stroke (K = 1 rad/V), V", ins.voltage)
@@ -108,18 +109,22 @@ pub fn map() -> Result<Evidence, Error> {
             "(5.52): zeros are 'much smaller than the largest entries in the same row'; 20 % and 5 % are this reading of 'much', not the thesis's numbers (the figures show the margins)",
             pattern,
         )
+        .regression()
         .at_most("f_z/ν = f₀ per wing to 1e-6", "f_z ∝ (1 + ν)² per wing: ∂/∂ν = 2·f₀/2 (derived)", fz_exact, 1e-6)
+        .error(1e-10, "central differences h = 1e-4 of a quadratic: round-off ε/h ≈ 2e-12, factor 50")
         .at_most(
             "|f_x/d|, |τ_z/d| ≤ 0.2 (sawtooth: 0.81, 1.0)",
             "§5.4.2: 'almost an order of magnitude smaller' than map (5.43) (a ≈ 0.9); 0.2 ≈ a quarter of the sawtooth's entries",
             authority,
             0.2,
         )
+        .error(1e-7, "central differences h = 1e-4: truncation h² ≈ 1e-8, factor 10")
         .require(
             "some printed entries differ in sign, under either polarity",
             "an erratum must be seen (E14): no reading of the unstated polarity reproduces the print",
             !sign_mismatch.is_empty() && reversed_mismatch > 0,
         )
+        .demonstration()
         .erratum("E14")
         .reading(format!(
             "signs differing from the print: {}; fitted on 200 samples (seed 517) in ‖v − v₀‖∞ ≤ 0.2, exact Jacobian by central differences (h = 1e-4); units f₀ = mg, τ₀ = mg r̂₂R; `figure 5.9 --out f.csv` writes the scatter",
@@ -167,10 +172,19 @@ pub fn hover() -> Result<Evidence, Error> {
         &z,
         1e-5,
     )?;
-    let rho = eigenvalues(&jac)
-        .iter()
-        .map(|l| l.norm())
-        .fold(0.0, f64::max);
+    let rho_of = |j: &nalgebra::SMatrix<f64, 16, 16>| {
+        eigenvalues(j).iter().map(|l| l.norm()).fold(0.0, f64::max)
+    };
+    let rho = rho_of(&jac);
+    let mut rho_err = 0.0f64;
+    for h in [1e-6, 1e-4] {
+        let j = crate::numerics::differences::central_jacobian_rel(
+            |z: &SVector<f64, 16>| lp.wingbeat(0, z, &tight),
+            &z,
+            h,
+        )?;
+        rho_err = rho_err.max((rho_of(&j) - rho).abs());
+    }
     // Pitch ripple over the orbit's wingbeat.
     let body = crate::mfi::pwm::PwmBody {
         insect: ins,
@@ -202,9 +216,13 @@ pub fn hover() -> Result<Evidence, Error> {
     .figure("orbit |p|, m", z.fixed_rows::<3>(0).norm())
     .figure("orbit pitch ripple, deg", ripple.to_degrees())
     .figure("max ‖K x‖∞ before the ±0.2 clip", vmax)
+    .diagnostic("error of max |μ| (steps 1e-5 vs 1e-4 and 1e-6)", rho_err)
     .below("|μ| < 1", "exponential stability of the orbit (Floquet)", rho, 1.0)
+    .error(rho_err, "multipliers of the map at rtol 1e-12 by central differences: the spread over steps h = 1e-6, 1e-5, 1e-4 (relative)")
     .at_most("fixed point found to 1e-8", "Newton on the wingbeat map: one wingbeat's global error at rtol 1e-10 (~50 steps)", residual, FIXED_POINT_TOL)
-    .at_most("bandwidth ≤ actuator rate / 3", "Lemma 4.4.1 and §5.4.2's rule: the slow system 'at least a few times' slower than the fast one (3 read as 'a few')", bw, act_rate / 3.0)
+    .demonstration()
+    .at_most("bandwidth ≤ actuator rate / 3", "Lemma 4.4.1 and §5.4.2's rule: the slow system 'at least a few times' slower than the fast one (3 read as 'a few'): the design's precondition", bw, act_rate / 3.0)
+    .demonstration()
     .reading("Bryson weights of the hover design with |v − v₀| ≤ 0.1; actuators start on the steady state of v₀; v computed at t = kT from the body state and held for the wingbeat"))
 }
 

@@ -37,7 +37,7 @@ pub fn steady_state() -> Result<Vec<Evidence>, Error> {
     // 1000 points plus the switches, where ḣ has its corners.
     let mut grid: Vec<f64> = (0..1000).map(|k| k as f64 / 1000.0 * t).collect();
     grid.extend([0.0, p.duty * t]);
-    let (mut eh, mut ed, mut within) = (Vec::new(), Vec::new(), true);
+    let (mut eh, mut ed, mut worst_ratio) = (Vec::new(), Vec::new(), 0.0f64);
     for n in ns {
         let n = n as usize;
         let (mut a, mut b) = (0.0f64, 0.0f64);
@@ -52,7 +52,7 @@ pub fn steady_state() -> Result<Vec<Evidence>, Error> {
             b = b.max(d[1].abs());
         }
         let (bh, bd) = ins.fourier_tail_bounds(&p, n);
-        within &= a <= bh && b <= bd;
+        worst_ratio = worst_ratio.max(a / bh).max(b / bd);
         eh.push(a);
         ed.push(b);
     }
@@ -80,19 +80,25 @@ pub fn steady_state() -> Result<Vec<Evidence>, Error> {
     .figure("DC gain of (5.45) as printed, rad/V", dc_printed)
     .figure("DC gain of F(s) (5.46) and Table 5.1, rad/V", dc_transfer)
     .at_most("closed form = shooting to 1e-8", "shooting tol 1e-10, integrator rtol 1e-10", shoot_dev, 1e-8)
-    .require(
+    .error(1e-9, "shooting's own error: tol 1e-10 through ‖(M − I)⁻¹‖ ≈ 1 (|μ| ≈ 0.4), with the integrator's rtol 1e-10, factor 5")
+    .figure("max series error / tail bound over N", worst_ratio)
+    .at_most(
         "series error within the tail bound for every N",
         "|aₙ||F(jnω₀)| ≤ 4V_aK/(πn(n² − 1)), summed exactly",
-        within,
+        worst_ratio,
+        1.0,
     )
+    .error(1e-3, "the sup of the series error sampled at T/(64N) near the switches, where it peaks: relative sampling error ≲ (π/64)²/2 ≈ 1e-3")
     .require(
         "printed ḣ: error above the tail bound and not shrinking from N = 40 to 320",
         "a truncation error falls 8× over that range: an erratum must be seen (E13)",
         printed_dev > ins.fourier_tail_bounds(&p, 320).1 && printed_dev > 0.5 * printed_40,
     )
+    .demonstration()
     .within(
         "DC gains differ by ω₀²",
-        "(5.45) vs (5.46): an erratum must be seen (E13)", dc_transfer / dc_printed, act.omega0.powi(2), 1e-6 * act.omega0.powi(2));
+        "(5.45) vs (5.46): an erratum must be seen (E13)", dc_transfer / dc_printed, act.omega0.powi(2), 1e-6 * act.omega0.powi(2))
+    .demonstration();
     let main = e.erratum("E13").reading(
         "(5.45) read with Kω₀²V (the transfer function (5.46) and Table 5.1 agree on DC gain K); aₙ = 4V_a sin(πdn)/(πn) is a signed amplitude; K = 1 rad/V, V₀ sets a 120° stroke",
     );

@@ -25,7 +25,9 @@ use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::model::catalogue::{Ex441, Offset442};
 use crate::numerics::convergence::{Sweep, fit_power_law};
-use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
+use crate::numerics::periodic_orbit::{
+    ShootingOptions, find_periodic_orbit, spectral_radius_with_error,
+};
 use crate::numerics::quadrature::PeriodicRule;
 use nalgebra::{SMatrix, Vector1, Vector2};
 pub use reduced::reduced_systems_check;
@@ -51,7 +53,9 @@ pub fn steady_state_check() -> Result<Evidence, Error> {
     .figure_with_floor("max |h_T(shooting) − closed form|", dev, 1e-10)
     .figure("Floquet multiplier of the fast system", orbit.spectral_radius())
     .at_most("agreement to 1e-8", "integrator rtol 1e-10 over 256 samples", dev, 1e-8)
-    .below("unique and stable: |μ| < 1", "A_z = −1 Hurwitz", orbit.spectral_radius(), 1.0))
+    .error(1e-10, "the integrator's global error on an O(1) linear solution at rtol 1e-10 (measured deviation 2e-11)")
+    .below("unique and stable: |μ| < 1", "A_z = −1 Hurwitz: the multiplier is e^{−2πT/ε} by construction", orbit.spectral_radius(), 1.0)
+    .demonstration())
 }
 
 /// The averaged field and `p̄` of (4.44), by quadrature of the definitions in Theorem 4.4.2.
@@ -78,7 +82,8 @@ pub fn averaged_field_check() -> Result<Evidence, Error> {
         "f̄(x, y) = (1 − x)² + 2y² − 1 and p̄(x, y) = 2(1 − x)y, with p = −(∂h_T/∂x) f (the sign of (4.36))",
     )
     .figure_with_floor("max |quadrature − printed (4.44)|", worst, 1e-13)
-    .at_most("agreement to 1e-12", "64-node trapezoid exact for trigonometric polynomials of degree 3", worst, 1e-12))
+    .at_most("agreement to 1e-12", "64-node trapezoid exact for trigonometric polynomials of degree 3", worst, 1e-12)
+    .demonstration())
 }
 
 /// Lemma 4.4.1 on (4.42): `p̄(0, 0) = 0`, so `‖x_T‖ ≤ kT` and `‖z_T − h_T(l(0), t)‖ ≤ kT`
@@ -92,7 +97,8 @@ pub fn orbit_check() -> Result<Evidence, Error> {
         "(4.42) has a unique, exponentially stable periodic orbit with sup|x_T| ≤ kT and sup|z_T − h_T(l(0),t)| ≤ kT, k uniform in ε (p̄(0,0) = 0)",
     );
     let (mut rho, mut kmin, mut kmax, mut zk) = (0.0f64, f64::MAX, 0.0f64, 0.0f64);
-    let mut fits_ok = true;
+    let mut rho_err = 0.0f64;
+    let mut fits = Vec::new();
     for eps in [0.01, 0.05, 0.2] {
         let mut amps = Vec::new();
         for &t in &params {
@@ -106,13 +112,16 @@ pub fn orbit_check() -> Result<Evidence, Error> {
                 .map(|(s, x)| (x[1] - f.slow_manifold(0.0, *s)).abs())
                 .fold(0.0, f64::max);
             amps.push(sup_x);
-            rho = rho.max(orb.spectral_radius());
+            if orb.spectral_radius() >= rho {
+                rho = orb.spectral_radius();
+                rho_err = spectral_radius_with_error(&f, &orb, &sh, 100.0)?.error;
+            }
             kmin = kmin.min(sup_x / t);
             kmax = kmax.max(sup_x / t);
             zk = zk.max(sup_z / t);
         }
         let fit = fit_power_law(&params, &amps)?;
-        fits_ok &= (fit.order - 1.0).abs() <= super::generic::ORDER_TOLERANCE;
+        fits.push((eps, fit.order, fit.order_std_error));
         e = e
             .figure(format!("fitted order of sup|x_T| at ε={eps}"), fit.order)
             .figure(format!("fitted k at ε={eps}"), fit.constant);
@@ -122,24 +131,39 @@ pub fn orbit_check() -> Result<Evidence, Error> {
         .figure("max sup|z_T − h_T(l(0),t)|/T", zk)
         .figure("max Floquet multiplier modulus", rho)
         .figure("sweep span (max/min T)", sweep.span())
-        .require(
-            "order of sup|x_T| in T is 1 ± 0.1 at each ε",
-            "Lemma 4.4.1 with p̄(0,0) = 0",
-            fits_ok,
-        )
+        .with(|mut e| {
+            for (eps, order, se) in &fits {
+                e = e
+                    .within(
+                        format!("order of sup|x_T| in T is 1 ± 0.1 at ε={eps}"),
+                        "Lemma 4.4.1 with p̄(0,0) = 0",
+                        *order,
+                        1.0,
+                        super::generic::ORDER_TOLERANCE,
+                    )
+                    .error(2.0 * se, "two standard errors of the log–log slope");
+            }
+            e
+        })
         .below(
             "sup|x_T|/T varies by less than 2× over ε ∈ {0.01, 0.05, 0.2}",
-            "k independent of ε",
+            "k independent of ε; 2× a chosen scale",
             kmax / kmin,
             2.0,
         )
+        .regression()
         .at_most(
             "sup|z_T − h_T|/T ≤ 1",
-            "Lemma 4.4.1, second bound (measured constant ≈ 1/3)",
+            "Lemma 4.4.1, second bound; k = 1 chosen (measured constant ≈ 1/3)",
             zk,
             1.0,
         )
+        .regression()
         .below("|μ| < 1", "locally exponentially stable", rho, 1.0)
+        .error(
+            rho_err,
+            "monodromy at rtol and rtol/100 (periodic_orbit::spectral_radius_with_error)",
+        )
         .reading("period 2πT"))
 }
 
@@ -176,18 +200,21 @@ pub fn offset_check() -> Result<Evidence, Error> {
             worst_mean,
             1.0,
         )
+        .regression()
         .at_most(
             "sup|x_T| ≤ 2(ε + T)",
-            "Theorem 4.4.2: k(ε + T) (measured k ≈ 1)",
+            "Theorem 4.4.2: k(ε + T); k = 2 chosen (measured k ≈ 1)",
             worst_k,
             2.0,
         )
+        .regression()
         .at_least(
             "x*/ε ≥ 0.25 for ε ≤ T/2: the shift is of order ε, not smaller",
-            "p̄(0,0) = a²/2 ≠ 0",
+            "p̄(0,0) = a²/2 ≠ 0: x* = εa²/(2 + εa²) in closed form",
             min_shift,
             0.25,
-        ))
+        )
+        .demonstration())
 }
 
 /// The orbit mean's distance from the averaged equilibrium is second order: a sweep of

@@ -156,16 +156,19 @@ fn grid_check(o: &IntegratorOptions) -> Result<Evidence, Error> {
             k45,
             1.0,
         )
+        .regression()
         .at_most(
             "sup|x − x₄₃| ≤ ε on the grid",
             "singular-perturbation error O(ε), k = 1",
             k43,
             1.0,
         )
+        .regression()
         .at_most(
             "sup|x − x₄₄| ≤ 2T on the grid",
             "averaging error O(T), k = 2",
             k44,
             2.0,
-        ))
+        )
+        .regression())
 }
