@@ -103,8 +103,15 @@ pub fn require_order(
     .demonstration()
 }
 
+/// Values at or below this are integrator noise (the default figure floor: the
+/// integrators' `atol` 1e-12 with a margin): they are reported, never fitted.
+pub const FIT_NOISE_FLOOR: f64 = crate::evidence::DEFAULT_FLOOR;
+
 /// The whole order claim in one step: fit `values ≈ k·params^p`, add the sweep's
-/// figures to `e`, and hold the order to `expected` ([`require_order`]).
+/// figures to `e`, and hold the order to `expected` ([`require_order`]). Points at or
+/// below [`FIT_NOISE_FLOOR`] are left out of the fit; when fewer than three remain the
+/// quantity is reported as at the noise floor (0 to the integrator's accuracy, which
+/// satisfies every `≤ kT`), not fitted.
 pub fn order_evidence(
     e: Evidence,
     parameter: &str,
@@ -114,9 +121,37 @@ pub fn order_evidence(
     expected: f64,
     source: &str,
 ) -> Result<Evidence, Error> {
-    let fit = fit_power_law(params, values)?;
-    let span = params_span(params);
-    let e = with_sweep_figures(e, parameter, what, params, values, &fit);
+    let above: Vec<(f64, f64)> = params
+        .iter()
+        .zip(values)
+        .filter(|(_, v)| !(v.abs() <= FIT_NOISE_FLOOR))
+        .map(|(p, v)| (*p, *v))
+        .collect();
+    if above.len() < 3 {
+        let max = values.iter().copied().fold(0.0, f64::max);
+        return Ok(e
+            .figure_with_floor(format!("max {what} over the sweep"), max, FIT_NOISE_FLOOR)
+            .figure("points above the noise floor", above.len() as f64)
+            .at_most(
+                format!("{what} is at the noise floor at every {parameter}: not fitted"),
+                format!("{source}; the quantity is 0 to the integrator's accuracy, so every ≤ k{parameter} holds"),
+                max,
+                FIT_NOISE_FLOOR,
+            )
+            .error(0.0, "the floor is the integrator's accuracy: the error bar itself"));
+    }
+    let (ps, vs): (Vec<f64>, Vec<f64>) = above.into_iter().unzip();
+    let fit = fit_power_law(&ps, &vs)?;
+    let span = params_span(&ps);
+    let e = with_sweep_figures(e, parameter, what, &ps, &vs, &fit);
+    let e = if ps.len() < params.len() {
+        e.figure(
+            "points at the noise floor, left out of the fit",
+            (params.len() - ps.len()) as f64,
+        )
+    } else {
+        e
+    };
     Ok(require_order(e, &fit, expected, span, source))
 }
 
@@ -235,5 +270,29 @@ impl StudyResult {
             )
             .error(0.0, "the bound is the shootings' own error bar; the spread is computed exactly from the fixed points");
         Ok(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::evidence::Verdict;
+
+    #[test]
+    fn a_size_at_the_noise_floor_is_reported_not_fitted() {
+        let ts = [0.1, 0.05, 0.025, 0.0125];
+        for zeros in [[0.0; 4], [1e-16, 0.0, 3e-17, 1e-16]] {
+            let e = order_evidence(Evidence::new("x", "c"), "T", "size", &ts, &zeros, 1.0, "s")
+                .expect("no fit error on zeros");
+            assert!(e.get("fitted order").is_none(), "{e:?}");
+            assert_eq!(e.get("points above the noise floor"), Some(0.0));
+            assert_eq!(e.verdict(), Verdict::Pass);
+        }
+        // A clean O(T) law still fits.
+        let ts8: Vec<f64> = (0..8).map(|k| 0.5f64.powi(k)).collect();
+        let lin8: Vec<f64> = ts8.iter().map(|t| 2.0 * t).collect();
+        let e =
+            order_evidence(Evidence::new("x", "c"), "T", "size", &ts8, &lin8, 1.0, "s").unwrap();
+        assert!((e.get("fitted order").unwrap() - 1.0).abs() < 1e-12);
     }
 }
