@@ -25,14 +25,14 @@ pub enum IntegrationFailure {
 #[non_exhaustive]
 pub enum NumericsError {
     /// A parameter of a numerical routine is out of range (period, tolerance, sweep value …).
-    #[error("invalid argument `{name}` = {value}: {reason}")]
+    #[error("invalid argument `{name}` = {}: {reason}", num(*value))]
     InvalidArgument {
         name: &'static str,
         value: f64,
         reason: &'static str,
     },
     /// The integrator failed at time `t`.
-    #[error("integration failed at t = {t}: {kind:?}")]
+    #[error("integration failed at t = {}: {kind:?}", num(*t))]
     Integration { t: f64, kind: IntegrationFailure },
     /// Newton shooting for a periodic orbit did not reach its tolerance.
     #[error(
@@ -54,11 +54,13 @@ pub enum NumericsError {
         need: usize,
     },
     /// `(A, B)` is not stabilizable: an eigenvalue of `A` with `Re λ ≥ 0` is uncontrollable (PBH test).
-    #[error("(A, B) is not stabilizable: uncontrollable eigenvalue {re} + {im}i")]
+    #[error("(A, B) is not stabilizable: uncontrollable eigenvalue {} + {}i", num(*re), num(*im))]
     Unstabilizable { re: f64, im: f64 },
     /// The Hamiltonian of a Riccati equation has an eigenvalue on the imaginary axis.
     #[error(
-        "the Hamiltonian has an eigenvalue on the imaginary axis ({re} + {im}i): no stabilizing solution"
+        "the Hamiltonian has an eigenvalue on the imaginary axis ({} + {}i): no stabilizing solution",
+        num(*re),
+        num(*im)
     )]
     ImaginaryAxisEigenvalue { re: f64, im: f64 },
     /// An adaptive rule did not meet its tolerance before its limit.
@@ -75,7 +77,7 @@ pub enum NumericsError {
 #[non_exhaustive]
 pub enum ModelError {
     /// A model parameter is NaN, infinite or out of its range.
-    #[error("invalid model parameter `{name}` = {value}: {reason}")]
+    #[error("invalid model parameter `{name}` = {}: {reason}", num(*value))]
     InvalidParameter {
         name: &'static str,
         value: f64,
@@ -97,6 +99,17 @@ pub enum Error {
     /// Reading or writing a file (config, data, report) failed.
     #[error("file `{path}`: {message}")]
     File { path: String, message: String },
+}
+
+/// A number for a message: the shortest text that reads back to the same `f64`, in
+/// plain notation for magnitudes in [1e-4, 1e6) and scientific otherwise (never the
+/// 40-digit plain form of 1e-300).
+pub fn num(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e6).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }
 
 /// Checks that `value` is finite and strictly positive.
@@ -141,4 +154,37 @@ pub fn positive_arg(name: &'static str, value: f64) -> Result<f64, NumericsError
         });
     }
     Ok(value)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_in_messages_are_short_and_round_trip() {
+        for x in [
+            1e-300,
+            -2.5e-17,
+            1e300,
+            0.1,
+            123456.0,
+            1e6,
+            f64::MIN_POSITIVE,
+            5e-324,
+        ] {
+            let s = num(x);
+            assert!(s.len() <= 24, "{s}");
+            assert_eq!(s.parse::<f64>().unwrap(), x, "{s}");
+        }
+        assert_eq!(num(f64::NAN), "NaN");
+        let e = ModelError::InvalidParameter {
+            name: "mass",
+            value: 1e-300,
+            reason: "must be > 0",
+        };
+        assert_eq!(
+            e.to_string(),
+            "invalid model parameter `mass` = 1e-300: must be > 0"
+        );
+    }
 }

@@ -2,10 +2,12 @@
 //! what the theorem bounds, exit non-zero if any check fails.
 
 use clap::{Parser, Subcommand};
-use flapping_flight::evidence::Evidence;
+use flapping_flight::evidence::{Evidence, Verdict};
 use flapping_flight::report;
+use flapping_flight::report::output::Output;
 use flapping_flight::theorems;
 use indicatif::{ProgressBar, ProgressStyle};
+use std::io::{IsTerminal, Write};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -24,7 +26,8 @@ enum Command {
     /// record passes, 1 when one fails, 3 when none fails but one is inconclusive,
     /// 2 for bad usage or an unwritable output file.
     Verify {
-        /// Also write the records as a JSON list to FILE.
+        /// Also write the records as a JSON list to FILE (`-`: standard output, and the
+        /// table goes to standard error). Checked before the run; written atomically.
         #[arg(long, value_name = "FILE")]
         json: Option<std::path::PathBuf>,
         /// Run only the groups whose name contains this text (e.g. "4.3"), or else the
@@ -32,7 +35,7 @@ enum Command {
         /// "lemma-4.2.1/iii/ex-4.1"). Matching nothing is an error that lists what exists.
         #[arg(long)]
         only: Option<String>,
-        /// No progress bar.
+        /// No progress (a bar on a terminal, one line per group on a pipe).
         #[arg(long)]
         quiet: bool,
     },
@@ -43,6 +46,7 @@ enum Command {
         /// Figure number: 5.3 (predicted vs exact mean wrench, 200 samples) or 5.9 (the
         /// PWM wing's map (5.52), fitted and printed, vs exact).
         number: String,
+        /// Where the CSV goes (`-`: standard output); written atomically.
         #[arg(long, value_name = "FILE")]
         out: std::path::PathBuf,
     },
@@ -52,37 +56,80 @@ enum Command {
 /// (0: all pass; 1: something fails; 2: bad usage or an unwritable file).
 const INCONCLUSIVE: u8 = 3;
 
+/// A message on standard error; a closed stderr is ignored (nothing else could report it).
+fn warn(msg: impl std::fmt::Display) {
+    let _ = writeln!(std::io::stderr(), "{msg}");
+}
+
+/// Standard output, where a closed pipe (`| head -1`) ends the program quietly with
+/// status 0 and another failure (a full disk) is an error with status 2.
+fn emit(text: &str) -> Result<(), ExitCode> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(ExitCode::SUCCESS),
+        Err(e) => {
+            warn(format!("error: cannot write to standard output: {e}"));
+            Err(ExitCode::from(2))
+        }
+    }
+}
+
+/// Checks an output path before the work starts.
+fn prepare(path: &std::path::Path) -> Result<Output, ExitCode> {
+    Output::prepare(path).map_err(|e| {
+        warn(format!("error: {e}"));
+        ExitCode::from(2)
+    })
+}
+
+/// Writes a report; standard output goes through [`emit`].
+fn deliver(out: &Output, text: &str) -> Result<(), ExitCode> {
+    match out {
+        Output::Stdout => emit(text),
+        _ => out.write(text.as_bytes()).map_err(|e| {
+            warn(format!("error: {e}"));
+            ExitCode::from(2)
+        }),
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
+    match run(cli.command) {
+        Ok(code) | Err(code) => code,
+    }
+}
+
+fn run(command: Command) -> Result<ExitCode, ExitCode> {
+    match command {
         Command::List => {
-            for g in theorems::all() {
-                println!("{}", g.name);
-            }
-            ExitCode::SUCCESS
+            let names: String = theorems::all()
+                .iter()
+                .map(|g| format!("{}\n", g.name))
+                .collect();
+            emit(&names)?;
+            Ok(ExitCode::SUCCESS)
         }
-        Command::Figure { number, out } => match figure(&number) {
-            Ok(csv) => match std::fs::write(&out, csv) {
-                Ok(()) => ExitCode::SUCCESS,
-                Err(e) => {
-                    eprintln!("error: cannot write `{}`: {e}", out.display());
-                    ExitCode::from(2)
-                }
-            },
-            Err(e) => {
-                eprintln!("error: {e}");
+        Command::Figure { number, out } => {
+            let target = prepare(&out)?;
+            let csv = figure(&number).map_err(|e| {
+                warn(format!("error: {e}"));
                 ExitCode::from(2)
-            }
-        },
+            })?;
+            deliver(&target, &csv)?;
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Verify { json, only, quiet } => {
+            let json = match &json {
+                Some(p) => Some(prepare(p)?),
+                None => None,
+            };
             let selection = match &only {
-                Some(pattern) => match theorems::select(pattern) {
-                    Ok(sel) => sel,
-                    Err(msg) => {
-                        eprintln!("error: {msg}");
-                        return ExitCode::from(2);
-                    }
-                },
+                Some(pattern) => theorems::select(pattern).map_err(|msg| {
+                    warn(format!("error: {msg}"));
+                    ExitCode::from(2)
+                })?,
                 None => theorems::Selection {
                     checks: theorems::all()
                         .into_iter()
@@ -91,7 +138,9 @@ fn main() -> ExitCode {
                     id_filter: None,
                 },
             };
-            let bar = if quiet {
+            // A terminal gets a progress bar; a pipe or a log gets one line per group.
+            let tty = std::io::stderr().is_terminal();
+            let bar = if quiet || !tty {
                 ProgressBar::hidden()
             } else {
                 ProgressBar::new(selection.checks.len() as u64)
@@ -102,8 +151,14 @@ fn main() -> ExitCode {
             );
             let mut records: Vec<Evidence> = Vec::new();
             let mut errors = Vec::new();
-            for (g, c) in &selection.checks {
+            let mut last_group = "";
+            let n = selection.checks.len();
+            for (k, (g, c)) in selection.checks.iter().enumerate() {
                 bar.set_message(g.name);
+                if !quiet && !tty && g.name != last_group {
+                    warn(format!("verify: [{}/{n}] {}", k + 1, g.name));
+                    last_group = g.name;
+                }
                 match c.run() {
                     Ok(r) => records.extend(r.into_iter().filter(|e| {
                         selection
@@ -116,25 +171,27 @@ fn main() -> ExitCode {
                 bar.inc(1);
             }
             bar.finish_and_clear();
-            print!("{}", report::table(&records));
+            let table = report::table(&records);
+            // With the JSON on standard output, the table goes to standard error.
+            if json == Some(Output::Stdout) {
+                warn(table.trim_end());
+            } else {
+                emit(&table)?;
+            }
             for e in &errors {
-                eprintln!("error: {e}");
+                warn(format!("error: {e}"));
             }
-            if let Some(path) = json
-                && let Err(e) = std::fs::write(&path, report::json(&records))
-            {
-                eprintln!("error: cannot write `{}`: {e}", path.display());
-                return ExitCode::from(2);
+            if let Some(out) = &json {
+                deliver(out, &report::json(&records))?;
             }
-            use flapping_flight::evidence::Verdict;
             let worst = records.iter().map(|e| e.verdict()).max();
-            if !errors.is_empty() || worst == Some(Verdict::Fail) {
+            Ok(if !errors.is_empty() || worst == Some(Verdict::Fail) {
                 ExitCode::FAILURE
             } else if worst == Some(Verdict::Inconclusive) {
                 ExitCode::from(INCONCLUSIVE)
             } else {
                 ExitCode::SUCCESS
-            }
+            })
         }
     }
 }

@@ -52,7 +52,7 @@ fn verify_reports_an_unwritable_json_path() {
         .output()
         .expect("runs");
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("does not exist"));
 }
 
 #[test]
@@ -168,4 +168,94 @@ fn verify_only_nothing_matching_is_an_error_listing_what_exists() {
         );
         assert!(out.stdout.is_empty(), "nothing runs for `{pattern}`");
     }
+}
+
+#[test]
+fn a_closed_pipe_ends_quietly_without_a_panic() {
+    use std::process::Stdio;
+    for args in [
+        vec!["list"],
+        vec!["verify", "--quiet", "--only", "Example 4.1"],
+    ] {
+        let mut child = bin()
+            .args(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("runs");
+        // Close the read end at once: every write sees a broken pipe (like `| head -0`).
+        drop(child.stdout.take());
+        let out = child.wait_with_output().expect("waits");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn a_bad_output_path_is_refused_before_the_run() {
+    let out = bin()
+        .args([
+            "verify",
+            "--only",
+            "Flight control",
+            "--json",
+            "/nonexistent-dir/x.json",
+        ])
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty(), "nothing ran");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("does not exist") && !err.contains("verify: ["),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_full_disk_is_an_error_and_leaves_no_partial_file() {
+    if !std::path::Path::new("/dev/full").exists() {
+        return;
+    }
+    let out = bin()
+        .args([
+            "verify",
+            "--quiet",
+            "--only",
+            "Example 4.1",
+            "--json",
+            "/dev/full",
+        ])
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("No space left"));
+    let out = bin()
+        .args(["verify", "--quiet", "--only", "Example 4.1"])
+        .stdout(std::fs::File::create("/dev/full").unwrap())
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2), "a full stdout is an error");
+}
+
+#[test]
+fn json_to_stdout_with_the_table_on_stderr() {
+    let out = bin()
+        .args(["verify", "--quiet", "--only", "Example 4.1", "--json", "-"])
+        .output()
+        .expect("runs");
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("stdout is the JSON");
+    assert_eq!(v.as_array().map(|a| a.len()), Some(4));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("4 passed, 0 failed"));
+}
+
+#[test]
+fn a_piped_run_shows_life_on_stderr() {
+    let out = bin()
+        .args(["verify", "--only", "Example 4.1"])
+        .output()
+        .expect("runs");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("verify: [1/4] Example 4.1"));
 }
