@@ -6,7 +6,7 @@
 //! docs/inconclusive.md (with its reason); a `fail`, or an unlisted inconclusive, fails.
 //! Records a check produces together share one run of it.
 
-use flapping_flight::evidence::{Evidence, Verdict};
+use flapping_flight::evidence::Evidence;
 use flapping_flight::theorems::{self, Check};
 use libtest_mimic::{Arguments, Failed, Trial};
 use std::sync::{Arc, OnceLock};
@@ -15,7 +15,12 @@ mod common;
 
 type Shared = Arc<OnceLock<Result<Vec<Evidence>, String>>>;
 
-fn trial(id: &'static str, check: Check, shared: Shared, known: Arc<Vec<String>>) -> Trial {
+fn trial(
+    id: &'static str,
+    check: Check,
+    shared: Shared,
+    known: Arc<Vec<(String, Vec<String>)>>,
+) -> Trial {
     Trial::test(id, move || {
         let records = shared
             .get_or_init(|| check.run().map_err(|e| e.to_string()))
@@ -25,22 +30,13 @@ fn trial(id: &'static str, check: Check, shared: Shared, known: Arc<Vec<String>>
             .iter()
             .find(|e| e.id == id)
             .ok_or_else(|| Failed::from(format!("{id} was declared but not produced")))?;
-        let table = || flapping_flight::report::table(std::slice::from_ref(e));
-        match e.verdict() {
-            Verdict::Pass if known.iter().any(|k| k == id) => Err(format!(
-                "{id} passes but docs/inconclusive.md lists it: take its line out\n{}",
-                table()
+        common::verdict_as_documented(e, &known).map_err(|why| {
+            format!(
+                "{why}\n{}",
+                flapping_flight::report::table(std::slice::from_ref(e))
             )
-            .into()),
-            Verdict::Pass => Ok(()),
-            Verdict::Inconclusive if known.iter().any(|k| k == id) => Ok(()),
-            Verdict::Inconclusive => Err(format!(
-                "{id} is inconclusive and not listed in docs/inconclusive.md\n{}",
-                table()
-            )
-            .into()),
-            Verdict::Fail => Err(format!("{id} fails\n{}", table()).into()),
-        }
+            .into()
+        })
     })
     .with_kind(e_kind(id))
 }
@@ -62,5 +58,23 @@ fn main() {
             }
         }
     }
+    // The list itself: every id it names must exist.
+    let ids: Vec<&'static str> = theorems::all().iter().flat_map(|g| g.ids()).collect();
+    let listed = known.clone();
+    trials.push(Trial::test(
+        "docs/inconclusive.md names only existing ids",
+        move || {
+            let unknown: Vec<&String> = listed
+                .iter()
+                .map(|(id, _)| id)
+                .filter(|id| !ids.contains(&id.as_str()))
+                .collect();
+            if unknown.is_empty() {
+                Ok(())
+            } else {
+                Err(format!("unknown ids in docs/inconclusive.md: {unknown:?}").into())
+            }
+        },
+    ));
     libtest_mimic::run(&args, trials).exit();
 }

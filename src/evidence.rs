@@ -346,7 +346,10 @@ impl Evidence {
     }
 
     /// The last requirement is a thesis claim this check does not establish, and why:
-    /// it is reported inconclusive (listed in docs/inconclusive.md), never pass.
+    /// it is reported inconclusive whatever its comparison says, never pass and never
+    /// fail, because the reason names what the comparison does not decide (an untested
+    /// attribution of a shortfall to a modelling choice). Each use is listed, with the
+    /// reason, in docs/inconclusive.md; `cargo test` checks the list is exact.
     pub fn not_established(mut self, why: impl Into<String>) -> Self {
         if let Some(r) = self.requirements.last_mut() {
             r.not_established = Some(why.into());
@@ -357,7 +360,8 @@ impl Evidence {
     /// The numerical error of the last requirement's figure, and how it was estimated.
     pub fn error(mut self, error: f64, how: impl Into<String>) -> Self {
         if let Some(r) = self.requirements.last_mut() {
-            r.error = Some((error.abs(), how.into()));
+            // A negative error is a bug at the call site: NaN makes it inconclusive.
+            r.error = Some((if error >= 0.0 { error } else { f64::NAN }, how.into()));
         }
         self
     }

@@ -6,16 +6,60 @@ use flapping_flight::evidence::{Evidence, Verdict};
 /// ~1e-10 relative) yet enough to see a changed figure.
 pub const GOLDEN_DIGITS: usize = 3;
 
-/// The ids `docs/inconclusive.md` lists as known-inconclusive (its table's first column).
+/// What `docs/inconclusive.md` lists: each known-inconclusive record id (a `## `id``
+/// heading) with the bound texts of its inconclusive requirements (the `- ` bullets).
 #[allow(dead_code)] // used by assert_and_snapshot and proofs/records.rs
-pub fn known_inconclusive() -> Vec<String> {
+pub fn known_inconclusive() -> Vec<(String, Vec<String>)> {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/inconclusive.md");
     let text = std::fs::read_to_string(path).expect("docs/inconclusive.md");
-    text.lines()
-        .filter_map(|l| l.strip_prefix("| `"))
-        .filter_map(|l| l.split('`').next())
-        .map(str::to_string)
-        .collect()
+    let mut out: Vec<(String, Vec<String>)> = Vec::new();
+    for line in text.lines() {
+        if let Some(id) = line.strip_prefix("## `").and_then(|l| l.split('`').next()) {
+            out.push((id.to_string(), Vec::new()));
+        } else if let (Some(bound), Some(last)) = (line.strip_prefix("- "), out.last_mut()) {
+            last.1.push(bound.trim().to_string());
+        }
+    }
+    out
+}
+
+/// Whether `e`'s verdict is what docs/inconclusive.md says: `Ok` for a pass that is not
+/// listed, or an inconclusive record whose inconclusive requirements are exactly the
+/// listed ones; `Err` with the reason otherwise (a fail always).
+#[allow(dead_code)]
+pub fn verdict_as_documented(e: &Evidence, known: &[(String, Vec<String>)]) -> Result<(), String> {
+    let listed = known.iter().find(|(id, _)| *id == e.id);
+    match (e.verdict(), listed) {
+        (Verdict::Pass, None) => Ok(()),
+        (Verdict::Pass, Some(_)) => Err(format!(
+            "{} passes but docs/inconclusive.md lists it: take its section out",
+            e.id
+        )),
+        (Verdict::Inconclusive, None) => Err(format!(
+            "{} is inconclusive and docs/inconclusive.md does not list it",
+            e.id
+        )),
+        (Verdict::Inconclusive, Some((_, bounds))) => {
+            let mut got: Vec<String> = e
+                .requirements
+                .iter()
+                .filter(|r| r.outcome() == Verdict::Inconclusive)
+                .map(|r| r.bound.clone())
+                .collect();
+            let mut want = bounds.clone();
+            got.sort();
+            want.sort();
+            if got == want {
+                Ok(())
+            } else {
+                Err(format!(
+                    "{}: inconclusive requirements {got:?}, docs/inconclusive.md lists {want:?}",
+                    e.id
+                ))
+            }
+        }
+        (Verdict::Fail, _) => Err(format!("{} fails", e.id)),
+    }
 }
 
 /// Fails with every failing record printed in full (and every inconclusive one that
@@ -27,12 +71,14 @@ pub fn assert_and_snapshot(name: &str, records: &[Evidence]) {
     let known = known_inconclusive();
     let bad: Vec<String> = records
         .iter()
-        .filter(|e| match e.verdict() {
-            Verdict::Pass => known.contains(&e.id),
-            Verdict::Inconclusive => !known.contains(&e.id),
-            Verdict::Fail => true,
+        .filter_map(|e| {
+            verdict_as_documented(e, &known).err().map(|why| {
+                format!(
+                    "{why}\n{}",
+                    flapping_flight::report::table(std::slice::from_ref(e))
+                )
+            })
         })
-        .map(|e| flapping_flight::report::table(std::slice::from_ref(e)))
         .collect();
     assert!(
         bad.is_empty(),

@@ -49,7 +49,9 @@ pub fn sampled_max(values: &[f64]) -> (f64, f64) {
 }
 
 /// `sup_t g(x(t))` of a continuous trajectory as an interval: `lower` is attained at a
-/// sample, `upper` bounds every point between samples.
+/// sample, `upper` is an estimated upper end for what lies between samples (through a
+/// slope bound taken as [`SLOPE_SAFETY`] times the sampled speeds: an estimate, not an
+/// enclosure; the certified path of interval arithmetic is what encloses).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SupBound {
     pub lower: f64,

@@ -93,6 +93,31 @@ pub struct PowerLawFit {
     pub max_constant: f64,
 }
 
+impl PowerLawFit {
+    /// Half-width of the 95 % confidence interval of the order: Student's t quantile for
+    /// `n − 2` degrees of freedom times the standard error (with 5 points, 3.18 standard
+    /// errors, not 2). The scatter about the line includes any curvature of the
+    /// pre-asymptotic range, so a drifting slope widens it.
+    pub fn order_half_width(&self) -> f64 {
+        student_t_975(self.local_slopes.len().saturating_sub(1)) * self.order_std_error
+    }
+}
+
+/// The 97.5 % quantile of Student's t with `dof` degrees of freedom (two-sided 95 %),
+/// from the standard table; the normal 1.96 beyond 30.
+pub fn student_t_975(dof: usize) -> f64 {
+    const T: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+        2.052, 2.048, 2.045, 2.042,
+    ];
+    match dof {
+        0 => f64::INFINITY,
+        d if d <= 30 => T[d - 1],
+        _ => 1.96,
+    }
+}
+
 /// Least-squares fit of `ln e = ln k + p ln T`.
 pub fn fit_power_law(params: &[f64], values: &[f64]) -> Result<PowerLawFit, NumericsError> {
     if params.len() != values.len() {

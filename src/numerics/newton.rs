@@ -76,3 +76,28 @@ where
     }
     .into())
 }
+
+/// The spectral radius of a map's Jacobian at `x` by central differences with relative
+/// steps `h(1 + |x_j|)` for each `h` of `steps`: the first step's value, and the spread
+/// over all the steps as its error (a step study: truncation grows with `h`, round-off
+/// and the map's own integration error with `1/h`). The map should be integrated
+/// tighter than the steps resolve (rtol ≤ 1e-12 for steps ≥ 1e-6).
+pub fn map_spectral_radius<const N: usize, E>(
+    map: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+    x: &SVector<f64, N>,
+    steps: &[f64],
+) -> Result<(f64, f64), E> {
+    let mut values = Vec::with_capacity(steps.len());
+    for &h in steps {
+        let j = super::differences::central_jacobian_rel(&map, x, h)?;
+        values.push(
+            super::linalg::eigenvalues(&j)
+                .iter()
+                .map(|l| l.norm())
+                .fold(0.0, f64::max),
+        );
+    }
+    let first = values.first().copied().unwrap_or(f64::NAN);
+    let spread = values.iter().map(|v| (v - first).abs()).fold(0.0, f64::max);
+    Ok((first, spread))
+}

@@ -135,16 +135,20 @@ impl<const N: usize> PeriodicOrbit<N> {
         acc / self.period
     }
 
-    /// Error of the fixed point `x0` (and so of any figure of the orbit's states, in
-    /// their units, to first order): `tol·(1 + ‖x0‖∞)·‖(M − I)⁻¹‖∞`, the Newton residual
-    /// bound `tol` carried through the inverse of `M − I`. Infinite if `M − I` is singular.
-    pub fn fixed_point_error(&self, tol: f64) -> f64 {
+    /// Error of the fixed point `x0`, in the state's units, to first order:
+    /// `(r + rtol·(1 + ‖x0‖∞))·‖(M − I)⁻¹‖∞` with `r` the Newton residual reached and
+    /// `rtol` the integrator's tolerance (the period map's own error, taken as one rtol of
+    /// the state; the plateau study eq-5.4 measures it below that). A state at time `t`
+    /// moves by `Φ(t)` times this; for the stable orbits here `‖Φ(t)‖ ≤ 1` to first order
+    /// over a period is not guaranteed, so this is the error at the section. Infinite if
+    /// `M − I` is singular.
+    pub fn fixed_point_error(&self, rtol: f64) -> f64 {
         let a = self.monodromy - SMatrix::<f64, N, N>::identity();
         a.try_inverse().map_or(f64::INFINITY, |inv| {
             let norm = (0..N)
                 .map(|i| (0..N).map(|j| inv[(i, j)].abs()).sum::<f64>())
                 .fold(0.0, f64::max);
-            tol * (1.0 + self.x0.amax()) * norm
+            (self.residual + rtol * (1.0 + self.x0.amax())) * norm
         })
     }
 
@@ -263,6 +267,23 @@ pub struct SpectralRadius {
 }
 
 impl SpectralRadius {
+    /// The verdict-deciding one of several: the largest `ρ − error` if any is above 1
+    /// (a sure instability anywhere decides), else the largest `ρ + error` (the point
+    /// closest to straddling 1). A `max |μ|` taken at the largest `ρ` alone can miss a
+    /// point with a slightly smaller `ρ` and a larger error.
+    pub fn worst(all: &[SpectralRadius]) -> Option<SpectralRadius> {
+        let unstable = all
+            .iter()
+            .filter(|r| r.value - r.error > 1.0)
+            .max_by(|a, b| (a.value - a.error).total_cmp(&(b.value - b.error)));
+        unstable
+            .or_else(|| {
+                all.iter()
+                    .max_by(|a, b| (a.value + a.error).total_cmp(&(b.value + b.error)))
+            })
+            .copied()
+    }
+
     /// Stable only if `ρ + error < 1`, unstable only if `ρ − error > 1`; `None` when
     /// the error bar straddles 1 (marginal: a conservative system, a non-isolated orbit).
     pub fn stable(&self) -> Option<bool> {
@@ -276,12 +297,16 @@ impl SpectralRadius {
     }
 }
 
-/// `max |μ|` of `orbit` with its error: the monodromy is recomputed at the orbit's
-/// state with the integrator's tolerances divided by `tighten` (≥ 2), and the error is
-/// `|ρ(M_tight) − ρ(M)| + rtol·‖M‖∞ + N·ε·‖M‖∞`. The second term is the accuracy the
-/// looser monodromy can claim whatever the difference shows (two tolerances can agree
-/// by chance), the third the eigenvalue solver's round-off. Not rigorous: an estimate
-/// of the kind DESIGN.md asks of a `numerical` figure.
+/// `max |μ|` of `orbit` with its error. The orbit is shot again from its state with the
+/// shooting and integrator tolerances divided by `tighten` (≥ 2), so both the fixed
+/// point's and the integration's errors reach the tighter monodromy `M_t` (if that
+/// Newton fails, `M_t` is the monodromy at the same state). The error is
+/// `max(|ρ(M_t) − ρ(M)|, ‖M_t − M‖_F, rtol·‖M‖∞) + N·ε·‖M‖∞`: the observed change, the
+/// change of the matrix (which bounds the eigenvalues' for a normal `M`; for a
+/// non-normal one the eigenvector conditioning multiplies it, not included), the
+/// accuracy the looser monodromy can claim whatever the difference shows (two runs can
+/// agree by chance), and the eigenvalue solver's round-off. An estimate, not an
+/// enclosure: the kind DESIGN.md asks of a `numerical` figure.
 pub fn spectral_radius_with_error<const N: usize, F: PeriodicField<N>>(
     f: &F,
     orbit: &PeriodicOrbit<N>,
@@ -301,20 +326,36 @@ pub fn spectral_radius_with_error<const N: usize, F: PeriodicField<N>>(
         atol: opts.integrator.atol / tighten,
         ..opts.integrator
     };
-    let (_, m) = flow_with_sensitivity(
-        f,
-        &schedule,
-        orbit.t0,
-        &orbit.x0,
-        orbit.t0 + orbit.period,
-        &o,
-    )?;
+    let tight_opts = ShootingOptions {
+        tol: opts.tol / tighten,
+        integrator: o,
+        samples_per_period: 8,
+        ..*opts
+    };
+    let m = match find_periodic_orbit(f, &orbit.x0, &tight_opts) {
+        Ok(t) => t.monodromy,
+        Err(_) => {
+            flow_with_sensitivity(
+                f,
+                &schedule,
+                orbit.t0,
+                &orbit.x0,
+                orbit.t0 + orbit.period,
+                &o,
+            )?
+            .1
+        }
+    };
     let rho = orbit.spectral_radius();
     let tight = eigenvalues(&m).iter().map(|z| z.norm()).fold(0.0, f64::max);
     let norm = (0..N)
         .map(|i| (0..N).map(|j| orbit.monodromy[(i, j)].abs()).sum::<f64>())
         .fold(0.0, f64::max);
-    let error = (tight - rho).abs() + opts.integrator.rtol * norm + N as f64 * f64::EPSILON * norm;
+    let error = (tight - rho)
+        .abs()
+        .max((m - orbit.monodromy).norm())
+        .max(opts.integrator.rtol * norm)
+        + N as f64 * f64::EPSILON * norm;
     Ok(SpectralRadius {
         value: rho,
         error,

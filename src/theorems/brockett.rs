@@ -177,7 +177,7 @@ pub fn records() -> Result<Vec<Evidence>, Error> {
             best_lower,
             0.0,
         )
-        .error(1e-12, "floating-point rounding of the bound's sums (not enclosed)")
+        .demonstration()
         .at_most(
             "every w is reached to 2e-2·δ",
             "2e-2·δ is the box resolution a 20 000-box budget reaches in 4-D: chosen from the search, a regression",

@@ -27,6 +27,18 @@ type V1 = Vector1<f64>;
 /// ~10³ steps on an `O(1)` solution gives errors ~1e-8 at most.
 const CLOSED_FORM_TOL: f64 = 1e-8;
 
+/// The integrator 100× tighter than the default: a second run whose difference from
+/// the first estimates the first's error.
+fn tight() -> IntegratorOptions {
+    IntegratorOptions {
+        rtol: 1e-12,
+        atol: 1e-14,
+        ..IntegratorOptions::default()
+    }
+}
+
+const TIGHT_RUN: &str = "the same run at rtol 1e-12: the largest change";
+
 /// Printed vs corrected closed-form solution against the integrator.
 pub fn solution() -> Result<Evidence, Error> {
     let f = Ex41::new(1.0, 0.5)?;
@@ -34,6 +46,12 @@ pub fn solution() -> Result<Evidence, Error> {
     let o = IntegratorOptions::default();
     let times = sample_times(5.0, f.period, 64, 0);
     let xs = sample(&f, &Schedule::of(&f)?, 0.0, &V1::new(x0), &times, &o)?;
+    let xt = sample(&f, &Schedule::of(&f)?, 0.0, &V1::new(x0), &times, &tight())?;
+    let run_err = xs
+        .iter()
+        .zip(&xt)
+        .map(|(a, b)| (a - b).amax())
+        .fold(0.0, f64::max);
     let (mut dev_printed, mut dev_fixed) = (0.0f64, 0.0f64);
     for (t, x) in times.iter().zip(&xs) {
         dev_printed = dev_printed.max((f.printed_solution(*t, x0) - x[0]).abs());
@@ -52,7 +70,7 @@ pub fn solution() -> Result<Evidence, Error> {
         dev_fixed,
         CLOSED_FORM_TOL,
     )
-    .error(1e-10, "the integrator's global error on this O(1) solution over [0, 5] at rtol 1e-10 (measured deviation 4e-15)")
+    .error(run_err, TIGHT_RUN)
     .above(
         "printed form misses the integration by > 1e-3",
         "an erratum must be seen, not assumed",
@@ -73,6 +91,7 @@ pub fn distance_bound() -> Result<Evidence, Error> {
     )
     .erratum("E3");
     let (mut worst_corrected, mut max_ratio, mut worst_upper) = (0.0f64, 0.0f64, 0.0f64);
+    let mut dist_err = 0.0f64;
     for &t in sweep.values() {
         let f = Ex41::new(1.0, t)?;
         let x0 = 1.0;
@@ -91,6 +110,13 @@ pub fn distance_bound() -> Result<Evidence, Error> {
         )?;
         let sup = b.lower;
         worst_upper = worst_upper.max(b.upper / (f.amplitude * t / PI));
+        let xt = sample(&f, &Schedule::of(&f)?, 0.0, &V1::new(x0), &times, &tight())?;
+        let run = xs
+            .iter()
+            .zip(&xt)
+            .map(|(a, b)| (a - b).amax())
+            .fold(0.0, f64::max);
+        dist_err = dist_err.max(run / (f.amplitude * t / PI));
         let printed = f.amplitude * t / (2.0 * PI);
         max_ratio = max_ratio.max(sup / printed);
         worst_corrected = worst_corrected.max(sup / (2.0 * printed));
@@ -112,8 +138,8 @@ pub fn distance_bound() -> Result<Evidence, Error> {
             1.0,
         )
         .error(
-            1e-9,
-            "the integrator's global error (rtol 1e-10) on O(T) values, relative to AT/π",
+            dist_err,
+            "the solution rerun at rtol 1e-12: the largest change, relative to AT/π",
         )
         .above(
             "the printed AT/2π is exceeded",
@@ -132,13 +158,29 @@ pub fn limit_cycle() -> Result<Evidence, Error> {
         "ex-4.1/limit-cycle",
         "the T-periodic limit cycle is x_T(t) = A/√(1+ω²) sin(ωt − atan ω) and |x_T| ≤ AT/2π",
     );
-    let (mut worst_form, mut worst_ratio) = (0.0f64, 0.0f64);
+    let (mut worst_form, mut worst_ratio, mut form_err, mut closed_ratio) =
+        (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let tight_opts = ShootingOptions {
+        tol: 1e-12,
+        integrator: tight(),
+        ..opts
+    };
     for &t in sweep.values() {
         let f = Ex41::new(1.0, t)?;
         let orbit = find_periodic_orbit(&f, &V1::zeros(), &opts)?;
-        for (s, x) in orbit.times.iter().zip(&orbit.samples) {
+        let tight_orbit = find_periodic_orbit(&f, &V1::zeros(), &tight_opts)?;
+        for ((s, x), y) in orbit
+            .times
+            .iter()
+            .zip(&orbit.samples)
+            .zip(&tight_orbit.samples)
+        {
             worst_form = worst_form.max((x[0] - f.limit_cycle(*s)).abs());
+            form_err = form_err.max((x[0] - y[0]).abs());
         }
+        // The closed form's sup over the printed bound: ω/√(1 + ω²) < 1 exactly.
+        let w = 2.0 * PI / t;
+        closed_ratio = closed_ratio.max((1.0 / (1.0 + w * w).sqrt()) / (t / (2.0 * PI)));
         // The true ratio is ω/√(1+ω²) = 1 − 2e-7 at T = 2⁻⁸: allow the integrator's
         // global error (1e-9 absolute, see CLOSED_FORM_TOL) on top of the printed bound.
         worst_ratio = worst_ratio.max((orbit.amplitude() - 1e-9) / (t / (2.0 * PI)));
@@ -152,11 +194,12 @@ pub fn limit_cycle() -> Result<Evidence, Error> {
                 worst_form,
                 1e-9,
             )
-            .error(1e-10, "shooting tol 1e-10 through ‖(M − I)⁻¹‖ ≈ 1 (|μ| = e^{−T} small), plus the integrator's rtol")
+            .error(form_err, "the orbit shot again at tol 1e-12, rtol 1e-12: the largest change over the samples")
+            .figure("max closed-form sup|x_T| / (AT/2π)", closed_ratio)
             .at_most(
-                "sup|x_T| − 1e-9 ≤ AT/2π",
-                "Example 4.1, as printed; 1e-9 integrator error. The closed form gives sup|x_T| = A/√(1+ω²) < A/ω exactly: this shows the orbit found agrees",
-                worst_ratio,
+                "|x_T| ≤ AT/2π: the closed form's sup A/√(1+ω²) over AT/2π ≤ 1",
+                "Example 4.1, as printed; ω/√(1 + ω²) < 1 in closed form, and the orbit found is the closed form (above). The numerical orbit's own sup cannot decide it: the true margin is 2e-7 at T = 2⁻⁸, below the sampled sup's resolution",
+                closed_ratio,
                 1.0,
             )
             .demonstration(),

@@ -60,12 +60,10 @@ struct Row {
 
 fn row(r: &Row) -> Result<Evidence, Error> {
     let mut cols: [Vec<f64>; 4] = Default::default();
-    let (mut rho, mut rho_err) = (0.0f64, 0.0f64);
+    let mut radii = Vec::new();
     for &p in &r.values {
         let (m, mu) = measure(&(r.make)(p)?)?;
-        if mu.value >= rho {
-            (rho, rho_err) = (mu.value, mu.error);
-        }
+        radii.push(mu);
         for i in 0..4 {
             cols[i].push(m[i]);
         }
@@ -77,6 +75,8 @@ fn row(r: &Row) -> Result<Evidence, Error> {
             r.name
         ),
     );
+    let (rho, rho_err) =
+        SpectralRadius::worst(&radii).map_or((f64::NAN, f64::NAN), |r| (r.value, r.error));
     let mut exponents = Vec::new();
     let mut wrong_seen = true;
     let mut errata = Vec::new();
@@ -89,7 +89,12 @@ fn row(r: &Row) -> Result<Evidence, Error> {
                 r.printed[i],
                 0.0,
             );
-        exponents.push((COLUMNS[i], fit.order, r.corrected[i], fit.order_std_error));
+        exponents.push((
+            COLUMNS[i],
+            fit.order,
+            r.corrected[i],
+            fit.order_half_width(),
+        ));
         if r.printed[i] != r.corrected[i] {
             wrong_seen &= (fit.order - r.printed[i]).abs() >= 0.5;
             errata.push(COLUMNS[i]);
@@ -107,7 +112,7 @@ fn row(r: &Row) -> Result<Evidence, Error> {
                         *corrected,
                         EXPONENT_TOLERANCE,
                     )
-                    .error(2.0 * se, "two standard errors of the log–log slope");
+                    .error(*se, "the 95 % half-width of the log–log slope: Student's t (n − 2 dof) × its standard error");
             }
             e
         })

@@ -8,6 +8,7 @@
 use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::numerics::convergence::{PowerLawFit, fit_power_law};
+use crate::numerics::periodic_orbit::SpectralRadius;
 
 /// Order tolerance of the acceptance rule: fitted order `1 ± 0.1`.
 pub const ORDER_TOLERANCE: f64 = 0.1;
@@ -84,8 +85,8 @@ pub fn require_order(
         ORDER_TOLERANCE,
     )
     .error(
-        2.0 * fit.order_std_error,
-        "two standard errors of the log–log slope",
+        fit.order_half_width(),
+        "the 95 % half-width of the log–log slope: Student's t (n − 2 dof) × its standard error",
     )
     .at_most(
         format!("rms log residual ≤ {CLEAN_FIT_RMS}"),
@@ -124,7 +125,7 @@ pub fn order_evidence(
     let above: Vec<(f64, f64)> = params
         .iter()
         .zip(values)
-        .filter(|(_, v)| !(v.abs() <= FIT_NOISE_FLOOR))
+        .filter(|(_, v)| v.is_nan() || v.abs() > FIT_NOISE_FLOOR)
         .map(|(p, v)| (*p, *v))
         .collect();
     if above.len() < 3 {
@@ -224,13 +225,17 @@ impl StudyResult {
             v,
             "Lemma 4.2.1, bullet 3",
         )?;
-        let worst = self
+        let all: Vec<SpectralRadius> = self
             .points
             .iter()
-            .max_by(|a, b| a.spectral_radius.total_cmp(&b.spectral_radius));
-        let (rho, rho_err) = worst.map_or((f64::NAN, f64::NAN), |p| {
-            (p.spectral_radius, p.spectral_radius_error)
-        });
+            .map(|p| SpectralRadius {
+                value: p.spectral_radius,
+                error: p.spectral_radius_error,
+                tight: f64::NAN,
+            })
+            .collect();
+        let (rho, rho_err) =
+            SpectralRadius::worst(&all).map_or((f64::NAN, f64::NAN), |r| (r.value, r.error));
         let spread = self
             .points
             .iter()

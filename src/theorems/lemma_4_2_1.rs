@@ -57,9 +57,9 @@ pub fn preserved_equilibrium() -> Result<Evidence, Error> {
         "x' = −2x sin²(t/T) + x² sin(t/T): f(0,t) = 0, so the origin is an exponentially stable equilibrium of the exact system",
     )
     .reading("system constructed for this bullet (not in the thesis); same f̄ = −x as Example 4.2.1");
-    let (mut worst_f0, mut worst_x, mut worst_rho, mut worst_rate) =
-        (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    let (mut resolution, mut rho_err, mut rate_err) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut worst_f0, mut worst_x, mut worst_rate) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut resolution, mut rate_err) = (0.0f64, 0.0f64);
+    let mut radii = Vec::new();
     for &t in sweep.values() {
         let f = Ex421::homogeneous(t)?;
         for k in 0..64 {
@@ -69,19 +69,19 @@ pub fn preserved_equilibrium() -> Result<Evidence, Error> {
         let orbit = find_periodic_orbit(&f, &V1::new(0.3), &opts)?;
         worst_x = worst_x.max(orbit.amplitude());
         let r = spectral_radius_with_error(&f, &orbit, &opts, 100.0)?;
-        if r.value >= worst_rho {
-            (worst_rho, rho_err) = (r.value, r.error);
-        }
+        radii.push(r);
         worst_rate = worst_rate.max((orbit.decay_rate() - 1.0).abs());
         rate_err = rate_err.max(r.error / (r.value * orbit.period));
-        resolution = resolution.max(orbit.fixed_point_error(opts.tol));
+        resolution = resolution.max(orbit.fixed_point_error(opts.integrator.rtol));
     }
+    let w = crate::numerics::periodic_orbit::SpectralRadius::worst(&radii);
+    let (worst_rho, rho_err) = w.map_or((f64::NAN, f64::NAN), |r| (r.value, r.error));
     e = e
         .figure_with_floor("max |f(0,t)|", worst_f0, 1e-15)
         .figure_with_floor("max sup|x_T| (orbit found from x0 = 0.3)", worst_x, 1e-9)
         .figure("max Floquet multiplier modulus", worst_rho)
         .figure_with_floor("max |Floquet decay rate − 1|", worst_rate, 1e-7)
-        .figure("shooting resolution tol(1 + |x|)·|(M − I)⁻¹| (largest over T)", resolution)
+        .figure("shooting resolution (r + rtol(1 + |x|))·|(M − I)⁻¹| (largest over T)", resolution)
         .require(
             "f(0, t) = 0 at 64 phases",
             "hypothesis of bullet 4, true by construction",
@@ -90,7 +90,7 @@ pub fn preserved_equilibrium() -> Result<Evidence, Error> {
         .demonstration()
         .at_most(
             "the orbit found is the origin: sup|x_T| within the shooting's resolution",
-            "the fixed point is within tol(1 + |x|)·|(M − I)⁻¹| of the true one (shooting tol 1e-10); the orbit's size is 0 exactly, so only that resolution is left",
+            "the fixed point is within (r + rtol(1 + |x|))·|(M − I)⁻¹| of the true one (r the residual reached, rtol 1e-10 the integrator); the orbit's size is 0 exactly, so only that resolution is left",
             worst_x,
             resolution,
         )

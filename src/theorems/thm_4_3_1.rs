@@ -25,8 +25,8 @@ use crate::model::from_fn::FnField;
 use crate::numerics::compare::{sample_times, sup_distance};
 use crate::numerics::convergence::{Sweep, fit_power_law};
 use crate::numerics::integrate::{IntegratorOptions, Schedule, sample};
-use crate::numerics::periodic_orbit::spectral_radius_with_error;
 use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
+use crate::numerics::periodic_orbit::{SpectralRadius, spectral_radius_with_error};
 use nalgebra::{Vector1, Vector2};
 
 type V1 = Vector1<f64>;
@@ -100,8 +100,9 @@ pub fn ex_4_3_1_checks() -> Result<Vec<Evidence>, Error> {
 pub fn ex_4_3_2_checks() -> Result<Vec<Evidence>, Error> {
     let sweep = Sweep::dyadic(2, 8)?;
     let opts = ShootingOptions::default();
-    let (mut worst_amp, mut worst_rho, mut worst_t) = (0.0f64, 0.0f64, 0.0f64);
-    let (mut resolution, mut rho_err) = (0.0f64, 0.0f64);
+    let (mut worst_amp, mut worst_t) = (0.0f64, 0.0f64);
+    let mut resolution = 0.0f64;
+    let mut radii = Vec::new();
     for &t in sweep.values() {
         let f = ex_4_3_2(t)?;
         // The field is independent of t: compare with (1 − x)² − 1 at switching-side phases.
@@ -113,12 +114,11 @@ pub fn ex_4_3_2_checks() -> Result<Vec<Evidence>, Error> {
         }
         let orbit = find_periodic_orbit(&f, &V1::new(0.3), &opts)?;
         worst_amp = worst_amp.max(orbit.amplitude());
-        let r = spectral_radius_with_error(&f, &orbit, &opts, 100.0)?;
-        if r.value >= worst_rho {
-            (worst_rho, rho_err) = (r.value, r.error);
-        }
-        resolution = resolution.max(orbit.fixed_point_error(opts.tol));
+        radii.push(spectral_radius_with_error(&f, &orbit, &opts, 100.0)?);
+        resolution = resolution.max(orbit.fixed_point_error(opts.integrator.rtol));
     }
+    let (worst_rho, rho_err) =
+        SpectralRadius::worst(&radii).map_or((f64::NAN, f64::NAN), |r| (r.value, r.error));
     Ok(vec![
         Evidence::new(
             "ex-4.3.2/zero-limit-cycle",
@@ -127,12 +127,12 @@ pub fn ex_4_3_2_checks() -> Result<Vec<Evidence>, Error> {
         .figure_with_floor("max |f_gh(x, t) − ((1−x)² − 1)|", worst_t, 1e-12)
         .figure_with_floor("max sup|x_T| (orbit from x0 = 0.3)", worst_amp, 1e-10)
         .figure("max Floquet multiplier modulus", worst_rho)
-        .figure("shooting resolution tol(1 + |x|)·|(M − I)⁻¹| (largest over T)", resolution)
-        .at_most("the field is t-independent to 1e-12", "round-off in 32v²/T²", worst_t, 1e-12)
-        .error(1e-14, "round-off: a few ulps of O(1) values")
+        .figure("shooting resolution (r + rtol(1 + |x|))·|(M − I)⁻¹| (largest over T)", resolution)
+        .at_most("the field is t-independent to 1e-12", "round-off in 32v²/T²: the identity f = (1 − x)² − 1 evaluated", worst_t, 1e-12)
+        .demonstration()
         .at_most(
             "sup|x_T| within the shooting's resolution (the limit cycle is 0)",
-            "the fixed point is within tol(1 + |x|)·|(M − I)⁻¹| of the true one (shooting tol 1e-10)",
+            "the fixed point is within (r + rtol(1 + |x|))·|(M − I)⁻¹| of the true one (r the residual reached, rtol 1e-10 the integrator)",
             worst_amp,
             resolution,
         )

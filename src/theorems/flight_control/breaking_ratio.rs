@@ -7,8 +7,7 @@ use crate::evidence::Evidence;
 use crate::mfi::body::{flapping_integrator, flapping_shooting};
 use crate::mfi::scenario::HoverScenario;
 use crate::numerics::integrate::{Schedule, flow};
-use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
-use crate::theorems::flight_control::hover::RHO_ERROR;
+use crate::numerics::periodic_orbit::find_periodic_orbit;
 use nalgebra::{SVector, Vector3};
 
 /// Does the exact hover loop, designed on the average at wingbeat frequency `f`, hold a
@@ -84,11 +83,6 @@ pub fn breaking_point() -> Result<Evidence, Error> {
         }
     }
     let ratio_floquet = r_s.0;
-    // The error of |μ| at the last stable frequency.
-    let last = HoverScenario::blowfly_at(f_s)?.hover_loop();
-    let last_orbit = find_periodic_orbit(&last, &SVector::zeros(), &flapping_shooting())?;
-    let rho_err =
-        spectral_radius_with_error(&last, &last_orbit, &flapping_shooting(), 100.0)?.error;
     Ok(Evidence::new(
         "sec-4.5/breaking-ratio",
         "the averaged design stops carrying the exact insect when the wingbeat is only a few times faster than the closed loop; the thesis's rule of thumb is 3–5×",
@@ -119,7 +113,7 @@ pub fn breaking_point() -> Result<Evidence, Error> {
         ratio_break,
         5.0,
     )
-    .error(ratio_break - ratio_hold, "the bisection bracket (1 Hz)")
+    .error(ratio_hold - ratio_break, "the bisection bracket (1 Hz)")
     .not_established("the loop fails at 7.8×, above the rule's 3–5×, while the command saturates (peak unclipped ‖v‖∞ 1.6): the rule is not met by this design; whether saturation or averaging sets the ratio is not separated")
     .require(
         "an unstable or lost orbit is bracketed by the scan",
@@ -145,14 +139,8 @@ pub fn breaking_point() -> Result<Evidence, Error> {
         ratio_hold - ratio_break + ratio_floquet * (f_u - f_s).abs() / f_s,
         "the two bisection brackets (1 Hz holding, 0.06 Hz Floquet)",
     )
-    .below(
-        "the orbit loses stability through |μ| = 1 (a Floquet crossing)",
-        "Theorem 4.3.1's hypothesis ends where the orbit stops being exponentially stable",
-        r_s.1,
-        1.0,
-    )
-    .error(rho_err, RHO_ERROR)
-    .not_established("at the last stable frequency |μ| = 0.976, and just below it shooting from hover fails, which the scan counts as 'unstable': a fold or a switch of branch under saturation, not a measured crossing (continuation would decide)")
+
+    .reading("how the orbit is lost is not measured: at the last stable frequency |μ| = 0.976, and just below it shooting from hover fails, which the scan counts as 'unstable' (a fold or a switch of branch under saturation; continuation would decide)")
     .reading("holding = within 1 cm and 0.5 rad for 1 s after a 3° pitch perturbation, v clipped to the unit box; bisection to 1 Hz; the Floquet crossing by shooting from hover, bisection to 0.1 Hz; below ≈ 52 Hz the orbit itself saturates (unclipped ‖v‖∞ > 1)"))
 }
 

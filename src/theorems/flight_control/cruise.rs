@@ -60,6 +60,7 @@ pub fn linearization() -> Result<Evidence, Error> {
     // The lateral row of the map gives a small f_y at trim, which (5.24)'s N₁ leaves out.
     let fy = (fit.w0 + fit.w * trim.v)[1] / m.mass;
     let dev_n1 = (a_vt - n1).amax();
+    let n1_err = f64::EPSILON * (trim.thrust / m.mass) / 1e-7;
     Ok(
         Evidence::new(
             "eq-5.24/linearization",
@@ -69,8 +70,8 @@ pub fn linearization() -> Result<Evidence, Error> {
         .figure("|f_y|/m (trim; the lateral row), m/s²", fy.abs())
         .figure_with_floor("max |B_Θ̈ − (I N₂)⁻¹W_τ| (relative)", dev_in, 1e-6)
         .figure("max |B_Θ̈ − (N₂ I)⁻¹W_τ| (relative)", dev_ni)
-        .at_most("N₁ holds up to the lateral force: |A_vΘ − N₁| ≤ 2|f_y|/m + 1e-6", "N₁ assumes f = f₀ẑ exactly; the factor 2 is chosen", dev_n1, 2.0 * fy.abs() + 1e-6)
-        .error(FD_ERROR, FD_SOURCE)
+        .within("N₁ holds up to the lateral force: |A_vΘ − N₁| = |f_y|/m to five times the differences' round-off (≈ 1e-7)", "N₁ assumes f = f₀ẑ exactly; the lateral force f_y of the map is what it leaves out", dev_n1, fy.abs(), 5.0 * n1_err)
+        .error(n1_err, "central differences h = 1e-7 of accelerations of size f₀/m: round-off ε(f₀/m)/h")
         .at_most("(I N₂)⁻¹W_τ to 1e-6", "central differences, h = 1e-7", dev_in, 1e-6)
         .error(FD_ERROR, FD_SOURCE)
         .above("(N₂ I)⁻¹W_τ as printed misses by > 1 %", "an erratum must be seen (I_x ≠ I_z)", dev_ni, 1e-2)
@@ -100,7 +101,7 @@ pub fn cruise_loop() -> Result<Evidence, Error> {
         let (z, peak) = lp.settle(&SVector::zeros(), 300, &flapping_integrator())?;
         let orbit = find_periodic_orbit(&lp, &z, &flapping_shooting())?;
         let rho = spectral_radius_with_error(&lp, &orbit, &flapping_shooting(), 100.0)?;
-        let state_err = orbit.fixed_point_error(flapping_shooting().tol);
+        let state_err = orbit.fixed_point_error(flapping_shooting().integrator.rtol);
         let mean = orbit.mean();
         let tag = format!("v*=({vx}, {vz})");
         e = e

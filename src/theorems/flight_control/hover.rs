@@ -12,7 +12,7 @@ use crate::mfi::scenario::{HoverScenario, perturbed_starts};
 use crate::numerics::compare::sampled_max;
 use crate::numerics::integrate::{Schedule, flow};
 use crate::numerics::periodic_orbit::find_periodic_orbit;
-use crate::numerics::periodic_orbit::spectral_radius_with_error;
+use crate::numerics::periodic_orbit::{SpectralRadius, spectral_radius_with_error};
 use nalgebra::{SVector, Vector3};
 
 /// How every stability verdict's error is estimated here.
@@ -24,6 +24,14 @@ pub fn controllability() -> Result<Evidence, Error> {
     let (a, b) = hover_linearization(&s.morphology, &s.fit.w);
     let rank = controllability_rank(&a, &b);
     let gap = controllability_gap(&a, &b);
+    // The gap's error is the map's: the same linearization from a fit on other samples.
+    let other = crate::mfi::map::fit_map(
+        &s.morphology,
+        crate::mfi::scenario::MAP_SAMPLES,
+        crate::mfi::map::SEED + 1,
+    )?;
+    let (a2, b2) = hover_linearization(&s.morphology, &other.w);
+    let gap_err = (controllability_gap(&a2, &b2) - gap).abs();
     Ok(Evidence::new(
         "eq-5.21/controllability",
         "the linearized averaged hover model (5.21) is controllable (rank 12) though unstable",
@@ -37,8 +45,8 @@ pub fn controllability() -> Result<Evidence, Error> {
         1e-9,
     )
     .error(
-        1e-13,
-        "SVD round-off: 72 columns × ε relative to σ₁, far above 72ε ≈ 1.6e-14",
+        gap_err,
+        "the map's sampling error: the gap from a fit on another 200 samples (seed 518)",
     ))
 }
 
@@ -105,7 +113,7 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
     let orbit = find_periodic_orbit(&lp, &finals[0], &sh)?;
     let mean = orbit.mean();
     let rho = spectral_radius_with_error(&lp, &orbit, &sh, 100.0)?;
-    let state_err = orbit.fixed_point_error(sh.tol);
+    let state_err = orbit.fixed_point_error(sh.integrator.rtol);
     let pitch_ripple_err = (orbit.ripple_error(7) + 2.0 * state_err).to_degrees();
     let spread = finals[1..]
         .iter()
@@ -145,8 +153,8 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
         )
         .error(pitch_ripple_err, "sampling (every sample vs every other) plus twice the fixed point's error")
         .at_most(
-            "one orbit from all starts (to 2·tol·(1 + ‖x‖∞)·‖(M − I)⁻¹‖∞)",
-            "uniqueness: each fixed point is within its residual times ‖(M − I)⁻¹‖ of the true one; shooting tol 1e-7",
+            "one orbit from all starts (to 2(r + rtol(1 + ‖x‖∞))·‖(M − I)⁻¹‖∞)",
+            "uniqueness: each fixed point is within its residual r plus the period map's error (rtol 1e-8) times ‖(M − I)⁻¹‖ of the true one",
             spread,
             2.0 * state_err,
         )
@@ -175,15 +183,18 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
 pub fn hover_order_in_period() -> Result<Evidence, Error> {
     use crate::numerics::convergence::fit_power_law;
     let freqs = [60.0, 75.0, 100.0, 150.0, 225.0, 300.0, 450.0, 600.0];
-    let (mut periods, mut sup, mut att, mut rate_rip, mut rho) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), 0.0f64);
-    let mut rho_err = f64::NAN;
+    let (mut periods, mut sup, mut att, mut rate_rip) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut radii = Vec::new();
     for f in freqs {
         let lp = HoverScenario::blowfly_at(f)?.hover_loop();
         let o = find_periodic_orbit(&lp, &SVector::zeros(), &flapping_shooting())?;
-        if o.spectral_radius() >= rho {
-            rho_err = spectral_radius_with_error(&lp, &o, &flapping_shooting(), 100.0)?.error;
-        }
+        radii.push(spectral_radius_with_error(
+            &lp,
+            &o,
+            &flapping_shooting(),
+            100.0,
+        )?);
         let mean = o.mean();
         periods.push(1.0 / f);
         sup.push(o.amplitude());
@@ -194,8 +205,9 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
                 .map(|x| (x.fixed_rows::<3>(9) - mean.fixed_rows::<3>(9)).norm())
                 .fold(0.0, f64::max),
         );
-        rho = rho.max(o.spectral_radius());
     }
+    let (rho, rho_err) =
+        SpectralRadius::worst(&radii).map_or((f64::NAN, f64::NAN), |r| (r.value, r.error));
     let f_sup = fit_power_law(&periods, &sup)?;
     let f_att = fit_power_law(&periods, &att)?;
     let f_rate = fit_power_law(&periods, &rate_rip)?;
@@ -224,9 +236,9 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
         .figure("max Floquet multiplier modulus over the sweep", rho)
         .figure("50 Hz: sup‖x_T‖ over the fitted O(T) line", o50.amplitude() / line50)
         .figure("50 Hz: peak unclipped ‖v‖∞ on the orbit", sat50)
-        .diagnostic("error of max |μ| (at the frequency where it is largest)", rho_err)
+        .diagnostic("error of max |μ| (at the frequency that decides the verdict)", rho_err)
         .within("|fitted order of sup‖x_T‖ − 1| ≤ 0.1", "Theorem 4.3.1: ‖x_T‖ ≤ kT", f_sup.order, 1.0, 0.1)
-        .error(2.0 * f_sup.order_std_error, "two standard errors of the log–log slope")
+        .error(f_sup.order_half_width(), "the 95 % half-width of the log–log slope: Student's t (n − 2 dof) × its standard error")
         .at_most("rms log residual ≤ 0.05", "a clean power law", f_sup.rms_log_residual, 0.05)
         .regression()
         .below("|μ| < 1 at every frequency", "exponentially stable orbit", rho, 1.0)

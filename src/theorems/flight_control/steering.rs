@@ -86,7 +86,7 @@ pub fn banked_turn() -> Result<Evidence, Error> {
     let (z, peak) = lp.settle(&z0, 300, &flapping_integrator())?;
     let orbit = find_periodic_orbit(&lp, &z, &flapping_shooting())?;
     let rho = spectral_radius_with_error(&lp, &orbit, &flapping_shooting(), 100.0)?;
-    let state_err = orbit.fixed_point_error(flapping_shooting().tol);
+    let state_err = orbit.fixed_point_error(flapping_shooting().integrator.rtol);
     let mean = orbit.mean();
     let mean_speed = mean[0].hypot(mean[1]);
     // On a periodic orbit of the heading frame ψ̃ is periodic: the mean yaw rate is Ω exactly,

@@ -8,16 +8,13 @@ use crate::mfi::body::{flapping_integrator, flapping_shooting};
 use crate::mfi::scenario::{HoverScenario, faster_weights};
 use crate::numerics::compare::sampled_max;
 use crate::numerics::integrate::{Schedule, flow};
+use crate::numerics::newton::map_spectral_radius;
 use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
 use crate::theorems::flight_control::hover::RHO_ERROR;
 use nalgebra::{SVector, Vector3};
 
-/// The error of multipliers from Newton's central-difference Jacobian of a wingbeat map
-/// integrated at rtol ≥ 1e-10 (`numerics::newton::fixed_point`): the PWM check's
-/// convergence study (eq-5.53/pwm-hover) found them scattered by up to 5e-3 over
-/// steps 1e-7–1e-4 at rtol 1e-10.
-const FD_MULTIPLIER_ERROR: f64 = 5e-3;
-const FD_MULTIPLIER_SOURCE: &str = "Newton's finite-difference Jacobian of the map at rtol 1e-8: multipliers scatter by up to 5e-3 (the convergence study of eq-5.53/pwm-hover)";
+/// How the held-v multipliers' error is estimated.
+const FD_MULTIPLIER_SOURCE: &str = "central differences of the wingbeat map integrated at rtol 1e-12: the spread of |μ| over steps 1e-6, 1e-5, 1e-4 (relative)";
 
 /// Lemma 4.4.1 on the full model: hover through the thorax actuators (5.27)–(5.31).
 pub fn thorax_hover() -> Result<Evidence, Error> {
@@ -224,8 +221,29 @@ pub fn thorax_held_v() -> Result<Evidence, Error> {
     let rho = |j: &dyn Fn() -> Vec<nalgebra::Complex<f64>>| {
         j().iter().map(|l| l.norm()).fold(0.0, f64::max)
     };
+    // For the bound below: Newton's own Jacobians (at rtol 1e-8).
     let rf = rho(&|| crate::numerics::linalg::eigenvalues(&jf));
     let ra = rho(&|| crate::numerics::linalg::eigenvalues(&ja));
+    // The multipliers themselves: the maps integrated at rtol 1e-12, a step study.
+    let tight = crate::numerics::integrate::IntegratorOptions {
+        rtol: 1e-12,
+        atol: 1e-14,
+        ..o
+    };
+    let steps = [1e-5, 1e-6, 1e-4];
+    let (rf_t, rf_err) = map_spectral_radius(
+        |x: &SVector<f64, 12>| hover.held_wingbeat(x, &tight),
+        &xf,
+        &steps,
+    )?;
+    let (ra_t, ra_err) = map_spectral_radius(
+        |s: &SVector<f64, 20>| -> Result<SVector<f64, 20>, Error> {
+            let b = act(s);
+            Ok(flow(&b, &Schedule::of(&b)?, 0.0, s, t, &tight)?)
+        },
+        &sf,
+        &steps,
+    )?;
     let held_bound = TOL * ((1.0 + xf.amax()) / (1.0 - rf) + (1.0 + sf.amax()) / (1.0 - ra));
     // The continuous-v loops (as in lemma-4.4.1/thorax-hover).
     let cont_free_orbit = find_periodic_orbit(&hover, &SVector::zeros(), &flapping_shooting())?;
@@ -246,16 +264,18 @@ pub fn thorax_held_v() -> Result<Evidence, Error> {
     .figure("continuous v: mean |p| with actuators, m", ca)
     .figure("held v: mean |p| actuator-free, m", held_free)
     .figure("held v: mean |p| with actuators, m", held_act)
-    .figure("held v: max |μ| actuator-free (wingbeat map)", rf)
-    .figure("held v: max |μ| with actuators (wingbeat map)", ra)
+    .figure("held v: max |μ| actuator-free (wingbeat map)", rf_t)
+    .figure("held v: max |μ| with actuators (wingbeat map)", ra_t)
+    .diagnostic("held v: error of max |μ| actuator-free (step spread)", rf_err)
+    .diagnostic("held v: error of max |μ| with actuators (step spread)", ra_err)
     .figure("continuous v: max |μ| actuator-free", cont_free_orbit.spectral_radius())
-    .below("held v: the actuator-free orbit is stable", "multipliers of the wingbeat map inside the unit circle", rf, 1.0)
-    .error(FD_MULTIPLIER_ERROR, FD_MULTIPLIER_SOURCE)
-    .below("held v: the actuated orbit is stable", "multipliers of the wingbeat map inside the unit circle", ra, 1.0)
-    .error(FD_MULTIPLIER_ERROR, FD_MULTIPLIER_SOURCE)
+    .below("held v: the actuator-free orbit is stable", "multipliers of the wingbeat map inside the unit circle", rf_t, 1.0)
+    .error(rf_err, FD_MULTIPLIER_SOURCE)
+    .below("held v: the actuated orbit is stable", "multipliers of the wingbeat map inside the unit circle", ra_t, 1.0)
+    .error(ra_err, FD_MULTIPLIER_SOURCE)
     .within(
         "the two readings of v agree in stability: |μ| within 0.01",
-        "DESIGN: the readings differ in the orbit's offset, not its stability; 0.01 is a quarter of σT = 0.044 (σ the decay rate), a chosen scale", rf, cont_free_orbit.spectral_radius(), 0.01)
+        "DESIGN: the readings differ in the orbit's offset, not its stability; 0.01 is a quarter of σT = 0.044 (σ the decay rate), a chosen scale", rf_t, cont_free_orbit.spectral_radius(), 0.01)
     .regression()
     .figure("held v: bound on the offsets' difference, m", held_bound)
     .within(

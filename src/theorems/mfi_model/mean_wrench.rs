@@ -51,10 +51,10 @@ pub fn mean_wrench_convergence() -> Result<Evidence, Error> {
     .figure_with_floor("max relative change 48 → 96 nodes per period (20 random v)", change, 1e-10)
     .figure_with_floor("max relative change when the period starts at phase 0.37", shift, 1e-10)
     .figure("trapezoid 256 → 512 nodes, no splitting (relative)", trap_change)
-    .below("refinement changes < 1e-10", "issue #3", change, 1e-10)
-    .error(1e-13, "round-off of 96-node sums on O(1) integrands (units f₀), with a factor 10; the 96-node mean is converged far beyond the change")
-    .below("start-phase invariance < 1e-10", "the integrand is periodic", shift, 1e-10)
-    .error(1e-13, "as above: round-off of the two 48-node sums"))
+    .below("refinement changes < 1e-10", "issue #3's quadrature standard (a chosen level)", change, 1e-10)
+    .regression()
+    .below("start-phase invariance < 1e-10", "the integrand is periodic (a chosen level)", shift, 1e-10)
+    .regression())
 }
 
 /// Error of a maximum over the unit box taken at its 64 vertices: the map is affine to

@@ -10,10 +10,6 @@ use crate::mfi::map::{
 use crate::mfi::morphology::Morphology;
 use crate::mfi::scenario::{MAP_SAMPLES, fitted_map};
 
-/// Sampling error of a singular-value ratio of the fitted W: the same ratio from a fit on
-/// another 200 samples.
-const SV_ERROR: &str = "the fit's sampling error: the ratio from another 200 samples (seed 518)";
-
 /// (5.16)–(5.18): the fitted map, its quality, the printed W, five degrees of freedom.
 pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
     let m = Morphology::blowfly()?;
@@ -31,8 +27,6 @@ pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
     )
     .figure("w₀_z/f₀ (fit)", fit.w0[2] / m.f0())
     .figure("w̄(0)_z/f₀ (exact)", w0[2] / m.f0());
-    // The fit's sampling error: the same fit on another 200 samples (seed + 1).
-    let other = fit_map(&m, MAP_SAMPLES, SEED + 1)?;
     let mut r2_reqs = Vec::new();
     for (i, name) in names.iter().enumerate() {
         e = e.figure(format!("R² {name}"), fit.r_squared[i]);
@@ -42,24 +36,20 @@ pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
             fit.max_residual[i] / unit,
         );
         if i != 1 {
-            r2_reqs.push((
-                *name,
-                fit.r_squared[i],
-                (fit.r_squared[i] - other.r_squared[i]).abs(),
-            ));
+            r2_reqs.push((*name, fit.r_squared[i]));
         }
     }
     let dev = (wn - jn).amax();
     let mut e = e.figure("max |W_fit − ∂w̄/∂v(0)| (units f₀, τ₀)", dev);
-    for (name, r2, err) in r2_reqs {
+    for (name, r2) in r2_reqs {
         e = e
             .at_least(
                 format!("R² ≥ 0.95 on {name}"),
-                "Figure 5.3: 'quite accurate' in the unit box; 0.95 is this crate's reading of 'quite accurate'",
+                "Figure 5.3: 'quite accurate' in the unit box; 0.95 is this crate's reading of 'quite accurate', chosen: a regression lock",
                 r2,
                 0.95,
             )
-            .error(err, "the fit's sampling error: |R² − R² on another 200 samples (seed 518)|");
+            .regression();
     }
     out.push(
         e.below(
@@ -136,7 +126,6 @@ pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
     );
     // The 5-DOF claim.
     let s = singular_values(&wn);
-    let so = singular_values(&normalized(&m, &other.w));
     let (t, res, lateral) = decoupling(&wn)?;
     let mut e = Evidence::new(
         "eq-5.18/five-dof",
@@ -151,25 +140,25 @@ pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
             .figure("max |T| entry", t.amax())
             .at_least(
                 "σ₅/σ₁ ≥ 0.1",
-                "five significant singular values (rank 5 at the 1 % level, (5.18))",
+                "five significant singular values (rank 5 at the 1 % level, (5.18)); the levels are chosen: (5.18) itself is WT = E below",
                 s[4] / s[0],
                 0.1,
             )
-            .error((s[4] / s[0] - so[4] / so[0]).abs(), SV_ERROR)
+            .regression()
             .at_most(
                 "σ₆/σ₁ ≤ 0.01",
                 "the sixth is negligible: rank 5 at the 1 % level, (5.18); 1 % a chosen level",
                 s[5] / s[0],
                 0.01,
             )
-            .error((s[5] / s[0] - so[5] / so[0]).abs(), SV_ERROR)
+            .regression()
             .at_most(
                 "WT = E on the five controlled rows to 1e-10",
-                "pseudoinverse of a well-conditioned 5×6 block: holds by construction",
+                "(5.18): a right inverse exists only if the five rows have rank 5",
                 res,
                 1e-10,
             )
-            .demonstration(),
+            .error(1e-13, "round-off: cond(W₅)·‖T‖·n·ε ≈ 3e-14, factor 3"),
     );
     Ok(out)
 }

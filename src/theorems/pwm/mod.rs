@@ -31,8 +31,8 @@ pub fn mean_wrench_convergence() -> Result<Evidence, Error> {
     )
     .figure_with_floor("12 vs 48 nodes, max |Δ| in f₀, τ₀", d12, 1e-12)
     .figure_with_floor("16 vs 48 nodes, max |Δ| in f₀, τ₀", d16, 1e-12)
-    .at_most("16 vs 48 ≤ 1e-10", "issue #3's quadrature standard (1e-10 relative)", d16, 1e-10)
-    .error(1e-13, "round-off of 48-node sums on O(1) integrands; the 48-node mean's own error is below the 16-node one's")
+    .at_most("16 vs 48 ≤ 1e-10", "issue #3's quadrature standard (1e-10 relative, a chosen level)", d16, 1e-10)
+    .regression()
     .figure("balanced force constant A, N·s²", ins.force_constant)
     .figure("implied wing area (C = 3.5), mm²", ins.implied_wing_area() * 1e6)
     .figure("V₀ for a 120° stroke (K = 1 rad/V), V", ins.voltage)
@@ -118,7 +118,7 @@ pub fn map() -> Result<Evidence, Error> {
             authority,
             0.2,
         )
-        .error(1e-7, "central differences h = 1e-4: truncation h² ≈ 1e-8, factor 10")
+        .regression()
         .require(
             "some printed entries differ in sign, under either polarity",
             "an erratum must be seen (E14): no reading of the unstated polarity reproduces the print",

@@ -30,8 +30,19 @@ pub fn steady_state() -> Result<Vec<Evidence>, Error> {
     })?
     .with_breakpoints(&[p.duty])?;
     let orbit = find_periodic_orbit(&field, &SVector::zeros(), &ShootingOptions::default())?;
+    let tight = ShootingOptions {
+        tol: 1e-12,
+        integrator: crate::numerics::integrate::IntegratorOptions {
+            rtol: 1e-12,
+            atol: 1e-14,
+            ..Default::default()
+        },
+        ..ShootingOptions::default()
+    };
+    let orbit_t = find_periodic_orbit(&field, &SVector::zeros(), &tight)?;
     let scale = ss.x0.abs();
     let shoot_dev = ((orbit.x0 - ss.x0).component_div(&scale)).amax();
+    let shoot_err = ((orbit.x0 - orbit_t.x0).component_div(&scale)).amax();
     // The series against the closed form on 1000 points.
     let ns = [5.0, 10.0, 20.0, 40.0, 80.0, 160.0, 320.0];
     // 1000 points plus the switches, where ḣ has its corners.
@@ -80,7 +91,7 @@ pub fn steady_state() -> Result<Vec<Evidence>, Error> {
     .figure("DC gain of (5.45) as printed, rad/V", dc_printed)
     .figure("DC gain of F(s) (5.46) and Table 5.1, rad/V", dc_transfer)
     .at_most("closed form = shooting to 1e-8", "shooting tol 1e-10, integrator rtol 1e-10", shoot_dev, 1e-8)
-    .error(1e-9, "shooting's own error: tol 1e-10 through ‖(M − I)⁻¹‖ ≈ 1 (|μ| ≈ 0.4), with the integrator's rtol 1e-10, factor 5")
+    .error(shoot_err, "shooting again at tol and rtol 1e-12: the relative change of the fixed point")
     .figure("max series error / tail bound over N", worst_ratio)
     .at_most(
         "series error within the tail bound for every N",

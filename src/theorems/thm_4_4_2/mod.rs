@@ -26,7 +26,7 @@ use crate::evidence::Evidence;
 use crate::model::catalogue::{Ex441, Offset442};
 use crate::numerics::convergence::{Sweep, fit_power_law};
 use crate::numerics::periodic_orbit::{
-    ShootingOptions, find_periodic_orbit, spectral_radius_with_error,
+    ShootingOptions, SpectralRadius, find_periodic_orbit, spectral_radius_with_error,
 };
 use crate::numerics::quadrature::PeriodicRule;
 use nalgebra::{SMatrix, Vector1, Vector2};
@@ -40,6 +40,22 @@ pub fn steady_state_check() -> Result<Evidence, Error> {
     let a = SMatrix::<f64, 1, 1>::new(-1.0);
     let g = move |s: f64| Vector1::new(f.gain() * (1.0 - x) * (s / t).sin());
     let orbit = steady_state(&a, eps, g, 2.0 * PI * t, &[], &ShootingOptions::default())?;
+    let tight = ShootingOptions {
+        tol: 1e-12,
+        integrator: crate::numerics::integrate::IntegratorOptions {
+            rtol: 1e-12,
+            atol: 1e-14,
+            ..Default::default()
+        },
+        ..ShootingOptions::default()
+    };
+    let orbit_t = steady_state(&a, eps, g, 2.0 * PI * t, &[], &tight)?;
+    let run_err = orbit
+        .samples
+        .iter()
+        .zip(&orbit_t.samples)
+        .map(|(p, q)| (p - q).amax())
+        .fold(0.0, f64::max);
     let dev = orbit
         .times
         .iter()
@@ -53,7 +69,7 @@ pub fn steady_state_check() -> Result<Evidence, Error> {
     .figure_with_floor("max |h_T(shooting) − closed form|", dev, 1e-10)
     .figure("Floquet multiplier of the fast system", orbit.spectral_radius())
     .at_most("agreement to 1e-8", "integrator rtol 1e-10 over 256 samples", dev, 1e-8)
-    .error(1e-10, "the integrator's global error on an O(1) linear solution at rtol 1e-10 (measured deviation 2e-11)")
+    .error(run_err, "the steady state shot again at tol and rtol 1e-12: the largest change over the samples")
     .below("unique and stable: |μ| < 1", "A_z = −1 Hurwitz: the multiplier is e^{−2πT/ε} by construction", orbit.spectral_radius(), 1.0)
     .demonstration())
 }
@@ -96,11 +112,13 @@ pub fn orbit_check() -> Result<Evidence, Error> {
         "lemma-4.4.1/orbit/ex-4.4.1",
         "(4.42) has a unique, exponentially stable periodic orbit with sup|x_T| ≤ kT and sup|z_T − h_T(l(0),t)| ≤ kT, k uniform in ε (p̄(0,0) = 0)",
     );
-    let (mut rho, mut kmin, mut kmax, mut zk) = (0.0f64, f64::MAX, 0.0f64, 0.0f64);
-    let mut rho_err = 0.0f64;
+    let (mut kmin, mut kmax, mut zk) = (f64::MAX, 0.0f64, 0.0f64);
+    let mut radii = Vec::new();
     let mut fits = Vec::new();
+    let mut zfits = Vec::new();
     for eps in [0.01, 0.05, 0.2] {
         let mut amps = Vec::new();
+        let mut zs = Vec::new();
         for &t in &params {
             let f = Ex441::new(eps, t)?;
             let orb = find_periodic_orbit(&f, &Vector2::new(0.0, f.slow_manifold(0.0, 0.0)), &sh)?;
@@ -112,20 +130,22 @@ pub fn orbit_check() -> Result<Evidence, Error> {
                 .map(|(s, x)| (x[1] - f.slow_manifold(0.0, *s)).abs())
                 .fold(0.0, f64::max);
             amps.push(sup_x);
-            if orb.spectral_radius() >= rho {
-                rho = orb.spectral_radius();
-                rho_err = spectral_radius_with_error(&f, &orb, &sh, 100.0)?.error;
-            }
+            zs.push(sup_z);
+            radii.push(spectral_radius_with_error(&f, &orb, &sh, 100.0)?);
             kmin = kmin.min(sup_x / t);
             kmax = kmax.max(sup_x / t);
             zk = zk.max(sup_z / t);
         }
         let fit = fit_power_law(&params, &amps)?;
-        fits.push((eps, fit.order, fit.order_std_error));
+        fits.push((eps, fit.order, fit.order_half_width()));
+        let zfit = fit_power_law(&params, &zs)?;
+        zfits.push((eps, zfit.order, zfit.order_half_width()));
         e = e
             .figure(format!("fitted order of sup|x_T| at ε={eps}"), fit.order)
             .figure(format!("fitted k at ε={eps}"), fit.constant);
     }
+    let (rho, rho_err) =
+        SpectralRadius::worst(&radii).map_or((f64::NAN, f64::NAN), |r| (r.value, r.error));
     Ok(e.figure("min sup|x_T|/T", kmin)
         .figure("max sup|x_T|/T", kmax)
         .figure("max sup|z_T − h_T(l(0),t)|/T", zk)
@@ -141,7 +161,19 @@ pub fn orbit_check() -> Result<Evidence, Error> {
                         1.0,
                         super::generic::ORDER_TOLERANCE,
                     )
-                    .error(2.0 * se, "two standard errors of the log–log slope");
+                    .error(*se, "the 95 % half-width of the log–log slope: Student's t (n − 2 dof) × its standard error");
+            }
+            for (eps, order, hw) in &zfits {
+                e = e
+                    .figure(format!("fitted order of sup|z_T − h_T| at ε={eps}"), *order)
+                    .within(
+                        format!("order of sup|z_T − h_T(l(0),t)| in T is 1 ± 0.1 at ε={eps}"),
+                        "Lemma 4.4.1, second bound: ‖z_T − h_T‖ ≤ kT",
+                        *order,
+                        1.0,
+                        super::generic::ORDER_TOLERANCE,
+                    )
+                    .error(*hw, "the 95 % half-width of the log–log slope: Student's t (n − 2 dof) × its standard error");
             }
             e
         })
