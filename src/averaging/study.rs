@@ -82,6 +82,9 @@ pub struct StudyPoint {
     /// The error of `spectral_radius` (monodromy at two tolerances,
     /// [`crate::numerics::periodic_orbit::spectral_radius_with_error`]).
     pub spectral_radius_error: f64,
+    /// `min |μ − 1|` over the multipliers (the orbit with the largest `ρ`): a multiplier
+    /// at 1 within its error means a non-isolated orbit (a continuum of them).
+    pub distance_from_one: f64,
     /// Largest distance between orbits found from the different guesses.
     pub uniqueness_spread: f64,
     /// How far apart two converged shootings of one orbit can land:
@@ -162,6 +165,7 @@ where
             amplitude,
             spectral_radius: rho.value,
             spectral_radius_error: rho.error,
+            distance_from_one: worst.distance_from_one(),
             uniqueness_spread: spread,
             uniqueness_bound,
         });

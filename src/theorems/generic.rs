@@ -241,6 +241,12 @@ impl StudyResult {
             .iter()
             .map(|p| p.uniqueness_spread)
             .fold(0.0, f64::max);
+        let (isolation, isolation_err) = self
+            .points
+            .iter()
+            .map(|p| (p.distance_from_one, p.spectral_radius_error))
+            .min_by(|a, b| (a.0 - a.1).total_cmp(&(b.0 - b.1)))
+            .unwrap_or((f64::NAN, f64::NAN));
         // The spread against the bound at each point: the worst ratio decides.
         let (spread_margin_pt, _) = self
             .points
@@ -273,7 +279,15 @@ impl StudyResult {
                 spread_at,
                 bound_at,
             )
-            .error(0.0, "the bound is the shootings' own error bar; the spread is computed exactly from the fixed points");
+            .error(0.0, "the bound is the shootings' own error bar; the spread is computed exactly from the fixed points")
+            .figure("min |μ − 1| over the sweep", isolation)
+            .above(
+                "the orbit is isolated: no multiplier at 1 (min |μ − 1| beyond its error)",
+                "a non-isolated orbit (a continuum: a circle of equilibria, a conservative system) is never called stable",
+                isolation,
+                0.0,
+            )
+            .error(isolation_err, "the multipliers' error at that point (as for |μ| < 1)");
         Ok(e)
     }
 }

@@ -5,11 +5,12 @@
 use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::mfi::body::{flapping_integrator, flapping_shooting};
+use crate::mfi::control::HoverLoop;
 use crate::mfi::control::{
     AveragedHoverLoop, controllability_gap, controllability_rank, hover_linearization,
 };
 use crate::mfi::scenario::{HoverScenario, perturbed_starts};
-use crate::numerics::compare::sampled_max;
+use crate::numerics::compare::{SupBound, sup_along};
 use crate::numerics::integrate::{Schedule, flow};
 use crate::numerics::periodic_orbit::find_periodic_orbit;
 use crate::numerics::periodic_orbit::{SpectralRadius, spectral_radius_with_error};
@@ -17,6 +18,33 @@ use nalgebra::{SVector, Vector3};
 
 /// How every stability verdict's error is estimated here.
 pub const RHO_ERROR: &str = "monodromy at rtol and rtol/100: |Δρ| + rtol‖M‖∞ + Nε‖M‖∞ (periodic_orbit::spectral_radius_with_error)";
+
+/// `sup_t ‖v(t)‖∞` of the unclipped command `v = −K x̃` along a sampled trajectory of the
+/// loop, as an interval: the sampled maximum refined near its peaks, and an upper end for
+/// what lies between samples ([`sup_along`]). The command is affine in the state, so its
+/// rate is exactly `v(x + ẋτ) − v(x)` over `τ`.
+pub fn command_sup(
+    lp: &HoverLoop,
+    sched: &Schedule,
+    ts: &[f64],
+    xs: &[SVector<f64, 12>],
+    o: &crate::numerics::integrate::IntegratorOptions,
+) -> Result<SupBound, Error> {
+    use crate::model::VectorField;
+    let tau = 1e-3;
+    Ok(sup_along(
+        lp,
+        sched,
+        ts,
+        xs,
+        |_, x| lp.unclipped_command(x).amax(),
+        |t, x| {
+            let d = lp.eval(t, x);
+            (lp.unclipped_command(&(x + d * tau)) - lp.unclipped_command(x)).amax() / tau
+        },
+        o,
+    )?)
+}
 
 /// (5.21) is controllable.
 pub fn controllability() -> Result<Evidence, Error> {
@@ -61,7 +89,7 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
     let o = flapping_integrator();
     let sched = Schedule::of(&lp)?;
     let period = m.period();
-    let (mut vmax, mut vjump, mut final_err) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut vmax, mut vupper, mut final_err) = (0.0f64, 0.0f64, 0.0f64);
     let mut finals = Vec::new();
     let avg = AveragedHoverLoop {
         morphology: m,
@@ -72,11 +100,12 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
         let mut x = x0;
         let mut xa = x0;
         let steps = 8 * 300; // 2 s, 300 wingbeats, sampled 8 times per wingbeat
-        let mut vs = vec![lp.unclipped_command(&x).amax()];
+        let (mut ts, mut xs) = (vec![0.0], vec![x]);
         for k in 0..steps {
             let (t0, t1) = (k as f64 * period / 8.0, (k + 1) as f64 * period / 8.0);
             x = flow(&lp, &sched, t0, &x, t1, &o)?;
-            vs.push(lp.unclipped_command(&x).amax());
+            ts.push(t1);
+            xs.push(x);
             if k < 8 * 60 {
                 // Exact vs averaged over the first 0.4 s, where the transient lives.
                 xa = flow(&avg, &Schedule::none(), t0, &xa, t1, &o)?;
@@ -84,8 +113,8 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
                 dist = dist.max((pos(&x) - pos(&xa)).norm());
             }
         }
-        let (vm, vj) = sampled_max(&vs);
-        (vmax, vjump) = (vmax.max(vm), vjump.max(vj));
+        let b = command_sup(&lp, &sched, &ts, &xs, &o)?;
+        (vmax, vupper) = (vmax.max(b.lower), vupper.max(b.upper));
         final_err = final_err.max(Vector3::new(x[0], x[1], x[2]).norm());
         finals.push(x);
     }
@@ -104,8 +133,9 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
         .demonstration()
         .at_least("wingbeat ≥ 10 × bandwidth", "§4.5 rule of thumb 3–5×, with margin", wingbeat, 10.0 * design.bandwidth())
         .demonstration()
-        .at_most("‖v‖∞ ≤ 1 throughout", "§5.2: v limited to the unit box", vmax, 1.0)
-        .error(vjump, "sampled 8 times a wingbeat: the largest jump between samples (compare::sampled_max)")
+        .figure("upper end of max ‖v‖∞ (between samples)", vupper)
+        .at_most("‖v‖∞ ≤ 1 throughout (the sup's upper end)", "§5.2: v limited to the unit box", vupper, 1.0)
+        .error(vupper - vmax, "the sup's interval: upper end minus the refined sampled maximum (compare::sup_along)")
         .reading("Bryson weights: 1 cm, 0.1 m/s, 20°, 10 rad/s, |v| ≤ 0.5; v = −K_h x updated continuously"),
     );
     // The periodic orbit near hover.

@@ -6,10 +6,10 @@ use crate::evidence::Evidence;
 use crate::mfi::body::{flapping_integrator, flapping_shooting};
 use crate::mfi::control::{HoverLoop, HoverWeights};
 use crate::mfi::scenario::HoverScenario;
-use crate::numerics::compare::sampled_max;
 use crate::numerics::integrate::{Schedule, flow};
 use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
 use crate::theorems::flight_control::hover::RHO_ERROR;
+use crate::theorems::flight_control::hover::command_sup;
 use nalgebra::{SVector, Vector3};
 
 /// Steering on the spot: turn to a 45° heading from hover, flown on the exact model.
@@ -24,7 +24,7 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
     let o = flapping_integrator();
     let sched = Schedule::of(&lp)?;
     let mut x = SVector::<f64, 12>::zeros();
-    let mut vs = vec![lp.unclipped_command(&x).amax()];
+    let (mut ts, mut xs) = (vec![0.0], vec![x]);
     let mut t90 = f64::NAN;
     for i in 0..(8 * 300) {
         let (t0, t1) = (
@@ -32,12 +32,14 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
             (i + 1) as f64 * m.period() / 8.0,
         );
         x = flow(&lp, &sched, t0, &x, t1, &o)?;
-        vs.push(lp.unclipped_command(&x).amax());
+        ts.push(t1);
+        xs.push(x);
         if t90.is_nan() && x[8] >= 0.9 * target {
             t90 = t1;
         }
     }
-    let (vmax, vjump) = sampled_max(&vs);
+    let vb = command_sup(&lp, &sched, &ts, &xs, &o)?;
+    let vmax = vb.lower;
     let orbit = find_periodic_orbit(&lp, &x, &flapping_shooting())?;
     let rho = spectral_radius_with_error(&lp, &orbit, &flapping_shooting(), 100.0)?;
     let mean = orbit.mean();
@@ -55,8 +57,9 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
     .regression()
     .below("|μ| < 1", "Theorem 4.3.1", rho.value, 1.0)
     .error(rho.error, RHO_ERROR)
-    .at_most("‖v‖∞ ≤ 1 during the turn", "§5.2", vmax, 1.0)
-    .error(vjump, "sampled 8 times a wingbeat, from t = 0: the largest jump between samples (compare::sampled_max)")
+    .figure("upper end of max ‖v‖∞ (between samples)", vb.upper)
+    .at_most("‖v‖∞ ≤ 1 during the turn (the sup's upper end)", "§5.2", vb.upper, 1.0)
+    .error(vb.upper - vb.lower, "the sup's interval: upper end minus the refined sampled maximum (compare::sup_along)")
     .below("position held within 1 mm", "hover about the start point; 1 mm a chosen scale (by yaw symmetry this is the hover orbit's 0.31 mm)", Vector3::new(mean[0], mean[1], mean[2]).norm(), 1e-3)
     .regression())
 }
