@@ -81,7 +81,8 @@ pub(crate) fn trim_parameters(
             need: 5,
         })?;
     let v = SVector::<f64, 6>::from_iterator((pinv * rhs).iter().copied());
-    if v.amax() > 1.0 {
+    // NaN (an overflowing target: an extreme rate or speed) is infeasible too.
+    if !(v.iter().all(|x| x.is_finite()) && v.amax() <= 1.0) {
         return Err(crate::error::ModelError::InvalidParameter {
             name: what,
             value,

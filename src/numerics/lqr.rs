@@ -94,6 +94,22 @@ pub fn check_stabilizable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<(), Nume
 /// Solves `AᵀX + XA + Q = 0` for stable `A` (Kronecker form; n ≤ ~20).
 pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>, NumericsError> {
     let n = a.nrows();
+    if a.ncols() != n || q.nrows() != n || q.ncols() != n || n == 0 {
+        return Err(NumericsError::InvalidArgument {
+            name: "A, Q",
+            value: n as f64,
+            reason: "must be square, non-empty and of one size",
+        });
+    }
+    for (name, mat) in [("A", a), ("Q", q)] {
+        if !mat.iter().all(|v| v.is_finite()) {
+            return Err(NumericsError::InvalidArgument {
+                name,
+                value: f64::NAN,
+                reason: "entries must be finite",
+            });
+        }
+    }
     let at = a.transpose();
     let mut big = DMatrix::<f64>::zeros(n * n, n * n);
     // vec(AᵀX + XA) = (I ⊗ Aᵀ + Aᵀ ⊗ I) vec(X), column-major vec.
@@ -112,7 +128,17 @@ pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>, Nume
         need: n * n,
     })?;
     let x = DMatrix::from_column_slice(n, n, sol.as_slice());
-    Ok((&x + x.transpose()) * 0.5)
+    let x = (&x + x.transpose()) * 0.5;
+    // A solution that overflows (eigenvalues of A near cancelling, at extreme scales) is
+    // not a solution: report it, never a NaN inside Ok.
+    if !x.iter().all(|v| v.is_finite()) {
+        return Err(NumericsError::Singular {
+            context: "Lyapunov equation (the solution overflows: A is singular to working precision at this scale)",
+            rank: n * n - 1,
+            need: n * n,
+        });
+    }
+    Ok(x)
 }
 
 fn riccati_residual(a: &DMatrix<f64>, s: &DMatrix<f64>, q: &DMatrix<f64>, x: &DMatrix<f64>) -> f64 {

@@ -25,6 +25,34 @@ pub struct ShootingOptions {
     pub phase: f64,
 }
 
+/// Most samples per period a shooting may ask for: the samples are stored, so this
+/// bounds the memory an orbit takes (16 MB for N = 12); raise it by sampling the orbit
+/// yourself with `numerics::integrate::sample`.
+pub const MAX_SAMPLES_PER_PERIOD: usize = 1 << 17;
+
+impl ShootingOptions {
+    /// Checks the options: `tol` finite and > 0, `phase` finite in [0, 1),
+    /// `samples_per_period` at most [`MAX_SAMPLES_PER_PERIOD`], valid integrator options.
+    pub fn validate(&self) -> Result<(), NumericsError> {
+        crate::error::positive_arg("tol", self.tol)?;
+        if !(self.phase.is_finite() && (0.0..1.0).contains(&self.phase)) {
+            return Err(NumericsError::InvalidArgument {
+                name: "phase",
+                value: self.phase,
+                reason: "must be finite and in [0, 1)",
+            });
+        }
+        if self.samples_per_period > MAX_SAMPLES_PER_PERIOD {
+            return Err(NumericsError::InvalidArgument {
+                name: "samples_per_period",
+                value: self.samples_per_period as f64,
+                reason: "at most MAX_SAMPLES_PER_PERIOD (2^17): the samples are stored",
+            });
+        }
+        self.integrator.validate()
+    }
+}
+
 impl Default for ShootingOptions {
     /// `tol = 1e-10`: ten times above the integrator's `rtol`, so the fixed point is
     /// resolved as far as the period map itself is.
@@ -187,6 +215,14 @@ pub fn find_periodic_orbit<const N: usize, F: PeriodicField<N>>(
     guess: &SVector<f64, N>,
     opts: &ShootingOptions,
 ) -> Result<PeriodicOrbit<N>, NumericsError> {
+    opts.validate()?;
+    if !guess.iter().all(|v| v.is_finite()) {
+        return Err(NumericsError::InvalidArgument {
+            name: "guess",
+            value: f64::NAN,
+            reason: "must be finite",
+        });
+    }
     let schedule = Schedule::of(f)?;
     let period = schedule.period();
     let t0 = opts.phase * period;

@@ -6,7 +6,7 @@ use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::mfi::body::{flapping_integrator, flapping_shooting};
 use crate::mfi::scenario::{HoverScenario, faster_weights};
-use crate::numerics::compare::sampled_max;
+use crate::numerics::compare::sup_along;
 use crate::numerics::integrate::{Schedule, flow};
 use crate::numerics::newton::map_spectral_radius;
 use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
@@ -50,29 +50,48 @@ pub fn thorax_hover() -> Result<Evidence, Error> {
                 .iter()
                 .fold(0.0f64, |a, q| a.max(q.abs()))
         };
-        let mut torques = vec![peak_torque(0.0, &st)];
+        // |d/dt max_i |τ_i|| ≤ max_i |dτ_i/dt| along the flow, by a forward difference over
+        // δ = T/10⁴ (the torque is smooth between samples, its scale set by the wingbeat).
+        let delta = m.period() * 1e-4;
+        let torque_rate = |t: f64, s: &SVector<f64, 20>| {
+            use crate::model::VectorField;
+            let x = SVector::<f64, 12>::from_fn(|i, _| s[i]);
+            let s2 = s + act.eval(t, s) * delta;
+            let x2 = SVector::<f64, 12>::from_fn(|i, _| s2[i]);
+            let (a, b) = (act.torques(t + delta, &x2), act.torques(t, &x));
+            a.iter()
+                .zip(&b)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0f64, f64::max)
+                / delta
+        };
+        let (mut ts, mut ss) = (vec![0.0], vec![st]);
         for k in 0..300 * 8 {
             let (t0, t1) = (
                 k as f64 * m.period() / 8.0,
                 (k + 1) as f64 * m.period() / 8.0,
             );
             st = flow(&act, &sched, t0, &st, t1, &o)?;
-            torques.push(peak_torque(t1, &st));
+            ts.push(t1);
+            ss.push(st);
         }
+        let transient = sup_along(&act, &sched, &ts, &ss, peak_torque, torque_rate, &o)?;
         let orbit = find_periodic_orbit(&act, &st, &flapping_shooting())?;
-        let on_orbit: Vec<f64> = orbit
-            .times
-            .iter()
-            .zip(&orbit.samples)
-            .map(|(t, s)| peak_torque(*t, s))
-            .collect();
-        let (t_transient, e_transient) = sampled_max(&torques);
-        let (t_orbit, e_orbit) = sampled_max(&on_orbit);
-        let (tmax, tmax_err) = if t_orbit >= t_transient {
-            (t_orbit, e_orbit)
+        let on_orbit = sup_along(
+            &act,
+            &sched,
+            &orbit.times,
+            &orbit.samples,
+            peak_torque,
+            torque_rate,
+            &o,
+        )?;
+        let b = if on_orbit.upper >= transient.upper {
+            on_orbit
         } else {
-            (t_transient, e_transient)
+            transient
         };
+        let (tmax, tmax_err) = (b.upper, b.upper - b.lower);
         let rho = spectral_radius_with_error(&act, &orbit, &flapping_shooting(), 100.0)?;
         let rho_free = spectral_radius_with_error(&hover, &free, &flapping_shooting(), 100.0)?;
         let tag = format!("bandwidth {:.0} rad/s", d.bandwidth());
@@ -102,7 +121,7 @@ pub fn thorax_hover() -> Result<Evidence, Error> {
                 format!("mean pitch actuator-free, deg ({tag})"),
                 free.mean()[7].to_degrees(),
             )
-            .figure(format!("peak actuator torque, N·m ({tag})"), tmax)
+            .figure(format!("peak actuator torque (the sup's upper end), N·m ({tag})"), tmax)
             .diagnostic(
                 format!("error of max |μ| with actuators ({tag})"),
                 rho.error,
@@ -131,12 +150,12 @@ pub fn thorax_hover() -> Result<Evidence, Error> {
         )
         .error(slow.0.error, RHO_ERROR)
         .at_most(
-            "separated: peak actuator torque ≤ 10 µN·m",
+            "separated: peak actuator torque ≤ 10 µN·m (the sup's upper end)",
             "§3.3.3 torque limit",
             slow.2.0,
             thorax.torque_limit,
         )
-        .error(slow.2.1, "sampled 8 times a wingbeat in the transient and 256 times on the orbit: the largest jump between samples")
+        .error(slow.2.1, "the sup's interval (compare::sup_along over the transient, 8 samples a wingbeat, and the orbit, 256): upper end minus the refined maximum")
         .at_least(
             "not separated: ratio ≥ 0.5",
             "the design's precondition (ratio ≈ 1)",
