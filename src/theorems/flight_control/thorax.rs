@@ -121,7 +121,10 @@ pub fn thorax_hover() -> Result<Evidence, Error> {
                 format!("mean pitch actuator-free, deg ({tag})"),
                 free.mean()[7].to_degrees(),
             )
-            .figure(format!("peak actuator torque (the sup's upper end), N·m ({tag})"), tmax)
+            .figure(
+                format!("peak actuator torque (the sup's upper end), N·m ({tag})"),
+                tmax,
+            )
             .diagnostic(
                 format!("error of max |μ| with actuators ({tag})"),
                 rho.error,
