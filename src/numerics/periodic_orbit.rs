@@ -180,15 +180,43 @@ impl<const N: usize> PeriodicOrbit<N> {
         })
     }
 
-    /// Sampling error of [`PeriodicOrbit::ripple`]: the ripple from every sample against
-    /// the ripple from every other one (a peak between samples is missed by about four
-    /// times less on the finer grid, so the difference bounds the finer grid's miss).
-    pub fn ripple_error(&self, i: usize) -> f64 {
-        let half = self.samples.iter().step_by(2).map(|x| x[i]);
-        let (lo, hi) = half.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(v), hi.max(v))
-        });
-        (self.ripple(i) - (hi - lo)).abs()
+    /// Peak-to-peak size of component `i` as an interval: the refined sampled range, and
+    /// an upper end that bounds what lies between samples (the sups of `x_i` and `−x_i`
+    /// by [`super::compare::sup_along`], speed `|f_i|`). Returns `(lower, upper)`.
+    pub fn ripple_bounds<F: PeriodicField<N>>(
+        &self,
+        f: &F,
+        i: usize,
+        opts: &IntegratorOptions,
+    ) -> Result<(f64, f64), NumericsError> {
+        if i >= N {
+            return Err(NumericsError::InvalidArgument {
+                name: "component",
+                value: i as f64,
+                reason: "must be below the state's dimension",
+            });
+        }
+        let schedule = Schedule::of(f)?;
+        let speed = |t: f64, x: &SVector<f64, N>| f.eval(t, x)[i].abs();
+        let hi = super::compare::sup_along(
+            f,
+            &schedule,
+            &self.times,
+            &self.samples,
+            |_, x| x[i],
+            speed,
+            opts,
+        )?;
+        let lo = super::compare::sup_along(
+            f,
+            &schedule,
+            &self.times,
+            &self.samples,
+            |_, x| -x[i],
+            speed,
+            opts,
+        )?;
+        Ok((hi.lower + lo.lower, hi.upper + lo.upper))
     }
 
     /// `min_i |μ_i − 1|`: how far the orbit is from a multiplier at 1 (a non-isolated

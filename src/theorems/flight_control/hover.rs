@@ -144,7 +144,7 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
     let mean = orbit.mean();
     let rho = spectral_radius_with_error(&lp, &orbit, &sh, 100.0)?;
     let state_err = orbit.fixed_point_error(sh.integrator.rtol);
-    let pitch_ripple_err = (orbit.ripple_error(7) + 2.0 * state_err).to_degrees();
+    let (ripple_lo, ripple_hi) = orbit.ripple_bounds(&lp, 7, &sh.integrator)?;
     let spread = finals[1..]
         .iter()
         .map(|x| find_periodic_orbit(&lp, x, &sh).map(|o| (o.x0 - orbit.x0).amax()))
@@ -175,13 +175,17 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
             1.0,
         )
         .error(rho.error, RHO_ERROR)
+        .figure("pitch ripple, the upper end (between samples), deg", ripple_hi.to_degrees())
         .below(
-            "pitch ripple < 1°",
+            "pitch ripple < 1° (the upper end)",
             "§5.2, Figure 5.5",
-            orbit.ripple(7).to_degrees(),
+            ripple_hi.to_degrees(),
             1.0,
         )
-        .error(pitch_ripple_err, "sampling (every sample vs every other) plus twice the fixed point's error")
+        .error(
+            (ripple_hi - ripple_lo + 2.0 * state_err).to_degrees(),
+            "the ripple's interval (upper end minus refined range) plus twice the fixed point's error",
+        )
         .at_most(
             "one orbit from all starts (to 2(r + rtol(1 + ‖x‖∞))·‖(M − I)⁻¹‖∞)",
             "uniqueness: each fixed point is within its residual r plus the period map's error (rtol 1e-8) times ‖(M − I)⁻¹‖ of the true one",

@@ -5,6 +5,7 @@ use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::mfi::pwm::{PwmInsect, PwmParams};
 use crate::model::from_fn::PeriodicFn;
+use crate::numerics::compare::sup_bound;
 use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
 use crate::theorems::generic::order_evidence;
 use nalgebra::SVector;
@@ -48,24 +49,46 @@ pub fn steady_state() -> Result<Vec<Evidence>, Error> {
     // 1000 points plus the switches, where ḣ has its corners.
     let mut grid: Vec<f64> = (0..1000).map(|k| k as f64 / 1000.0 * t).collect();
     grid.extend([0.0, p.duty * t]);
-    let (mut eh, mut ed, mut worst_ratio) = (Vec::new(), Vec::new(), 0.0f64);
+    let (mut eh, mut ed, mut worst_ratio, mut worst_lower) =
+        (Vec::new(), Vec::new(), 0.0f64, 0.0f64);
     for n in ns {
         let n = n as usize;
-        let (mut a, mut b) = (0.0f64, 0.0f64);
         // The error peaks within ~T/(7N) of a switch: sample ±2T/N around each at T/(64N).
         let mut local = grid.clone();
         for c in [0.0, p.duty * t] {
             local.extend((-128..=128).map(|j| c + j as f64 * t / (64.0 * n as f64)));
         }
-        for &tt in &local {
-            let d = ss.at(tt) - ins.fourier(&p, n, tt, false);
-            a = a.max(d[0].abs());
-            b = b.max(d[1].abs());
-        }
+        local.sort_by(f64::total_cmp);
+        local.dedup();
         let (bh, bd) = ins.fourier_tail_bounds(&p, n);
-        worst_ratio = worst_ratio.max(a / bh).max(b / bd);
-        eh.push(a);
-        ed.push(b);
+        // The sup of each component's error as an interval (compare::sup_bound): speeds by a
+        // central difference over T·1e-7 of the closed forms, the candidate intervals
+        // re-sampled 16-fold.
+        let err = |tt: f64, i: usize| (ss.at(tt) - ins.fourier(&p, n, tt, false))[i].abs();
+        let dt = t * 1e-7;
+        let speed = |tt: f64, i: usize| {
+            let d = |s: f64| (ss.at(s) - ins.fourier(&p, n, s, false))[i];
+            ((d(tt + dt) - d(tt - dt)) / (2.0 * dt)).abs()
+        };
+        let mut sups = [0.0f64; 2];
+        let mut lows = [0.0f64; 2];
+        for i in 0..2 {
+            let g: Vec<f64> = local.iter().map(|&tt| err(tt, i)).collect();
+            let s: Vec<f64> = local.iter().map(|&tt| speed(tt, i)).collect();
+            let b = sup_bound(&local, &g, &s, |k| {
+                let (t0, t1) = (local[k], local[k + 1]);
+                let ts: Vec<f64> = (0..=16).map(|j| t0 + (t1 - t0) * j as f64 / 16.0).collect();
+                let gs = ts.iter().map(|&tt| err(tt, i)).collect();
+                let sp = ts.iter().map(|&tt| speed(tt, i)).collect();
+                Ok::<_, Error>((ts, gs, sp))
+            })?;
+            sups[i] = b.upper;
+            lows[i] = b.lower;
+        }
+        worst_ratio = worst_ratio.max(sups[0] / bh).max(sups[1] / bd);
+        worst_lower = worst_lower.max(lows[0] / bh).max(lows[1] / bd);
+        eh.push(lows[0]);
+        ed.push(lows[1]);
     }
     let printed = |n: usize| {
         grid.iter()
@@ -92,14 +115,14 @@ pub fn steady_state() -> Result<Vec<Evidence>, Error> {
     .figure("DC gain of F(s) (5.46) and Table 5.1, rad/V", dc_transfer)
     .at_most("closed form = shooting to 1e-8", "shooting tol 1e-10, integrator rtol 1e-10", shoot_dev, 1e-8)
     .error(shoot_err, "shooting again at tol and rtol 1e-12: the relative change of the fixed point")
-    .figure("max series error / tail bound over N", worst_ratio)
+    .figure("max series error / tail bound over N (the sup's upper end)", worst_ratio)
     .at_most(
-        "series error within the tail bound for every N",
+        "series error within the tail bound for every N (the sup's upper end)",
         "|aₙ||F(jnω₀)| ≤ 4V_aK/(πn(n² − 1)), summed exactly",
         worst_ratio,
         1.0,
     )
-    .error(1e-3, "the sup of the series error sampled at T/(64N) near the switches, where it peaks: relative sampling error ≲ (π/64)²/2 ≈ 1e-3")
+    .error(worst_ratio - worst_lower, "the sup's interval (compare::sup_bound): upper end minus the refined sampled maximum, over the bound")
     .require(
         "printed ḣ: error above the tail bound and not shrinking from N = 40 to 320",
         "a truncation error falls 8× over that range: an erratum must be seen (E13)",
