@@ -325,3 +325,56 @@ fn flight_model_entry_points_reject_or_return_finite_values() {
     );
     println!("fuzz flight model: {total} cases");
 }
+
+#[test]
+fn quadrature_sizes_are_limited_not_allocated() {
+    use flapping_flight::numerics::quadrature::{GaussLegendre, MAX_RULE_NODES};
+    // A huge rule is a typed error before any allocation, with or without breakpoints.
+    assert!(PeriodicRule::new(&[], usize::MAX).is_err());
+    assert!(PeriodicRule::new(&[0.5], MAX_RULE_NODES).is_err());
+    assert!(PeriodicRule::new(&[], MAX_RULE_NODES).is_ok());
+    let m = Morphology::blowfly().unwrap();
+    let v = SVector::<f64, 6>::zeros();
+    assert!(flapping_flight::mfi::wrench::mean_wrench_with(&m, &v, usize::MAX, 0.0).is_err());
+    assert!(flapping_flight::mfi::wrench::mean_wrench_with(&m, &v, 48, f64::NAN).is_err());
+    // Rules above the cached 128 nodes are built per call and dropped (no leak): the
+    // rule is still exact on a polynomial of degree 2m − 1.
+    let gl = GaussLegendre::cached(200);
+    let integral: f64 = gl
+        .nodes
+        .iter()
+        .zip(&gl.weights)
+        .map(|(x, w)| w * x.powi(399))
+        .sum();
+    assert!((integral - 1.0 / 400.0).abs() < 1e-12, "{integral}");
+}
+
+#[test]
+fn a_study_with_no_guesses_or_bad_horizons_is_an_error_not_a_panic() {
+    use flapping_flight::averaging::Averaged;
+    use flapping_flight::theorems::generic::{AveragingStudy, run_study};
+    let sweep = Sweep::dyadic(3, 5).unwrap();
+    let base = AveragingStudy::new("ex-4.1", sweep, Vector1::new(1.0));
+    let run = |s: &AveragingStudy<1>| {
+        catch_unwind(AssertUnwindSafe(|| {
+            run_study(
+                s,
+                |t| Ok(Ex41::new(1.0, t)?),
+                |t| Ok(Averaged::new(Ex41::new(1.0, t)?)?),
+            )
+            .map(|_| ())
+        }))
+    };
+    let mut s = base.clone();
+    s.guesses.clear();
+    assert!(matches!(run(&s), Ok(Err(_))), "no guesses");
+    let mut s = base.clone();
+    s.long_horizon = f64::INFINITY;
+    assert!(matches!(run(&s), Ok(Err(_))), "infinite horizon");
+    let mut s = base.clone();
+    s.finite_horizon = f64::NAN;
+    assert!(matches!(run(&s), Ok(Err(_))), "NaN horizon");
+    let mut s = base;
+    s.shooting.tol = f64::NAN;
+    assert!(matches!(run(&s), Ok(Err(_))), "NaN tolerance");
+}

@@ -3,7 +3,7 @@
 //! [`crate::theorems::generic`] turns a [`StudyResult`] into Evidence.
 
 use super::Trajectory;
-use crate::error::Error;
+use crate::error::{Error, NumericsError};
 use crate::model::{PeriodicField, VectorField};
 use crate::numerics::compare::{sample_times, sup_distance};
 use crate::numerics::convergence::Sweep;
@@ -113,6 +113,38 @@ where
     F: PeriodicField<N>,
     G: VectorField<N>,
 {
+    if s.guesses.is_empty() {
+        return Err(NumericsError::TooFewPoints {
+            what: "guesses of the periodic orbit",
+            need: 1,
+            got: 0,
+        }
+        .into());
+    }
+    crate::error::positive_arg("finite_horizon", s.finite_horizon)?;
+    crate::error::positive_arg("long_horizon", s.long_horizon)?;
+    if s.long_horizon < s.finite_horizon {
+        return Err(NumericsError::InvalidArgument {
+            name: "long_horizon",
+            value: s.long_horizon,
+            reason: "must be at least the finite horizon",
+        }
+        .into());
+    }
+    if !s
+        .x0
+        .iter()
+        .chain(s.equilibrium.iter())
+        .all(|v| v.is_finite())
+    {
+        return Err(NumericsError::InvalidArgument {
+            name: "x0, equilibrium",
+            value: f64::NAN,
+            reason: "must be finite",
+        }
+        .into());
+    }
+    s.shooting.validate()?;
     let o: IntegratorOptions = s.shooting.integrator;
     let mut points = Vec::new();
     for &p in s.sweep.values() {

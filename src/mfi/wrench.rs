@@ -289,6 +289,13 @@ pub fn mean_wrench_with(
             reason: "kinematic parameters must be finite",
         });
     }
+    if nodes > crate::numerics::quadrature::MAX_GAUSS_NODES || !start.is_finite() {
+        return Err(NumericsError::InvalidArgument {
+            name: "nodes, start",
+            value: nodes as f64,
+            reason: "at most MAX_GAUSS_NODES (4096) nodes per period, and a finite start phase",
+        });
+    }
     let period = m.period();
     let (pr, pl) = split(v);
     // Phase 0 is a kink too: g_γ = g_β = (π/15) sin³(π·frac(t/T)) is only C² there.

@@ -63,19 +63,26 @@ impl GaussLegendre {
 
 impl GaussLegendre {
     /// The `m`-point rule from a table built once per process (m ≤ 128), so hot
-    /// loops do not pay for Newton's iterations; larger `m` are built and leaked once.
-    pub fn cached(m: usize) -> &'static GaussLegendre {
+    /// loops do not pay for Newton's iterations; a larger `m` is built for the call and
+    /// dropped after it (it used to be leaked on every call).
+    pub fn cached(m: usize) -> std::borrow::Cow<'static, GaussLegendre> {
         use std::sync::OnceLock;
         static TABLE: OnceLock<Vec<GaussLegendre>> = OnceLock::new();
         let table = TABLE.get_or_init(|| (0..=128).map(|k| GaussLegendre::new(k.max(1))).collect());
         let m = m.max(1);
         if m <= 128 {
-            &table[m]
+            std::borrow::Cow::Borrowed(&table[m])
         } else {
-            Box::leak(Box::new(GaussLegendre::new(m)))
+            std::borrow::Cow::Owned(GaussLegendre::new(m))
         }
     }
 }
+
+/// Most Gauss–Legendre nodes on one piece: building the rule costs `O(m²)` and it is
+/// accurate to round-off up to about 500; more is refused with a typed error.
+pub const MAX_GAUSS_NODES: usize = 4096;
+/// Most nodes of a [`PeriodicRule`] (the rule is stored: 16 MB at this size).
+pub const MAX_RULE_NODES: usize = 1 << 20;
 
 /// A fixed rule for the mean over one period: phases `s_i ∈ [0, 1)` and weights summing to 1.
 #[derive(Debug, Clone)]
@@ -90,6 +97,13 @@ impl PeriodicRule {
     /// `max(4, n / pieces)` points on each smooth piece.
     pub fn new(breakpoints: &[f64], n: usize) -> Result<Self, NumericsError> {
         let n = n.max(1);
+        if n > MAX_RULE_NODES {
+            return Err(NumericsError::InvalidArgument {
+                name: "nodes",
+                value: n as f64,
+                reason: "at most MAX_RULE_NODES (2^20) nodes per period",
+            });
+        }
         super::validate_phases(breakpoints)?;
         let mut cuts = vec![0.0];
         cuts.extend_from_slice(breakpoints);
@@ -100,6 +114,13 @@ impl PeriodicRule {
             return Ok(Self { phases, weights });
         }
         let pieces = cuts.len() - 1;
+        if n / pieces > MAX_GAUSS_NODES {
+            return Err(NumericsError::InvalidArgument {
+                name: "nodes",
+                value: n as f64,
+                reason: "at most MAX_GAUSS_NODES (4096) Gauss–Legendre nodes per piece",
+            });
+        }
         let gl = GaussLegendre::new((n / pieces).max(4));
         let mut phases = Vec::with_capacity(pieces * gl.nodes.len());
         let mut weights = Vec::with_capacity(phases.capacity());
