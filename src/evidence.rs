@@ -386,6 +386,22 @@ impl Evidence {
         self
     }
 
+    fn relation(
+        self,
+        bound: impl Into<String>,
+        source: impl Into<String>,
+        value: f64,
+        relation: Relation,
+        limit: f64,
+    ) -> Self {
+        let c = Comparison {
+            value,
+            relation,
+            limit,
+        };
+        self.compare(bound, source, c)
+    }
+
     /// Requires `value ≤ limit`.
     pub fn at_most(
         self,
@@ -394,15 +410,7 @@ impl Evidence {
         value: f64,
         limit: f64,
     ) -> Self {
-        self.compare(
-            bound,
-            source,
-            Comparison {
-                value,
-                relation: Relation::AtMost,
-                limit,
-            },
-        )
+        self.relation(bound, source, value, Relation::AtMost, limit)
     }
 
     /// Requires `value < limit`.
@@ -413,15 +421,7 @@ impl Evidence {
         value: f64,
         limit: f64,
     ) -> Self {
-        self.compare(
-            bound,
-            source,
-            Comparison {
-                value,
-                relation: Relation::Below,
-                limit,
-            },
-        )
+        self.relation(bound, source, value, Relation::Below, limit)
     }
 
     /// Requires `value ≥ limit`.
@@ -432,15 +432,7 @@ impl Evidence {
         value: f64,
         limit: f64,
     ) -> Self {
-        self.compare(
-            bound,
-            source,
-            Comparison {
-                value,
-                relation: Relation::AtLeast,
-                limit,
-            },
-        )
+        self.relation(bound, source, value, Relation::AtLeast, limit)
     }
 
     /// Requires `value > limit`.
@@ -451,15 +443,7 @@ impl Evidence {
         value: f64,
         limit: f64,
     ) -> Self {
-        self.compare(
-            bound,
-            source,
-            Comparison {
-                value,
-                relation: Relation::Above,
-                limit,
-            },
-        )
+        self.relation(bound, source, value, Relation::Above, limit)
     }
 
     /// Requires `|value − target| ≤ tol` (an order rule is `within(order, 1, 0.1)`).

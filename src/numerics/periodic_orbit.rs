@@ -31,6 +31,21 @@ pub struct ShootingOptions {
 pub const MAX_SAMPLES_PER_PERIOD: usize = 1 << 17;
 
 impl ShootingOptions {
+    /// The same options with the shooting tolerance and the integrator's `rtol` and
+    /// `atol` divided by `factor`: the second run whose difference from the first
+    /// estimates the first's error.
+    pub fn tighter(&self, factor: f64) -> Self {
+        Self {
+            tol: self.tol / factor,
+            integrator: IntegratorOptions {
+                rtol: self.integrator.rtol / factor,
+                atol: self.integrator.atol / factor,
+                ..self.integrator
+            },
+            ..*self
+        }
+    }
+
     /// Checks the options: `tol` finite and > 0, `phase` finite in [0, 1),
     /// `samples_per_period` at most [`MAX_SAMPLES_PER_PERIOD`], valid integrator options.
     pub fn validate(&self) -> Result<(), NumericsError> {

@@ -31,15 +31,8 @@ pub fn steady_state() -> Result<Vec<Evidence>, Error> {
     })?
     .with_breakpoints(&[p.duty])?;
     let orbit = find_periodic_orbit(&field, &SVector::zeros(), &ShootingOptions::default())?;
-    let tight = ShootingOptions {
-        tol: 1e-12,
-        integrator: crate::numerics::integrate::IntegratorOptions {
-            rtol: 1e-12,
-            atol: 1e-14,
-            ..Default::default()
-        },
-        ..ShootingOptions::default()
-    };
+    // tol 1e-12, rtol 1e-12, atol 1e-14.
+    let tight = ShootingOptions::default().tighter(100.0);
     let orbit_t = find_periodic_orbit(&field, &SVector::zeros(), &tight)?;
     let scale = ss.x0.abs();
     let shoot_dev = ((orbit.x0 - ss.x0).component_div(&scale)).amax();

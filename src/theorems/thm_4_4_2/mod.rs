@@ -40,15 +40,8 @@ pub fn steady_state_check() -> Result<Evidence, Error> {
     let a = SMatrix::<f64, 1, 1>::new(-1.0);
     let g = move |s: f64| Vector1::new(f.gain() * (1.0 - x) * (s / t).sin());
     let orbit = steady_state(&a, eps, g, 2.0 * PI * t, &[], &ShootingOptions::default())?;
-    let tight = ShootingOptions {
-        tol: 1e-12,
-        integrator: crate::numerics::integrate::IntegratorOptions {
-            rtol: 1e-12,
-            atol: 1e-14,
-            ..Default::default()
-        },
-        ..ShootingOptions::default()
-    };
+    // tol 1e-12, rtol 1e-12, atol 1e-14.
+    let tight = ShootingOptions::default().tighter(100.0);
     let orbit_t = steady_state(&a, eps, g, 2.0 * PI * t, &[], &tight)?;
     let run_err = orbit
         .samples
