@@ -154,6 +154,7 @@ fn numerics_entry_points_reject_or_return_finite_values() {
         },
     );
     println!("fuzz numerics: {total} cases");
+    assert_eq!(total, 1400, "every case ran");
 }
 
 #[test]
@@ -213,6 +214,7 @@ fn linear_algebra_rejects_non_finite_and_survives_scale() {
         },
     );
     println!("fuzz linear algebra: {} cases", n1 + n2);
+    assert_eq!(n1 + n2, 300, "every case ran");
 }
 
 #[test]
