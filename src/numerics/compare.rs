@@ -34,20 +34,6 @@ pub fn sup_distance<A, B>(
     best
 }
 
-/// The maximum of sampled values with an estimate of what the samples miss: the
-/// largest jump between consecutive samples (with [`SLOPE_SAFETY`] = 2, the
-/// interval bound of [`interval_upper`] without speeds: the value can rise between
-/// two samples by about half the jump times the safety factor). For a quantity
-/// sampled on a grid that resolves it (a command sampled 8 times a wingbeat).
-pub fn sampled_max(values: &[f64]) -> (f64, f64) {
-    let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let jump = values
-        .windows(2)
-        .map(|w| (w[1] - w[0]).abs())
-        .fold(0.0, f64::max);
-    (max, 0.5 * SLOPE_SAFETY * jump)
-}
-
 /// `sup_t g(x(t))` of a continuous trajectory as an interval: `lower` is attained at a
 /// sample, `upper` is an estimated upper end for what lies between samples (through a
 /// slope bound taken as [`SLOPE_SAFETY`] times the sampled speeds: an estimate, not an
