@@ -1,6 +1,6 @@
 //! Central differences: the Jacobian of a (possibly fallible) map at a point, and the
 //! derivative of a matrix-valued function along a direction. One rule behind all of
-//! them ([`with_steps`]); the step is what differs.
+//! them (`with_steps`); the step is what differs.
 
 use nalgebra::{SMatrix, SVector};
 
