@@ -6,7 +6,7 @@ use crate::evidence::Evidence;
 use crate::mfi::body::{flapping_integrator, flapping_shooting};
 use crate::mfi::control::{HoverLoop, HoverWeights};
 use crate::mfi::scenario::HoverScenario;
-use crate::numerics::integrate::{Schedule, flow};
+use crate::numerics::integrate::{Schedule, sample};
 use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
 use crate::theorems::flight_control::hover::RHO_ERROR;
 use crate::theorems::flight_control::hover::command_sup;
@@ -23,21 +23,17 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
     };
     let o = flapping_integrator();
     let sched = Schedule::of(&lp)?;
-    let mut x = SVector::<f64, 12>::zeros();
-    let (mut ts, mut xs) = (vec![0.0], vec![x]);
-    let mut t90 = f64::NAN;
-    for i in 0..(8 * 300) {
-        let (t0, t1) = (
-            i as f64 * m.period() / 8.0,
-            (i + 1) as f64 * m.period() / 8.0,
-        );
-        x = flow(&lp, &sched, t0, &x, t1, &o)?;
-        ts.push(t1);
-        xs.push(x);
-        if t90.is_nan() && x[8] >= 0.9 * target {
-            t90 = t1;
-        }
-    }
+    // 2 s (300 wingbeats) sampled 8 times a wingbeat, the start included.
+    let ts: Vec<f64> = (0..=8 * 300).map(|k| k as f64 * m.period() / 8.0).collect();
+    let mut xs = vec![SVector::<f64, 12>::zeros()];
+    xs.extend(sample(&lp, &sched, 0.0, &xs[0], &ts[1..], &o)?);
+    let x = xs[xs.len() - 1];
+    let t90 = ts
+        .iter()
+        .zip(&xs)
+        .skip(1)
+        .find(|(_, x)| x[8] >= 0.9 * target)
+        .map_or(f64::NAN, |(t, _)| *t);
     let vb = command_sup(&lp, &sched, &ts, &xs, &o)?;
     let vmax = vb.lower;
     let orbit = find_periodic_orbit(&lp, &x, &flapping_shooting())?;

@@ -7,7 +7,7 @@ use crate::evidence::Evidence;
 use crate::mfi::body::{flapping_integrator, flapping_shooting};
 use crate::mfi::scenario::{HoverScenario, faster_weights};
 use crate::numerics::compare::sup_along;
-use crate::numerics::integrate::{Schedule, flow};
+use crate::numerics::integrate::{Schedule, flow, sample};
 use crate::numerics::newton::map_spectral_radius;
 use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
 use crate::theorems::flight_control::hover::RHO_ERROR;
@@ -65,16 +65,11 @@ pub fn thorax_hover() -> Result<Evidence, Error> {
                 .fold(0.0f64, f64::max)
                 / delta
         };
-        let (mut ts, mut ss) = (vec![0.0], vec![st]);
-        for k in 0..300 * 8 {
-            let (t0, t1) = (
-                k as f64 * m.period() / 8.0,
-                (k + 1) as f64 * m.period() / 8.0,
-            );
-            st = flow(&act, &sched, t0, &st, t1, &o)?;
-            ts.push(t1);
-            ss.push(st);
-        }
+        // 2 s (300 wingbeats) sampled 8 times a wingbeat, the start included.
+        let ts: Vec<f64> = (0..=300 * 8).map(|k| k as f64 * m.period() / 8.0).collect();
+        let mut ss = vec![st];
+        ss.extend(sample(&act, &sched, 0.0, &st, &ts[1..], &o)?);
+        st = ss[ss.len() - 1];
         let transient = sup_along(&act, &sched, &ts, &ss, peak_torque, torque_rate, &o)?;
         let orbit = find_periodic_orbit(&act, &st, &flapping_shooting())?;
         let on_orbit = sup_along(
