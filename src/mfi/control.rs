@@ -193,6 +193,32 @@ impl HoverLoop {
         self.unclipped_command(x).map(|c| c.clamp(-1.0, 1.0))
     }
 
+    /// `sup_t ‖v(t)‖∞` of the unclipped command `v = −K x̃` along a sampled trajectory of the
+    /// loop, as an interval: the sampled maximum refined near its peaks, and an upper end for
+    /// what lies between samples ([`crate::numerics::compare::sup_along`]). The command is affine in the state, so its
+    /// rate is exactly `v(x + ẋτ) − v(x)` over `τ`.
+    pub fn command_sup(
+        &self,
+        sched: &crate::numerics::integrate::Schedule,
+        ts: &[f64],
+        xs: &[SVector<f64, 12>],
+        o: &crate::numerics::integrate::IntegratorOptions,
+    ) -> Result<crate::numerics::compare::SupBound, crate::error::Error> {
+        let tau = 1e-3;
+        Ok(crate::numerics::compare::sup_along(
+            self,
+            sched,
+            ts,
+            xs,
+            |_, x| self.unclipped_command(x).amax(),
+            |t, x| {
+                let d = self.eval(t, x);
+                (self.unclipped_command(&(x + d * tau)) - self.unclipped_command(x)).amax() / tau
+            },
+            o,
+        )?)
+    }
+
     /// `−K x̃` before saturation.
     pub fn unclipped_command(&self, x: &SVector<f64, 12>) -> SVector<f64, 6> {
         -(self.k * self.error(x))

@@ -5,12 +5,10 @@
 use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::mfi::body::{flapping_integrator, flapping_shooting};
-use crate::mfi::control::HoverLoop;
 use crate::mfi::control::{
     AveragedHoverLoop, controllability_gap, controllability_rank, hover_linearization,
 };
 use crate::mfi::scenario::{HoverScenario, perturbed_starts};
-use crate::numerics::compare::{SupBound, sup_along};
 use crate::numerics::integrate::{Schedule, flow};
 use crate::numerics::periodic_orbit::find_periodic_orbit;
 use crate::numerics::periodic_orbit::{SpectralRadius, spectral_radius_with_error};
@@ -18,33 +16,6 @@ use nalgebra::{SVector, Vector3};
 
 /// How every stability verdict's error is estimated here.
 pub const RHO_ERROR: &str = "monodromy at rtol and rtol/100: |Δρ| + rtol‖M‖∞ + Nε‖M‖∞ (periodic_orbit::spectral_radius_with_error)";
-
-/// `sup_t ‖v(t)‖∞` of the unclipped command `v = −K x̃` along a sampled trajectory of the
-/// loop, as an interval: the sampled maximum refined near its peaks, and an upper end for
-/// what lies between samples ([`sup_along`]). The command is affine in the state, so its
-/// rate is exactly `v(x + ẋτ) − v(x)` over `τ`.
-pub fn command_sup(
-    lp: &HoverLoop,
-    sched: &Schedule,
-    ts: &[f64],
-    xs: &[SVector<f64, 12>],
-    o: &crate::numerics::integrate::IntegratorOptions,
-) -> Result<SupBound, Error> {
-    use crate::model::VectorField;
-    let tau = 1e-3;
-    Ok(sup_along(
-        lp,
-        sched,
-        ts,
-        xs,
-        |_, x| lp.unclipped_command(x).amax(),
-        |t, x| {
-            let d = lp.eval(t, x);
-            (lp.unclipped_command(&(x + d * tau)) - lp.unclipped_command(x)).amax() / tau
-        },
-        o,
-    )?)
-}
 
 /// (5.21) is controllable.
 pub fn controllability() -> Result<Evidence, Error> {
@@ -113,7 +84,7 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
                 dist = dist.max((pos(&x) - pos(&xa)).norm());
             }
         }
-        let b = command_sup(&lp, &sched, &ts, &xs, &o)?;
+        let b = lp.command_sup(&sched, &ts, &xs, &o)?;
         (vmax, vupper) = (vmax.max(b.lower), vupper.max(b.upper));
         final_err = final_err.max(Vector3::new(x[0], x[1], x[2]).norm());
         finals.push(x);

@@ -9,7 +9,6 @@ use crate::mfi::scenario::HoverScenario;
 use crate::numerics::integrate::{Schedule, sample};
 use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
 use crate::theorems::flight_control::hover::RHO_ERROR;
-use crate::theorems::flight_control::hover::command_sup;
 use nalgebra::{SVector, Vector3};
 
 /// Steering on the spot: turn to a 45° heading from hover, flown on the exact model.
@@ -34,7 +33,7 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
         .skip(1)
         .find(|(_, x)| x[8] >= 0.9 * target)
         .map_or(f64::NAN, |(t, _)| *t);
-    let vb = command_sup(&lp, &sched, &ts, &xs, &o)?;
+    let vb = lp.command_sup(&sched, &ts, &xs, &o)?;
     let vmax = vb.lower;
     let orbit = find_periodic_orbit(&lp, &x, &flapping_shooting())?;
     let rho = spectral_radius_with_error(&lp, &orbit, &flapping_shooting(), 100.0)?;
