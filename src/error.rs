@@ -63,6 +63,20 @@ pub enum NumericsError {
         num(*im)
     )]
     ImaginaryAxisEigenvalue { re: f64, im: f64 },
+    /// An eigenvalue that cannot be told from 0 in f64: either it is 0 (on the imaginary
+    /// axis) or the problem's scales are spread beyond f64's resolution.
+    #[error(
+        "{context}: an eigenvalue is zero to working precision ({} of the norm): either it is on the imaginary axis at 0, or the problem's scales are spread beyond what f64 resolves (rescale or reweight it)",
+        num(*ratio)
+    )]
+    ZeroToPrecision { context: &'static str, ratio: f64 },
+    /// The work a call needs exceeds one of its limits; checked before the work starts.
+    #[error("the call needs {} against the limit {limit} = {}: raise that limit (or shorten the horizon, lengthen the period)", num(*needed), num(*allowed))]
+    WorkLimit {
+        limit: &'static str,
+        needed: f64,
+        allowed: f64,
+    },
     /// An adaptive rule did not meet its tolerance before its limit.
     #[error("{what} did not converge: last change {change:e} after {evaluations} evaluations")]
     NotConverged {

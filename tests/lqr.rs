@@ -3,7 +3,7 @@
 
 use approx::assert_relative_eq;
 use flapping_flight::NumericsError;
-use flapping_flight::numerics::lqr::{lqr, lyapunov};
+use flapping_flight::numerics::lqr::{check_stabilizable, lqr, lyapunov};
 use nalgebra::DMatrix;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
@@ -106,5 +106,133 @@ proptest! {
         prop_assert!((&s.x - s.x.transpose()).amax() <= 1e-12 * s.x.amax());
         prop_assert!(s.x.symmetric_eigenvalues().min() >= -1e-10 * s.x.amax());
         prop_assert!(s.closed_loop.iter().all(|l| l.re < 0.0));
+    }
+}
+
+/// The double integrator `ẋ₁ = x₂, ẋ₂ = u` with `Q = diag(q₁, q₂)`, `R = r`:
+/// `K = [√(q₁/r), √(q₂/r + 2√(q₁/r))]`.
+fn double_integrator_gain(q1: f64, q2: f64, r: f64) -> [f64; 2] {
+    let k1 = (q1 / r).sqrt();
+    [k1, (q2 / r + 2.0 * k1).sqrt()]
+}
+
+fn di() -> (DMatrix<f64>, DMatrix<f64>) {
+    (
+        DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]),
+        DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+    )
+}
+
+#[test]
+fn scaled_problems_keep_their_gain() {
+    // Issue #10: these were "not stabilizable" or "an eigenvalue on the imaginary axis".
+    let (a, b) = di();
+    let (q, r) = (DMatrix::identity(2, 2), DMatrix::identity(1, 1));
+    let k0 = double_integrator_gain(1.0, 1.0, 1.0);
+    // (s = 1e-200 would underflow S = s²BR⁻¹Bᵀ to 0: the limit of f64, not of the solver.)
+    for s in [1e-150, 1e-100, 1e-30, 1.0, 1e30, 1e100, 1e150] {
+        // Time scaling (sA, sB) and weight scaling (sQ, sR) leave K unchanged.
+        let k = lqr(&(&a * s), &(&b * s), &q, &r).unwrap().k;
+        assert_relative_eq!(k[0], k0[0], max_relative = 1e-12);
+        assert_relative_eq!(k[1], k0[1], max_relative = 1e-12);
+        let k = lqr(&a, &b, &(&q * s), &(&r * s)).unwrap().k;
+        assert_relative_eq!(k[0], k0[0], max_relative = 1e-12);
+        assert_relative_eq!(k[1], k0[1], max_relative = 1e-12);
+    }
+    // Changes of state coordinate x₁ → x₁/s make the poles no further apart: solved.
+    for s in [1e-100, 1e-20, 1e20, 1e100] {
+        let a_s = DMatrix::from_row_slice(2, 2, &[0.0, s, 0.0, 0.0]);
+        let q_s = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0 / (s * s), 1.0]));
+        let k = lqr(&a_s, &b, &q_s, &r).unwrap().k;
+        // u = −K'[x₁/s, x₂] with the standard gain K' = k0.
+        assert_relative_eq!(k[0] * s, k0[0], max_relative = 1e-9);
+        assert_relative_eq!(k[1], k0[1], max_relative = 1e-9);
+    }
+}
+
+#[test]
+fn large_weights_are_solved_or_called_beyond_precision() {
+    // Q = qI: closed-loop poles ≈ −√q and −1, a spread of √q. Measured relative error
+    // of K₁ = √q: 0 at q = 1e10, 7e-7 at 1e20, 1.5e-2 at 1e30 (the sign iteration's
+    // round-off on a spread of 1e15); beyond that, the typed error, never a false
+    // "imaginary axis".
+    let (a, b) = di();
+    let r = DMatrix::identity(1, 1);
+    for (q, tol) in [(1e10, 1e-12), (1e20, 1e-5), (1e30, 5e-2)] {
+        let k = lqr(&a, &b, &(DMatrix::identity(2, 2) * q), &r).unwrap().k;
+        let want = double_integrator_gain(q, q, 1.0);
+        assert_relative_eq!(k[0], want[0], max_relative = tol);
+        assert_relative_eq!(k[1], want[1], max_relative = tol);
+    }
+    for q in [1e60, 1e100, 1e200] {
+        let e = lqr(&a, &b, &(DMatrix::identity(2, 2) * q), &r);
+        assert!(
+            matches!(e, Err(NumericsError::ZeroToPrecision { .. })),
+            "q = {q:e}: {e:?}"
+        );
+    }
+}
+
+#[test]
+fn a_stable_system_at_the_edge_of_f64_is_stabilizable() {
+    // Issue #10: "uncontrollable eigenvalue −1.8e308" for a stable diagonal system.
+    let a = DMatrix::from_row_slice(2, 2, &[-1.7e308, 0.0, 0.0, -1.0]);
+    let b = DMatrix::from_row_slice(2, 1, &[0.0, 0.0]);
+    check_stabilizable(&a, &b).unwrap();
+    let b = DMatrix::from_row_slice(2, 1, &[1.0, 1.0]);
+    check_stabilizable(&a, &b).unwrap();
+    // Its Riccati equation spans 308 decades: a typed error, not a false verdict.
+    let e = lqr(&a, &b, &DMatrix::identity(2, 2), &DMatrix::identity(1, 1));
+    assert!(
+        matches!(e, Err(NumericsError::ZeroToPrecision { .. })),
+        "{e:?}"
+    );
+    // A truly unstabilizable one stays so at any scale.
+    let a = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 2.0]);
+    let b = DMatrix::from_row_slice(2, 1, &[1.0, 0.0]);
+    for s in [1e-150, 1.0, 1e150] {
+        assert!(check_stabilizable(&(&a * s), &b).is_err());
+        assert!(check_stabilizable(&a, &(&b * s)).is_err());
+    }
+}
+
+/// 10^k for k in the range: the scale factors of the invariance tests.
+fn decade(k: std::ops::Range<i32>) -> impl Strategy<Value = f64> {
+    k.prop_map(|k| 10f64.powi(k))
+}
+
+proptest! {
+    #![proptest_config(Config { cases: 48, rng_seed: RngSeed::Fixed(2001), failure_persistence: None, ..Config::default() })]
+
+    /// The exact invariances of the CARE, over random systems and scales of up to
+    /// 1e±100: (A, B, sQ, sR) and (sA, sB, Q, R) have the gain K; (A, βB, Q, β²R) has
+    /// K/β; the state change x = Dx̃ has KD; and the stabilizability verdict ignores
+    /// the scales of A and B.
+    #[test]
+    fn the_gain_is_invariant_under_exact_rescalings(
+        av in proptest::collection::vec(-2.0f64..2.0, 16),
+        bv in proptest::collection::vec(-1.0f64..1.0, 8),
+        s in decade(-100..100), beta in decade(-100..100),
+        dv in proptest::collection::vec(decade(-6..6), 4),
+    ) {
+        let a = DMatrix::from_row_slice(4, 4, &av);
+        let b = DMatrix::from_row_slice(4, 2, &bv);
+        let stab = check_stabilizable(&a, &b).is_ok();
+        prop_assert_eq!(check_stabilizable(&(&a * s), &b).is_ok(), stab);
+        prop_assert_eq!(check_stabilizable(&a, &(&b * s)).is_ok(), stab);
+        prop_assume!(stab);
+        let (q, r) = (DMatrix::identity(4, 4), DMatrix::identity(2, 2));
+        let k = lqr(&a, &b, &q, &r).unwrap().k;
+        let close = |x: &DMatrix<f64>, y: &DMatrix<f64>, tol: f64| (x - y).amax() <= tol * y.amax();
+        let k1 = lqr(&a, &b, &(&q * s), &(&r * s)).unwrap().k;
+        prop_assert!(close(&k1, &k, 1e-10), "{k1} vs {k}");
+        let k2 = lqr(&(&a * s), &(&b * s), &q, &r).unwrap().k;
+        prop_assert!(close(&k2, &k, 1e-10), "{k2} vs {k}");
+        let k3 = lqr(&a, &(&b * beta), &q, &(&r * (beta * beta))).unwrap().k * beta;
+        prop_assert!(close(&k3, &k, 1e-10), "{k3} vs {k}");
+        let d = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(dv));
+        let di = d.clone().try_inverse().unwrap();
+        let k4 = lqr(&(&di * &a * &d), &(&di * &b), &(&d * &q * &d), &r).unwrap().k;
+        prop_assert!(close(&k4, &(&k * &d), 1e-8), "{k4} vs {}", &k * &d);
     }
 }

@@ -7,12 +7,12 @@ use crate::numerics::linalg::eigenvalues;
 use crate::numerics::periodic_orbit::{PeriodicOrbit, ShootingOptions, find_periodic_orbit};
 use nalgebra::{SMatrix, SVector};
 
-/// Largest real part of the eigenvalues of `a`.
-pub fn spectral_abscissa<const K: usize>(a: &SMatrix<f64, K, K>) -> f64 {
-    eigenvalues(a)
+/// Largest real part of the eigenvalues of `a` (an error for non-finite entries).
+pub fn spectral_abscissa<const K: usize>(a: &SMatrix<f64, K, K>) -> Result<f64, NumericsError> {
+    Ok(eigenvalues(a)?
         .iter()
         .map(|z| z.re)
-        .fold(f64::NEG_INFINITY, f64::max)
+        .fold(f64::NEG_INFINITY, f64::max))
 }
 
 /// `h_T(t)` for `ε z' = A z + g(t)`, `g` of period `period` with switching phases
@@ -27,7 +27,7 @@ pub fn steady_state<const K: usize>(
     opts: &ShootingOptions,
 ) -> Result<PeriodicOrbit<K>, NumericsError> {
     crate::error::positive_arg("eps", eps)?;
-    let abscissa = spectral_abscissa(a);
+    let abscissa = spectral_abscissa(a)?;
     if abscissa.is_nan() || abscissa >= 0.0 {
         return Err(NumericsError::InvalidArgument {
             name: "A (spectral abscissa)",

@@ -40,25 +40,31 @@ pub fn hover_linearization(
 }
 
 /// Rank of the controllability matrix `[B, AB, …, A¹¹B]` (relative tolerance 1e-9 after column scaling).
-pub fn controllability_rank(a: &SMatrix<f64, 12, 12>, b: &SMatrix<f64, 12, 6>) -> usize {
-    let s = scaled_controllability_singular_values(a, b);
+pub fn controllability_rank(
+    a: &SMatrix<f64, 12, 12>,
+    b: &SMatrix<f64, 12, 6>,
+) -> Result<usize, NumericsError> {
+    let s = scaled_controllability_singular_values(a, b)?;
     let smax = s.iter().copied().fold(0.0, f64::max);
-    s.iter().filter(|v| **v > 1e-9 * smax).count()
+    Ok(s.iter().filter(|v| **v > 1e-9 * smax).count())
 }
 
 /// `σ₁₂/σ₁` of the block-scaled controllability matrix: how far (5.21) is from losing
 /// rank (the rank test's margin; round-off puts a rank-deficient matrix near 1e-16).
-pub fn controllability_gap(a: &SMatrix<f64, 12, 12>, b: &SMatrix<f64, 12, 6>) -> f64 {
-    let s = scaled_controllability_singular_values(a, b);
+pub fn controllability_gap(
+    a: &SMatrix<f64, 12, 12>,
+    b: &SMatrix<f64, 12, 6>,
+) -> Result<f64, NumericsError> {
+    let s = scaled_controllability_singular_values(a, b)?;
     let smax = s.iter().copied().fold(0.0, f64::max);
     let smin = s.iter().copied().fold(f64::INFINITY, f64::min);
-    smin / smax
+    Ok(smin / smax)
 }
 
 fn scaled_controllability_singular_values(
     a: &SMatrix<f64, 12, 12>,
     b: &SMatrix<f64, 12, 6>,
-) -> Vec<f64> {
+) -> Result<Vec<f64>, NumericsError> {
     let mut c = DMatrix::<f64>::zeros(12, 72);
     let mut blk = *b;
     for k in 0..12 {
@@ -67,7 +73,10 @@ fn scaled_controllability_singular_values(
         c.view_mut((0, 6 * k), (12, 6)).copy_from(&(blk / n));
         blk = a * blk;
     }
-    c.singular_values().iter().copied().collect()
+    Ok(crate::numerics::linalg::singular_values(&c)?
+        .iter()
+        .copied()
+        .collect())
 }
 
 /// LQR weights by Bryson's rule: `Q = diag(1/x_max²)`, `R = diag(1/v_max²)`.

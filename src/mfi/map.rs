@@ -111,14 +111,17 @@ pub fn normalized(m: &Morphology, w: &SMatrix<f64, 6, 6>) -> SMatrix<f64, 6, 6> 
     out
 }
 
-/// Singular values of `W`, descending.
-pub fn singular_values(w: &SMatrix<f64, 6, 6>) -> [f64; 6] {
+/// Singular values of `W`, descending (an error for non-finite entries).
+pub fn singular_values(w: &SMatrix<f64, 6, 6>) -> Result<[f64; 6], NumericsError> {
     let d = DMatrix::from_column_slice(6, 6, w.as_slice());
-    let mut s: Vec<f64> = d.singular_values().iter().copied().collect();
+    let mut s: Vec<f64> = crate::numerics::linalg::singular_values(&d)?
+        .iter()
+        .copied()
+        .collect();
     s.sort_by(|a, b| b.total_cmp(a));
     let mut out = [0.0; 6];
     out.copy_from_slice(&s);
-    out
+    Ok(out)
 }
 
 /// The decoupling `T ∈ R^{6×5}` of (5.18): `W T = E`, `E = [e₁ e₃ e₄ e₅ e₆]`
@@ -130,14 +133,15 @@ pub fn decoupling(
 ) -> Result<(SMatrix<f64, 6, 5>, f64, SVector<f64, 5>), NumericsError> {
     let rows = [0usize, 2, 3, 4, 5];
     let w5 = DMatrix::from_fn(5, 6, |i, j| w[(rows[i], j)]);
-    let pinv =
-        w5.clone()
-            .pseudo_inverse(1e-12 * w5.norm())
-            .map_err(|_| NumericsError::Singular {
-                context: "decoupling (pseudoinverse)",
-                rank: 0,
-                need: 5,
-            })?;
+    let pinv = crate::numerics::linalg::pseudo_inverse(
+        &w5,
+        1e-12 * crate::numerics::linalg::safe_norm(&w5),
+    )
+    .map_err(|_| NumericsError::Singular {
+        context: "decoupling (pseudoinverse)",
+        rank: 0,
+        need: 5,
+    })?;
     let t = SMatrix::<f64, 6, 5>::from_fn(|i, j| pinv[(i, j)]);
     let wt = w * t;
     let mut res = 0.0f64;
@@ -150,7 +154,7 @@ pub fn decoupling(
     let lateral = SVector::<f64, 5>::from_fn(|j, _| wt[(1, j)]);
     let s = singular_values(&SMatrix::<f64, 6, 6>::from_fn(|i, j| {
         if i == 1 { 0.0 } else { w[(i, j)] }
-    }));
+    }))?;
     if s[4] <= 1e-9 * s[0] {
         return Err(NumericsError::Singular {
             context: "decoupling: the five controlled rows of W",

@@ -73,13 +73,13 @@ pub(crate) fn trim_parameters(
     let rows = [0usize, 2, 3, 4, 5];
     let a = DMatrix::from_fn(5, 6, |i, j| w[(rows[i], j)]);
     let rhs = nalgebra::DVector::from_fn(5, |i, _| target[i] - w0[rows[i]]);
-    let pinv = a
-        .pseudo_inverse(1e-12)
-        .map_err(|_| NumericsError::Singular {
+    let pinv = crate::numerics::linalg::pseudo_inverse(&a, 1e-12).map_err(|_| {
+        NumericsError::Singular {
             context: "trim",
             rank: 0,
             need: 5,
-        })?;
+        }
+    })?;
     let v = SVector::<f64, 6>::from_iterator((pinv * rhs).iter().copied());
     // NaN (an overflowing target: an extreme rate or speed) is infeasible too.
     if !(v.iter().all(|x| x.is_finite()) && v.amax() <= 1.0) {

@@ -35,6 +35,10 @@ pub struct IntegratorOptions {
     pub atol: f64,
     /// Accepted steps allowed in one segment.
     pub max_steps: u32,
+    /// Switching times one `flow` call may cross: the work limit of a tiny period or
+    /// a long horizon, checked before any step is taken (each switch starts a new
+    /// solver run, so the cost grows with their number, not with `max_steps`).
+    pub max_switches: u64,
     /// Run the solver's stiffness test (an error when it fires). Off by default:
     /// the two-timescale examples are mildly stiff by design.
     pub detect_stiffness: bool,
@@ -49,10 +53,15 @@ impl Default for IntegratorOptions {
             rtol: 1e-10,
             atol: 1e-12,
             max_steps: 200_000,
+            max_switches: DEFAULT_MAX_SWITCHES,
             detect_stiffness: false,
         }
     }
 }
+
+/// Default of [`IntegratorOptions::max_switches`]: 10⁶ switches, a few seconds of
+/// work for a small system; the largest run in `verify` crosses ~10⁵.
+pub const DEFAULT_MAX_SWITCHES: u64 = 1_000_000;
 
 impl IntegratorOptions {
     /// Options with the given method and tolerances, validated.
@@ -84,6 +93,13 @@ impl IntegratorOptions {
                 name: "rtol",
                 value: self.rtol,
                 reason: "below round-off (< 1e-15)",
+            });
+        }
+        if self.max_switches == 0 {
+            return Err(NumericsError::InvalidArgument {
+                name: "max_switches",
+                value: 0.0,
+                reason: "must be ≥ 1",
             });
         }
         if self.max_steps == 0 {
@@ -354,6 +370,42 @@ fn smooth_stretch<const N: usize, F: VectorField<N>>(
     Ok(x)
 }
 
+/// Checks, before any work, that the switching times from `t0` to `t1` are few enough
+/// (`o.max_switches`) and resolvable in f64 at these times (else the stepping between
+/// them could not advance).
+fn check_schedule(
+    schedule: &Schedule,
+    t0: f64,
+    t1: f64,
+    o: &IntegratorOptions,
+) -> Result<(), NumericsError> {
+    if !schedule.period.is_finite() || t1 <= t0 {
+        return Ok(());
+    }
+    // The shortest stretch between two switches.
+    let mut gap = schedule.period * (1.0 - schedule.phases.last().copied().unwrap_or(0.0));
+    for w in schedule.phases.windows(2) {
+        gap = gap.min(schedule.period * (w[1] - w[0]));
+    }
+    let scale = t0.abs().max(t1.abs());
+    if gap.is_nan() || gap <= 1e3 * f64::EPSILON * scale {
+        return Err(NumericsError::InvalidArgument {
+            name: "switching period",
+            value: schedule.period,
+            reason: "its shortest stretch is below the resolution of f64 at these times (1e3 ulps): shift the time origin or lengthen the period",
+        });
+    }
+    let switches = ((t1 - t0) / schedule.period).ceil() * schedule.phases.len() as f64;
+    if switches > o.max_switches as f64 {
+        return Err(NumericsError::WorkLimit {
+            limit: "IntegratorOptions::max_switches",
+            needed: switches,
+            allowed: o.max_switches as f64,
+        });
+    }
+    Ok(())
+}
+
 /// The state at `t1` of the solution of `x' = f(t, x)`, `x(t0) = x0`,
 /// stepping to every switching time of `schedule` in between.
 pub fn flow<const N: usize, F: VectorField<N>>(
@@ -367,10 +419,18 @@ pub fn flow<const N: usize, F: VectorField<N>>(
     o.validate()?;
     check_times(t0, t1)?;
     check_state(t0, x0)?;
+    check_schedule(schedule, t0, t1, o)?;
     let mut t = t0;
     let mut x = *x0;
     while t < t1 {
         let next = schedule.next_after(t).min(t1);
+        if next.is_nan() || next <= t {
+            // Unreachable after check_schedule; a loop that cannot advance is an error.
+            return Err(NumericsError::Integration {
+                t,
+                kind: IntegrationFailure::StepSizeUnderflow,
+            });
+        }
         x = smooth_stretch(f, t, x, next, o)?;
         t = next;
     }
@@ -442,6 +502,7 @@ pub fn flow_with_sensitivity<const N: usize, F: VectorField<N>>(
     o.validate()?;
     check_times(t0, t1)?;
     check_state(t0, x0)?;
+    check_schedule(schedule, t0, t1, o)?;
     let mut y = DVector::<f64>::zeros(N + N * N);
     y.as_mut_slice()[..N].copy_from_slice(x0.as_slice());
     for i in 0..N {
@@ -450,6 +511,13 @@ pub fn flow_with_sensitivity<const N: usize, F: VectorField<N>>(
     let mut t = t0;
     while t < t1 {
         let next = schedule.next_after(t).min(t1);
+        if next.is_nan() || next <= t {
+            // Unreachable after check_schedule; a loop that cannot advance is an error.
+            return Err(NumericsError::Integration {
+                t,
+                kind: IntegrationFailure::StepSizeUnderflow,
+            });
+        }
         if next - t > 1e3 * f64::EPSILON * t.abs().max(next.abs()) {
             let sys = Variational::<F, N> {
                 f,

@@ -9,6 +9,10 @@
 //! and over random stabilizable systems (`tests/lqr.rs`).
 
 use crate::error::NumericsError;
+use crate::numerics::linalg::{
+    balance, balanced_eigenvalues, eigenvalues_dyn, power_of_two_factor, safe_norm,
+    singular_values, svd,
+};
 use nalgebra::{Complex, DMatrix};
 
 /// The solution and what it does.
@@ -61,27 +65,64 @@ fn check_shapes(
     Ok(())
 }
 
-/// PBH test: every eigenvalue `λ` of `A` with `Re λ ≥ −tol` must have `rank [A − λI, B] = n`.
+/// PBH test: every eigenvalue `λ` of `A` with `Re λ ≥ 0` (to working precision) must
+/// have `rank [A − λI, B] = n`.
+///
+/// Scale-aware: `A` is balanced first (an exact similarity `D⁻¹AD`, `B → D⁻¹B`, which
+/// leaves stabilizability unchanged), and the rank is judged on `[(A − λI)/a, B/b]`
+/// with `a`, `b` the blocks' own norms, since the rank of `[M, N]` does not depend
+/// on scaling `M` and `N` separately. So `(sA, B)`, `(A, sB)` and `(sA, sB)` get the
+/// verdict of `(A, B)` for any `s` that keeps the entries finite.
 pub fn check_stabilizable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<(), NumericsError> {
     let n = a.nrows();
-    let scale = a.norm().max(b.norm()).max(1e-300);
-    for lam in a.complex_eigenvalues().iter() {
-        if lam.re < -1e-10 * scale {
+    if a.ncols() != n || b.nrows() != n || n == 0 {
+        return Err(NumericsError::InvalidArgument {
+            name: "A, B",
+            value: n as f64,
+            reason: "A must be square and non-empty, B must have as many rows",
+        });
+    }
+    if !a.iter().chain(b.iter()).all(|v| v.is_finite()) {
+        return Err(NumericsError::InvalidArgument {
+            name: "A, B",
+            value: f64::NAN,
+            reason: "entries must be finite",
+        });
+    }
+    let (ab, d) = balance(a);
+    let bb = DMatrix::from_fn(n, b.ncols(), |i, j| b[(i, j)] / d[i]);
+    let bn = safe_norm(&bb);
+    if bn == 0.0 {
+        // No input: stabilizable iff A is Hurwitz.
+        if let Some(l) = balanced_eigenvalues(a)?.into_iter().find(unstable) {
+            return Err(NumericsError::Unstabilizable { re: l.re, im: l.im });
+        }
+        return Ok(());
+    }
+    let an = safe_norm(&ab);
+    for lam in eigenvalues_dyn(&ab)?.iter() {
+        // An eigenvalue further left than round-off of ‖A‖ is stable whatever B is.
+        if lam.re < -1e-10 * an {
             continue;
         }
+        let sa = an.max(lam.norm()).max(f64::MIN_POSITIVE);
         let mut m = DMatrix::<Complex<f64>>::zeros(n, n + b.ncols());
         for i in 0..n {
             for j in 0..n {
-                m[(i, j)] = Complex::new(a[(i, j)], 0.0)
-                    - if i == j { *lam } else { Complex::new(0.0, 0.0) };
+                m[(i, j)] = Complex::new(ab[(i, j)] / sa, 0.0)
+                    - if i == j {
+                        *lam / sa
+                    } else {
+                        Complex::new(0.0, 0.0)
+                    };
             }
             for j in 0..b.ncols() {
-                m[(i, n + j)] = Complex::new(b[(i, j)], 0.0);
+                m[(i, n + j)] = Complex::new(bb[(i, j)] / bn, 0.0);
             }
         }
-        let s = m.singular_values();
+        let s = singular_values(&m)?;
         let smin = s.iter().copied().fold(f64::INFINITY, f64::min);
-        if smin <= 1e-10 * scale {
+        if smin.is_nan() || smin <= 1e-10 {
             return Err(NumericsError::Unstabilizable {
                 re: lam.re,
                 im: lam.im,
@@ -89,6 +130,11 @@ pub fn check_stabilizable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<(), Nume
         }
     }
     Ok(())
+}
+
+/// Hurwitz test of one eigenvalue; a NaN is not Hurwitz either.
+fn unstable(l: &Complex<f64>) -> bool {
+    l.re.is_nan() || l.re >= 0.0
 }
 
 /// Solves `AᵀX + XA + Q = 0` for stable `A` (Kronecker form; n ≤ ~20).
@@ -145,14 +191,109 @@ fn riccati_residual(a: &DMatrix<f64>, s: &DMatrix<f64>, q: &DMatrix<f64>, x: &DM
     let atx = a.transpose() * x;
     let xsx = x * s * x;
     let res = &atx + atx.transpose() - &xsx + q;
-    res.norm() / (q.norm() + 2.0 * atx.norm() + xsx.norm()).max(1e-300)
+    safe_norm(&res) / (safe_norm(q) + 2.0 * safe_norm(&atx) + safe_norm(&xsx)).max(1e-300)
+}
+
+/// The largest relative Riccati residual a solution may have: far above the
+/// round-off of a well-posed problem (~1e-15), far below that of a wrong subspace.
+const MAX_RELATIVE_RESIDUAL: f64 = 1e-8;
+
+/// An eigenvalue of the balanced Hamiltonian below this fraction of its norm is 0 at
+/// working precision: the sign iteration loses it (measured: it still solves a double
+/// integrator whose closed-loop poles are 1e15 apart, and fails at 1e20).
+const ZERO_TO_PRECISION: f64 = 1e-12;
+
+/// Symplectic balancing (Benner 2001): powers of two `d` such that, with
+/// `D = diag d`, `D⁻¹AD`, `D⁻¹SD⁻¹` and `DQD` have balanced rows and columns. It is
+/// the similarity `diag(D, D⁻¹)` of the Hamiltonian `[[A, −S], [−Q, −Aᵀ]]`, which
+/// keeps it Hamiltonian; the Riccati solution becomes `DXD`.
+fn symplectic_balance(
+    a: &mut DMatrix<f64>,
+    s: &mut DMatrix<f64>,
+    q: &mut DMatrix<f64>,
+) -> nalgebra::DVector<f64> {
+    let n = a.nrows();
+    let mut d = nalgebra::DVector::from_element(n, 1.0);
+    for _sweep in 0..200 {
+        let mut changed = false;
+        for i in 0..n {
+            // Scaling by f multiplies column i of A and row/column i of Q (c), and
+            // divides row i of A and row/column i of S (r).
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in 0..n {
+                if j != i {
+                    c += a[(j, i)].abs();
+                    r += a[(i, j)].abs();
+                }
+                c += q[(j, i)].abs();
+                r += s[(i, j)].abs();
+            }
+            let Some(f) = power_of_two_factor(c, r) else {
+                continue;
+            };
+            changed = true;
+            d[i] *= f;
+            for j in 0..n {
+                if j != i {
+                    a[(i, j)] /= f;
+                    a[(j, i)] *= f;
+                    s[(i, j)] /= f;
+                    s[(j, i)] /= f;
+                    q[(i, j)] *= f;
+                    q[(j, i)] *= f;
+                }
+            }
+            s[(i, i)] /= f * f;
+            q[(i, i)] *= f * f;
+        }
+        if !changed {
+            break;
+        }
+    }
+    d
+}
+
+/// The matrix sign function of `h` by Newton's iteration with determinant scaling.
+/// `None` when an iterate is singular or it does not converge in 100 steps (both
+/// happen with an eigenvalue on, or at working precision near, the imaginary axis).
+fn sign(h: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let m = h.nrows();
+    let mut z = h.clone();
+    for _ in 0..100 {
+        let det = z.clone().lu().determinant().abs();
+        let c = if det > 0.0 && det.is_finite() {
+            det.powf(-1.0 / m as f64)
+        } else {
+            1.0
+        };
+        let zi = (z.clone() * c).try_inverse()?;
+        let next = (z.clone() * c + zi) * 0.5;
+        if !next.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let change = safe_norm(&(&next - &z)) / safe_norm(&next).max(1e-300);
+        z = next;
+        if change < 1e-13 {
+            return Some(z);
+        }
+    }
+    None
 }
 
 /// The stabilizing solution of the CARE and the LQR gain.
 ///
+/// Scale-aware: the problem is solved in exactly rescaled coordinates — `Q` and `R`
+/// divided by one power of two (which leaves `K` unchanged), the Hamiltonian
+/// balanced symplectically and normalized in time — and the solution verified there
+/// (closed loop Hurwitz, relative residual below 1e-8) before it is mapped back. So
+/// `(sA, sB, Q, R)`, `(A, B, sQ, sR)` and diagonal changes of state coordinates give
+/// the same gain (up to the coordinate change) across many decades of `s`.
+///
 /// Errors: mismatched or non-finite inputs; `R` not symmetric positive definite;
-/// `(A, B)` not stabilizable; an imaginary-axis eigenvalue of the Hamiltonian
-/// (e.g. `(A, Q)` with an unobservable mode on the axis).
+/// `(A, B)` not stabilizable; an eigenvalue of the Hamiltonian on the imaginary axis
+/// to working precision (e.g. `(A, Q)` with an unobservable mode on the axis), which
+/// is diagnosed only when the solve fails, so a widely spread but well-posed spectrum
+/// is not mistaken for one; a solution that overflows f64.
 pub fn lqr(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
@@ -161,68 +302,93 @@ pub fn lqr(
 ) -> Result<Lqr, NumericsError> {
     check_shapes(a, b, q, r)?;
     let n = a.nrows();
-    if (r - r.transpose()).amax() > 1e-12 * r.amax().max(1e-300) {
+    let rmax = r.amax();
+    if (r - r.transpose()).amax() > 1e-12 * rmax {
         return Err(NumericsError::InvalidArgument {
             name: "R",
             value: (r - r.transpose()).amax(),
             reason: "must be symmetric",
         });
     }
-    let rchol = r.clone().cholesky().ok_or(NumericsError::InvalidArgument {
-        name: "R",
-        value: r.symmetric_eigenvalues().min(),
-        reason: "must be positive definite",
-    })?;
+    // Q/c and R/c have the same gain; c a power of two near ‖R‖ keeps it exact.
+    let c = if rmax > 0.0 {
+        2f64.powi(rmax.log2().round() as i32)
+    } else {
+        1.0
+    };
+    let (rs, qs) = (r / c, (q + q.transpose()) * (0.5 / c));
+    let rchol = rs
+        .clone()
+        .cholesky()
+        .ok_or(NumericsError::InvalidArgument {
+            name: "R",
+            value: eigenvalues_dyn(r).map_or(f64::NAN, |ev| {
+                ev.iter().map(|l| l.re).fold(f64::INFINITY, f64::min)
+            }),
+            reason: "must be positive definite",
+        })?;
     check_stabilizable(a, b)?;
-    let q = (q + q.transpose()) * 0.5;
     let rinv_bt = rchol.solve(&b.transpose());
+    let overflow = |what| NumericsError::InvalidArgument {
+        name: what,
+        value: f64::INFINITY,
+        reason: "overflows f64 at this scale: rescale the problem",
+    };
     let s = b * &rinv_bt;
-    // Hamiltonian and its sign.
+    if !s.iter().chain(qs.iter()).all(|v| v.is_finite()) {
+        return Err(overflow("B R⁻¹ Bᵀ"));
+    }
+    // Balanced coordinates: Ã = D⁻¹AD, S̃ = D⁻¹SD⁻¹, Q̃ = DQD, X̃ = DXD.
+    let (mut ab, mut sb, mut qb) = (a.clone(), s.clone(), qs);
+    let d = symplectic_balance(&mut ab, &mut sb, &mut qb);
     let mut h = DMatrix::<f64>::zeros(2 * n, 2 * n);
-    h.view_mut((0, 0), (n, n)).copy_from(a);
-    h.view_mut((0, n), (n, n)).copy_from(&(-&s));
-    h.view_mut((n, 0), (n, n)).copy_from(&(-&q));
-    h.view_mut((n, n), (n, n)).copy_from(&(-a.transpose()));
-    let hn = h.norm().max(1e-300);
-    for lam in h.complex_eigenvalues().iter() {
-        if lam.re.abs() <= 1e-9 * hn {
-            return Err(NumericsError::ImaginaryAxisEigenvalue {
-                re: lam.re,
-                im: lam.im,
-            });
-        }
+    h.view_mut((0, 0), (n, n)).copy_from(&ab);
+    h.view_mut((0, n), (n, n)).copy_from(&(-&sb));
+    h.view_mut((n, 0), (n, n)).copy_from(&(-&qb));
+    h.view_mut((n, n), (n, n)).copy_from(&(-ab.transpose()));
+    // The sign function does not see a positive time scale; normalizing by the largest
+    // entry (a power of two) keeps the iterates and the determinant scaling in range.
+    let hmax = h.amax();
+    if !hmax.is_finite() {
+        return Err(overflow("the Hamiltonian"));
     }
-    let mut z = h.clone();
-    let mut converged = false;
-    for _ in 0..100 {
-        let det = z.clone().lu().determinant().abs();
-        let c = if det > 0.0 && det.is_finite() {
-            det.powf(-1.0 / (2 * n) as f64)
-        } else {
-            1.0
+    let tau = if hmax > 0.0 {
+        2f64.powi(hmax.log2().floor() as i32)
+    } else {
+        1.0
+    };
+    let diagnose = |h: &DMatrix<f64>| {
+        let hn = safe_norm(h);
+        let worst = match balanced_eigenvalues(h) {
+            Ok(ev) => ev
+                .into_iter()
+                .min_by(|x, y| x.re.abs().total_cmp(&y.re.abs())),
+            Err(e) => return e,
         };
-        let zi = (z.clone() * c)
-            .try_inverse()
-            .ok_or(NumericsError::ImaginaryAxisEigenvalue {
-                re: 0.0,
-                im: f64::NAN,
-            })?;
-        let next = (z.clone() * c + zi) * 0.5;
-        let change = (&next - &z).norm() / next.norm().max(1e-300);
-        z = next;
-        if change < 1e-13 {
-            converged = true;
-            break;
+        match worst {
+            // Below the round-off of ‖H‖ an eigenvalue cannot be told from 0.
+            Some(l) if l.norm().is_nan() || l.norm() <= ZERO_TO_PRECISION * hn => {
+                NumericsError::ZeroToPrecision {
+                    context: "CARE Hamiltonian",
+                    ratio: l.norm() / hn,
+                }
+            }
+            Some(l) if l.re.abs() <= 1e-9 * l.norm() => NumericsError::ImaginaryAxisEigenvalue {
+                re: l.re * tau,
+                im: l.im * tau,
+            },
+            _ => NumericsError::NotConverged {
+                what: "CARE (matrix sign function of the Hamiltonian)",
+                change: f64::NAN,
+                evaluations: 100,
+            },
         }
-    }
-    if !converged {
-        return Err(NumericsError::NotConverged {
-            what: "matrix sign function",
-            change: f64::NAN,
-            evaluations: 100,
-        });
-    }
-    // [W12; W22 + I] X = −[W11 + I; W21], solved in the least-squares sense.
+    };
+    let h = h / tau;
+    let Some(z) = sign(&h) else {
+        return Err(diagnose(&h));
+    };
+    // [W12; W22 + I] X̃ = −[W11 + I; W21], solved in the least-squares sense.
     let mut lhs = DMatrix::<f64>::zeros(2 * n, n);
     let mut rhs = DMatrix::<f64>::zeros(2 * n, n);
     lhs.view_mut((0, 0), (n, n))
@@ -233,8 +399,7 @@ pub fn lqr(
         .copy_from(&(-(z.view((0, 0), (n, n)) + DMatrix::<f64>::identity(n, n))));
     rhs.view_mut((n, 0), (n, n))
         .copy_from(&(-z.view((n, 0), (n, n))));
-    let svd = lhs.svd(true, true);
-    let mut x = svd
+    let mut x = svd(&lhs)?
         .solve(&rhs, 1e-14)
         .map_err(|_| NumericsError::Singular {
             context: "CARE stable subspace",
@@ -242,32 +407,46 @@ pub fn lqr(
             need: n,
         })?;
     x = (&x + x.transpose()) * 0.5;
-    // Newton–Kleinman refinement.
+    // Newton–Kleinman refinement in the balanced coordinates (A − SX is the closed
+    // loop and XSX = KᵀRK, so only S is needed).
     for _ in 0..4 {
-        let k = &rinv_bt * &x;
-        let ak = a - b * &k;
-        if ak.complex_eigenvalues().iter().any(|l| l.re >= 0.0) {
+        let ak = &ab - &sb * &x;
+        if balanced_eigenvalues(&ak).map_or(true, |ev| ev.iter().any(unstable)) {
             break;
         }
-        let m = &q + k.transpose() * r * &k;
-        let next = lyapunov(&ak, &m)?;
-        let change = (&next - &x).norm() / next.norm().max(1e-300);
+        let m = &qb + &x * &sb * &x;
+        let Ok(next) = lyapunov(&ak, &m) else {
+            break;
+        };
+        let change = safe_norm(&(&next - &x)) / safe_norm(&next).max(1e-300);
         x = next;
         if change < 1e-14 {
             break;
         }
     }
-    let k = &rinv_bt * &x;
-    let acl = a - b * &k;
-    let closed_loop: Vec<Complex<f64>> = acl.complex_eigenvalues().iter().copied().collect();
-    let relative_residual = riccati_residual(a, &s, &q, &x);
-    // `!(re < 0)` on purpose: a NaN eigenvalue is not Hurwitz either.
-    if closed_loop.iter().any(|l| l.re.is_nan() || l.re >= 0.0) {
-        return Err(NumericsError::NotConverged {
-            what: "CARE: closed loop not Hurwitz",
-            change: relative_residual,
-            evaluations: 0,
+    let acl = &ab - &sb * &x;
+    let closed_loop: Vec<Complex<f64>> = balanced_eigenvalues(&acl)?;
+    let relative_residual = riccati_residual(&ab, &sb, &qb, &x);
+    if closed_loop.iter().any(unstable)
+        || relative_residual.is_nan()
+        || relative_residual > MAX_RELATIVE_RESIDUAL
+    {
+        return Err(match diagnose(&h) {
+            e @ (NumericsError::ImaginaryAxisEigenvalue { .. }
+            | NumericsError::ZeroToPrecision { .. }) => e,
+            _ => NumericsError::NotConverged {
+                what: "CARE: closed loop not Hurwitz or residual above 1e-8",
+                change: relative_residual,
+                evaluations: 0,
+            },
         });
+    }
+    // Back to the given coordinates: X = c D⁻¹X̃D⁻¹, K = R⁻¹BᵀX = (R/c)⁻¹Bᵀ D⁻¹X̃D⁻¹.
+    let xs = DMatrix::from_fn(n, n, |i, j| x[(i, j)] / (d[i] * d[j]));
+    let k = &rinv_bt * &xs;
+    let x = xs * c;
+    if !x.iter().chain(k.iter()).all(|v| v.is_finite()) {
+        return Err(overflow("the Riccati solution"));
     }
     Ok(Lqr {
         x,

@@ -49,7 +49,7 @@ pub fn fit_affine(xs: &DMatrix<f64>, ys: &DMatrix<f64>) -> Result<AffineFit, Num
     let mut design = DMatrix::<f64>::zeros(n, p + 1);
     design.column_mut(0).fill(1.0);
     design.view_mut((0, 1), (n, p)).copy_from(xs);
-    let svd = design.clone().svd(true, true);
+    let svd = super::linalg::svd(&design)?;
     let smax = svd.singular_values.max();
     let smin = svd.singular_values.min();
     let cond = if smax > 0.0 { smin / smax } else { 0.0 };

@@ -86,12 +86,16 @@ pub fn map_spectral_radius<const N: usize, E>(
     map: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
     x: &SVector<f64, N>,
     steps: &[f64],
-) -> Result<(f64, f64), E> {
+) -> Result<(f64, f64), E>
+where
+    E: From<crate::error::NumericsError>,
+{
     let mut values = Vec::with_capacity(steps.len());
     for &h in steps {
         let j = super::differences::central_jacobian_rel(&map, x, h)?;
         values.push(
             super::linalg::eigenvalues(&j)
+                .map_err(E::from)?
                 .iter()
                 .map(|l| l.norm())
                 .fold(0.0, f64::max),

@@ -326,7 +326,7 @@ pub fn find_periodic_orbit<const N: usize, F: PeriodicField<N>>(
         t0,
         period,
         monodromy: m,
-        multipliers: eigenvalues(&m),
+        multipliers: eigenvalues(&m)?,
         iterations: it,
         residual: res,
         times,
@@ -426,7 +426,10 @@ pub fn spectral_radius_with_error<const N: usize, F: PeriodicField<N>>(
         }
     };
     let rho = orbit.spectral_radius();
-    let tight = eigenvalues(&m).iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let tight = eigenvalues(&m)?
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max);
     let norm = (0..N)
         .map(|i| (0..N).map(|j| orbit.monodromy[(i, j)].abs()).sum::<f64>())
         .fold(0.0, f64::max);

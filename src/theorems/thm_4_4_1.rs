@@ -32,7 +32,7 @@ pub fn records() -> Result<Vec<Evidence>, Error> {
         let x = equilibrium(&f, &Vector2::zeros(), 1e-14)?;
         sizes.push(x.norm());
         worst_re = worst_re.max(
-            eigenvalues(&f.jacobian(0.0, &x))
+            eigenvalues(&f.jacobian(0.0, &x))?
                 .iter()
                 .map(|z| z.re)
                 .fold(f64::NEG_INFINITY, f64::max),
@@ -41,7 +41,7 @@ pub fn records() -> Result<Vec<Evidence>, Error> {
         let x0 = equilibrium(&g, &Vector2::new(0.05, 0.05), 1e-14)?;
         zero_size = zero_size.max(x0.norm());
         zero_re = zero_re.max(
-            eigenvalues(&g.jacobian(0.0, &x0))
+            eigenvalues(&g.jacobian(0.0, &x0))?
                 .iter()
                 .map(|z| z.re)
                 .fold(f64::NEG_INFINITY, f64::max),

@@ -21,8 +21,8 @@ pub const RHO_ERROR: &str = "monodromy at rtol and rtol/100: |Δρ| + rtol‖M�
 pub fn controllability() -> Result<Evidence, Error> {
     let s = HoverScenario::blowfly()?;
     let (a, b) = hover_linearization(&s.morphology, &s.fit.w);
-    let rank = controllability_rank(&a, &b);
-    let gap = controllability_gap(&a, &b);
+    let rank = controllability_rank(&a, &b)?;
+    let gap = controllability_gap(&a, &b)?;
     // The gap's error is the map's: the same linearization from a fit on other samples.
     let other = crate::mfi::map::fit_map(
         &s.morphology,
@@ -30,7 +30,7 @@ pub fn controllability() -> Result<Evidence, Error> {
         crate::mfi::map::SEED + 1,
     )?;
     let (a2, b2) = hover_linearization(&s.morphology, &other.w);
-    let gap_err = (controllability_gap(&a2, &b2) - gap).abs();
+    let gap_err = (controllability_gap(&a2, &b2)? - gap).abs();
     Ok(Evidence::new(
         "eq-5.21/controllability",
         "the linearized averaged hover model (5.21) is controllable (rank 12) though unstable",

@@ -235,12 +235,10 @@ pub fn thorax_held_v() -> Result<Evidence, Error> {
         .map(|x| x.iter().copied().collect())
         .collect();
     let (held_free, held_act) = (mean_p(&pf), mean_p(&pa));
-    let rho = |j: &dyn Fn() -> Vec<nalgebra::Complex<f64>>| {
-        j().iter().map(|l| l.norm()).fold(0.0, f64::max)
-    };
+    let rho = |ev: Vec<nalgebra::Complex<f64>>| ev.iter().map(|l| l.norm()).fold(0.0, f64::max);
     // For the bound below: Newton's own Jacobians (at rtol 1e-8).
-    let rf = rho(&|| crate::numerics::linalg::eigenvalues(&jf));
-    let ra = rho(&|| crate::numerics::linalg::eigenvalues(&ja));
+    let rf = rho(crate::numerics::linalg::eigenvalues(&jf)?);
+    let ra = rho(crate::numerics::linalg::eigenvalues(&ja)?);
     // The multipliers themselves: the maps integrated at rtol 1e-12, a step study.
     let tight = crate::numerics::integrate::IntegratorOptions {
         rtol: 1e-12,

@@ -125,7 +125,7 @@ pub fn wrench_map() -> Result<Vec<Evidence>, Error> {
         .regression(),
     );
     // The 5-DOF claim.
-    let s = singular_values(&wn);
+    let s = singular_values(&wn)?;
     let (t, res, lateral) = decoupling(&wn)?;
     let mut e = Evidence::new(
         "eq-5.18/five-dof",

@@ -172,10 +172,10 @@ pub fn hover() -> Result<Evidence, Error> {
         &z,
         1e-5,
     )?;
-    let rho_of = |j: &nalgebra::SMatrix<f64, 16, 16>| {
-        eigenvalues(j).iter().map(|l| l.norm()).fold(0.0, f64::max)
+    let rho_of = |j: &nalgebra::SMatrix<f64, 16, 16>| -> Result<f64, crate::NumericsError> {
+        Ok(eigenvalues(j)?.iter().map(|l| l.norm()).fold(0.0, f64::max))
     };
-    let rho = rho_of(&jac);
+    let rho = rho_of(&jac)?;
     let mut rho_err = 0.0f64;
     for h in [1e-6, 1e-4] {
         let j = crate::numerics::differences::central_jacobian_rel(
@@ -183,7 +183,7 @@ pub fn hover() -> Result<Evidence, Error> {
             &z,
             h,
         )?;
-        rho_err = rho_err.max((rho_of(&j) - rho).abs());
+        rho_err = rho_err.max((rho_of(&j)? - rho).abs());
     }
     // Pitch ripple over the orbit's wingbeat.
     let body = crate::mfi::pwm::PwmBody {
