@@ -1,0 +1,643 @@
+//! The command line through `assert_cmd` (generated argument vectors, hostile output
+//! paths, a closed standard output, a full disk), and the library it is built on:
+//! `theorems::select`/`id_matches`, the report, `Output`, the Evidence builders.
+
+use crate::*;
+use flapping_flight::evidence::{Evidence, Kind, round_sig};
+use flapping_flight::report::output::Output;
+use flapping_flight::report::{counts, json, table};
+use flapping_flight::theorems::{all, chapter4, chapter5, id_matches, select};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// Cases in this module (asserted).
+const CASES: u32 = 780;
+
+/// Wall-clock limit of one run of the binary (well above the cheapest runs' 0.3 s).
+const RUN_LIMIT: Duration = Duration::from_secs(20);
+
+fn bin() -> assert_cmd::Command {
+    assert_cmd::Command::new(env!("CARGO_BIN_EXE_flapping_flight"))
+}
+
+/// A scratch directory of this process.
+fn scratch() -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ff-fuzz-cli-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&d);
+    d
+}
+
+/// Output paths: `-`, a full device, a missing directory, a directory, a path through a
+/// regular file, weird but writable names, an existing file with previous contents.
+#[derive(Debug, Clone)]
+enum Target {
+    Stdout,
+    DevFull,
+    MissingDir,
+    ADirectory,
+    ThroughAFile,
+    Weird(String),
+    Existing(String),
+    Empty,
+}
+
+fn target() -> BoxedStrategy<Target> {
+    prop_oneof![
+        Just(Target::Stdout),
+        Just(Target::DevFull),
+        Just(Target::MissingDir),
+        Just(Target::ADirectory),
+        Just(Target::ThroughAFile),
+        Just(Target::Empty),
+        prop_oneof![
+            Just("with space.csv".to_string()),
+            Just("-leading-dash".to_string()),
+            Just("é∂ƒ😀".to_string()),
+            Just(".hidden".to_string()),
+            Just("new\nline".to_string()),
+            Just("x".repeat(200)),
+            "[a-zA-Z0-9 ._-]{1,30}",
+        ]
+        .prop_map(Target::Weird),
+        "[a-z]{1,8}".prop_map(Target::Existing),
+    ]
+    .boxed()
+}
+
+/// The path for a target, created as the target needs (`None`: `-`).
+fn path_of(t: &Target, case: &str) -> Option<PathBuf> {
+    let d = scratch().join(case);
+    let _ = std::fs::create_dir_all(&d);
+    Some(match t {
+        Target::Stdout => return None,
+        Target::DevFull => PathBuf::from("/dev/full"),
+        Target::MissingDir => d.join("no-such-dir/out.json"),
+        Target::ADirectory => d.clone(),
+        Target::ThroughAFile => {
+            let f = d.join("plain-file");
+            let _ = std::fs::write(&f, "x");
+            f.join("out.csv")
+        }
+        Target::Empty => PathBuf::from(""),
+        Target::Weird(name) => d.join(name),
+        Target::Existing(name) => {
+            let f = d.join(format!("{name}.out"));
+            let _ = std::fs::write(&f, "previous");
+            f
+        }
+    })
+}
+
+/// A unique name per case (cases run one at a time per module, on their own threads).
+fn case_name() -> String {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static N: AtomicU64 = AtomicU64::new(0);
+    format!("case-{}", N.fetch_add(1, Ordering::Relaxed))
+}
+
+/// What every run must satisfy: it ended by itself, with a status in {0, 1, 2, 3}, and
+/// without a panic or a backtrace.
+fn sane(
+    out: &std::process::Output,
+    started: std::time::Instant,
+    args: &[String],
+) -> Result<i32, Bad> {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    check(started.elapsed() < RUN_LIMIT, || {
+        format!("{args:?}: a hang (killed after {RUN_LIMIT:?})")
+    })?;
+    let code = out
+        .status
+        .code()
+        .ok_or_else(|| Bad::Post(format!("{args:?}: killed by a signal ({})", out.status)))?;
+    check(
+        !stderr.contains("panicked at") && !stderr.contains("stack backtrace"),
+        || {
+            format!(
+                "{args:?}: a panic: {}",
+                stderr.lines().take(4).collect::<Vec<_>>().join(" | ")
+            )
+        },
+    )?;
+    check([0, 1, 2, 3].contains(&code), || {
+        format!("{args:?}: exit status {code}")
+    })?;
+    Ok(code)
+}
+
+/// After a run that wrote (or failed to write) `path`: no temporary file left beside it;
+/// a failure left no partial file (the previous one, or none); a success is complete.
+fn file_post(path: &Path, code: i32, kind: &str, previous: bool) -> Result<(), Bad> {
+    if let Some(dir) = path.parent().filter(|d| d.is_dir()) {
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default();
+        let left: Vec<String> = std::fs::read_dir(dir)
+            .map(|r| {
+                r.filter_map(|e| e.ok())
+                    .map(|e| e.file_name().to_string_lossy().to_string())
+                    .collect()
+            })
+            .unwrap_or_default();
+        check(
+            !left.iter().any(|f| f.starts_with(&format!(".{name}.tmp-"))),
+            || format!("a temporary file left beside {path:?}"),
+        )?;
+    }
+    if !path.is_file() {
+        return Ok(());
+    }
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    if code == 2 {
+        check(!previous || text == "previous", || {
+            format!("a failed run changed {path:?}")
+        })?;
+        check(previous || text.is_empty() || text == "previous", || {
+            format!("a failed run left a partial {path:?}")
+        })?;
+        return Ok(());
+    }
+    match kind {
+        "json" => {
+            let v: serde_json::Value = serde_json::from_str(&text)
+                .map_err(|e| Bad::Post(format!("{path:?} is not JSON: {e}")))?;
+            check(v.is_array(), || format!("{path:?} is not a JSON list"))
+        }
+        _ => {
+            let lines: Vec<&str> = text.lines().collect();
+            check(
+                lines.len() > 1 && lines[0].starts_with("sample,component"),
+                || format!("{path:?} is not the CSV"),
+            )?;
+            let cols = lines[0].split(',').count();
+            check(lines.iter().all(|l| l.split(',').count() == cols), || {
+                format!("{path:?} has a cut row")
+            })
+        }
+    }
+}
+
+#[test]
+fn fuzz_cli() {
+    let mut m = Module::new("cli");
+
+    // --- the binary ------------------------------------------------------------------------
+    m.fuzz_with_limit(
+        "binary: verify --only, --json",
+        150,
+        RUN_LIMIT + Duration::from_secs(5),
+        (
+            prop_oneof![
+                3 => hostile_text(),
+                1 => Just("Example 4.1".to_string()),
+                1 => Just("ex-4.1/solution".to_string()),
+                1 => Just("thm-4.3.1".to_string()),
+                1 => Just("lemma-4.2.1/".to_string()),
+                1 => Just("EXAMPLE 4.1".to_string()),
+            ],
+            prop::option::of(target()),
+            any::<bool>(),
+        ),
+        |(only, json_to, quiet)| {
+            // A pattern that selects more than the cheap group would run for seconds: keep
+            // the run cheap by refusing patterns that match a group other than Example 4.1.
+            let sel = select(&only);
+            if let Ok(s) = &sel
+                && s.checks.iter().any(|(g, _)| g.name != "Example 4.1")
+            {
+                return Ok(Out::Survived);
+            }
+            let case = case_name();
+            let path = json_to.as_ref().map(|t| path_of(t, &case));
+            let mut args: Vec<String> = vec!["verify".into(), "--only".into(), only.clone()];
+            if quiet {
+                args.push("--quiet".into());
+            }
+            if let Some(p) = &path {
+                args.push("--json".into());
+                args.push(
+                    p.as_ref()
+                        .map_or("-".into(), |p| p.to_string_lossy().to_string()),
+                );
+            }
+            if args.iter().any(|a| a.contains('\0')) {
+                // Not a possible argument vector (no process can receive a NUL).
+                return Ok(Out::Survived);
+            }
+            let started = std::time::Instant::now();
+            let mut cmd = bin();
+            cmd.arg("verify")
+                .arg("--only")
+                .arg(&only)
+                .timeout(RUN_LIMIT);
+            if quiet {
+                cmd.arg("--quiet");
+            }
+            if let Some(p) = &path {
+                cmd.arg("--json");
+                match p {
+                    Some(p) => cmd.arg(p),
+                    None => cmd.arg("-"),
+                };
+            }
+            let out = cmd.output().map_err(|e| Bad::Post(format!("spawn: {e}")))?;
+            let code = sane(&out, started, &args)?;
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            match &sel {
+                // Nothing matches: an error (status 2) listing the groups, unless clap or
+                // the output path refused the command line first.
+                Err(_) => check(
+                    code == 2
+                        && (stderr.contains("groups:")
+                            || only.starts_with('-')
+                            || stderr.contains("a value is required")
+                            || (json_to.is_some() && stderr.contains("error: file"))),
+                    || format!("{args:?}: nothing matches, but status {code}: {stderr}"),
+                )?,
+                Ok(_) => {
+                    let bad_path = matches!(
+                        json_to,
+                        Some(
+                            Target::MissingDir
+                                | Target::ADirectory
+                                | Target::ThroughAFile
+                                | Target::Empty
+                                | Target::DevFull
+                        )
+                    );
+                    check(bad_path == (code == 2), || {
+                        format!("{args:?}: status {code}: {stderr}")
+                    })?;
+                }
+            }
+            if let (Some(Some(p)), Some(t)) = (&path, &json_to)
+                && !matches!(t, Target::DevFull)
+            {
+                file_post(p, code, "json", matches!(t, Target::Existing(_)))?;
+            }
+            if matches!(path, Some(None)) && code != 2 {
+                let v: Result<serde_json::Value, _> = serde_json::from_slice(&out.stdout);
+                check(v.is_ok_and(|v| v.is_array()), || {
+                    format!("{args:?}: standard output is not the JSON list")
+                })?;
+            }
+            Ok(if code == 2 {
+                Out::Rejected
+            } else {
+                Out::Accepted
+            })
+        },
+    );
+    m.fuzz_with_limit(
+        "binary: figure, list, help, garbage",
+        150,
+        RUN_LIMIT + Duration::from_secs(5),
+        (
+            prop_oneof![
+                Just("figure".to_string()),
+                Just("list".to_string()),
+                Just("help".to_string()),
+                Just("--help".to_string()),
+                Just("--version".to_string()),
+                Just("-h".to_string()),
+                hostile_text(),
+            ],
+            prop_oneof![
+                Just("5.3".to_string()),
+                Just("5.9".to_string()),
+                Just("5.30".to_string()),
+                Just("-5.3".to_string()),
+                Just("NaN".to_string()),
+                Just("1e300".to_string()),
+                Just("".to_string()),
+                hostile_text(),
+            ],
+            target(),
+            prop::collection::vec(hostile_text(), 0..3),
+        ),
+        |(sub, number, out_to, extra)| {
+            let case = case_name();
+            let path = path_of(&out_to, &case);
+            let mut args = vec![sub.clone()];
+            if sub == "figure" {
+                args.push(number.clone());
+                args.push("--out".into());
+                args.push(
+                    path.as_ref()
+                        .map_or("-".into(), |p| p.to_string_lossy().to_string()),
+                );
+            }
+            args.extend(extra.iter().cloned());
+            // `verify` without --only runs every check (11 s): never generated. No process
+            // can receive a NUL in an argument.
+            if args.iter().any(|a| a == "verify" || a.contains('\0')) {
+                return Ok(Out::Survived);
+            }
+            let started = std::time::Instant::now();
+            let mut cmd = bin();
+            cmd.timeout(RUN_LIMIT);
+            cmd.arg(&sub);
+            if sub == "figure" {
+                cmd.arg(&number).arg("--out");
+                match &path {
+                    Some(p) => cmd.arg(p),
+                    None => cmd.arg("-"),
+                };
+            }
+            cmd.args(&extra);
+            let out = cmd.output().map_err(|e| Bad::Post(format!("spawn: {e}")))?;
+            let code = sane(&out, started, &args)?;
+            if sub == "figure"
+                && extra.is_empty()
+                && let Some(p) = &path
+            {
+                {
+                    if !matches!(out_to, Target::DevFull) {
+                        file_post(p, code, "csv", matches!(out_to, Target::Existing(_)))?;
+                    }
+                    if matches!(out_to, Target::DevFull) && (number == "5.3" || number == "5.9") {
+                        check(code == 2, || {
+                            format!("{args:?}: a full disk gave status {code}")
+                        })?;
+                    }
+                }
+            }
+            if sub == "list" && extra.is_empty() {
+                check(
+                    code == 0 && String::from_utf8_lossy(&out.stdout).contains("Example 4.1"),
+                    || "list".into(),
+                )?;
+            }
+            Ok(if code == 0 {
+                Out::Accepted
+            } else {
+                Out::Rejected
+            })
+        },
+    );
+    m.fuzz_with_limit(
+        "binary: closed standard output, full disk",
+        30,
+        RUN_LIMIT + Duration::from_secs(5),
+        (0u8..4, any::<bool>()),
+        |(which, full)| {
+            use std::process::{Command, Stdio};
+            let args: Vec<&str> = match which {
+                0 => vec!["list"],
+                1 => vec!["figure", "5.3", "--out", "-"],
+                2 => vec!["verify", "--quiet", "--only", "ex-4.1/solution"],
+                _ => vec!["verify", "--only", "ex-4.1/solution", "--json", "-"],
+            };
+            let mut cmd = Command::new(env!("CARGO_BIN_EXE_flapping_flight"));
+            cmd.args(&args).stderr(Stdio::piped());
+            if full {
+                let f = std::fs::OpenOptions::new()
+                    .write(true)
+                    .open("/dev/full")
+                    .map_err(|e| Bad::Post(format!("/dev/full: {e}")))?;
+                cmd.stdout(Stdio::from(f));
+            } else {
+                cmd.stdout(Stdio::piped());
+            }
+            let started = std::time::Instant::now();
+            let mut child = cmd.spawn().map_err(|e| Bad::Post(format!("spawn: {e}")))?;
+            // A closed pipe: the reader goes away before the program writes.
+            drop(child.stdout.take());
+            let out = assert_cmd::Command::from_std(Command::new("true")).output();
+            let _ = out;
+            let status = child.wait().map_err(|e| Bad::Post(format!("wait: {e}")))?;
+            let mut err = String::new();
+            if let Some(mut e) = child.stderr.take() {
+                use std::io::Read;
+                let _ = e.read_to_string(&mut err);
+            }
+            let o = std::process::Output {
+                status,
+                stdout: Vec::new(),
+                stderr: err.into_bytes(),
+            };
+            let a: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+            let code = sane(&o, started, &a)?;
+            if full {
+                check(code == 2, || format!("{a:?} to a full disk: status {code}"))?;
+            } else {
+                check(code == 0, || {
+                    format!("{a:?} to a closed pipe: status {code}")
+                })?;
+            }
+            Ok(Out::Accepted)
+        },
+    );
+
+    // --- the library behind it ----------------------------------------------------------------
+    m.fuzz(
+        "theorems::{select, id_matches, all}",
+        150,
+        (hostile_text(), hostile_text()),
+        |(pattern, id)| {
+            let groups = all();
+            check(groups.len() == chapter4().len() + chapter5().len(), || {
+                "all() is not chapters 4 and 5".into()
+            })?;
+            let _ = id_matches(&id, &pattern);
+            for g in &groups {
+                for known in g.ids() {
+                    check(id_matches(known, known), || {
+                        format!("{known} does not match itself")
+                    })?;
+                }
+            }
+            match select(&pattern) {
+                Ok(s) => {
+                    check(!s.checks.is_empty(), || "an empty selection".into())?;
+                    if let Some(p) = &s.id_filter {
+                        check(
+                            s.checks
+                                .iter()
+                                .all(|(_, c)| c.ids.iter().any(|i| id_matches(i, p))),
+                            || "a check outside the filter".into(),
+                        )?;
+                    } else {
+                        check(
+                            s.checks
+                                .iter()
+                                .all(|(g, _)| g.name.contains(pattern.as_str())),
+                            || "a group outside the pattern".into(),
+                        )?;
+                    }
+                    Ok(Out::Accepted)
+                }
+                Err(msg) => {
+                    readable(&msg)?;
+                    check(
+                        msg.contains("groups:") && msg.contains("id prefixes:"),
+                        || format!("the error does not list what exists: {msg}"),
+                    )?;
+                    Ok(Out::Rejected)
+                }
+            }
+        },
+    );
+    m.fuzz(
+        "Evidence builders, report::{table, counts, json}, round_sig",
+        150,
+        (
+            prop::collection::vec(
+                (hostile(), hostile(), hostile(), 0u8..9, any::<bool>()),
+                0..6,
+            ),
+            hostile_text(),
+            prop_oneof![0usize..20, hostile_usize()],
+        ),
+        |(reqs, text, digits)| {
+            let mut e = Evidence::new(text.clone(), text.clone());
+            for (v, l, err, kind, named) in &reqs {
+                e = e
+                    .figure(text.clone(), *v)
+                    .detail("d", *l)
+                    .diagnostic("g", *err)
+                    .figure_with_floor("f", *v, l.abs());
+                e = match kind {
+                    0 => e.at_most("b", "s", *v, *l),
+                    1 => e.below("b", "s", *v, *l),
+                    2 => e.at_least("b", "s", *v, *l),
+                    3 => e.above("b", "s", *v, *l),
+                    4 => e.within("b", "s", *v, *l, *err),
+                    5 => e.require("b", "s", v > l),
+                    6 => e.at_most("b", "s", *v, *l).not_established("why"),
+                    7 => e.at_most("b", "s", *v, *l).kind(Kind::Proved),
+                    _ => e.above("b", "s", *v, *l).demonstration().regression(),
+                };
+                e = e.error(*err, "how");
+                if *named {
+                    e = e
+                        .erratum("E1")
+                        .reading("r")
+                        .reading(text.clone())
+                        .with(|x| x);
+                }
+            }
+            let _ = (
+                e.verdict(),
+                e.kind_of_record(),
+                e.passed(),
+                e.get("d"),
+                e.bound_text(),
+            );
+            for r in &e.requirements {
+                let _ = (
+                    r.margin(),
+                    r.outcome(),
+                    r.comparison
+                        .map(|c| (c.holds(), c.margin(), c.relation.symbol())),
+                );
+            }
+            let _ = (e.verdict().label(), e.kind_of_record().label());
+            let recs = vec![e.clone(), e];
+            let t = table(&recs);
+            let c = counts(&recs);
+            check(t.ends_with(&c) && c.contains("passed"), || {
+                "the table does not end with the counts".into()
+            })?;
+            let j = json(&recs);
+            let v: serde_json::Value = serde_json::from_str(&j)
+                .map_err(|x| Bad::Post(format!("report::json is not JSON: {x}")))?;
+            check(v.as_array().is_some_and(|a| a.len() == 2), || {
+                "report::json is not a list of the records".into()
+            })?;
+            let _ = serde_json::to_string(&recs[0].rounded(3))
+                .map_err(|x| Bad::Post(format!("rounded: {x}")))?;
+            // Finding 32: a huge digit count formats a string of that many digits.
+            if digits > 1000 && skip_known() {
+                return Ok(Out::Known(32));
+            }
+            for (v, l, ..) in &reqs {
+                let s = round_sig(*v, digits, l.abs());
+                check(!s.is_empty(), || "round_sig gave nothing".into())?;
+            }
+            Ok(Out::Accepted)
+        },
+    );
+    m.fuzz(
+        "report::output::Output::{prepare, write}",
+        150,
+        (
+            target(),
+            prop_oneof![
+                Just(Vec::new()),
+                Just(b"data".to_vec()),
+                prop::collection::vec(any::<u8>(), 0..2000)
+            ],
+        ),
+        |(t, contents)| {
+            let case = case_name();
+            let Some(path) = path_of(&t, &case) else {
+                check(
+                    Output::prepare(Path::new("-")).ok() == Some(Output::Stdout),
+                    || "`-` is not standard output".into(),
+                )?;
+                return Ok(Out::Accepted);
+            };
+            let previous = matches!(t, Target::Existing(_));
+            match Output::prepare(&path) {
+                Ok(out) => {
+                    let r = out.write(&contents);
+                    if matches!(t, Target::DevFull) {
+                        check(r.is_err() || contents.is_empty(), || {
+                            "writing to /dev/full succeeded".into()
+                        })?;
+                        return Ok(Out::Accepted);
+                    }
+                    match r {
+                        Ok(()) => {
+                            let got = std::fs::read(&path)
+                                .map_err(|e| Bad::Post(format!("read back: {e}")))?;
+                            check(got == contents, || {
+                                format!(
+                                    "{path:?} holds {} bytes, not the {} written",
+                                    got.len(),
+                                    contents.len()
+                                )
+                            })?;
+                            file_post(&path, 0, "bytes", previous).or_else(|e| match e {
+                                Bad::Post(m) if m.contains("is not the CSV") => Ok(()),
+                                e => Err(e),
+                            })?;
+                            Ok(Out::Accepted)
+                        }
+                        Err(e) => {
+                            file_post(&path, 2, "bytes", previous)?;
+                            rejected(&e)
+                        }
+                    }
+                }
+                Err(e) => {
+                    check(
+                        !path.exists()
+                            || path.is_dir()
+                            || (previous
+                                && std::fs::read_to_string(&path).ok().as_deref()
+                                    == Some("previous"))
+                            || matches!(t, Target::ThroughAFile),
+                        || format!("prepare failed but touched {path:?}"),
+                    )?;
+                    rejected(&e)
+                }
+            }
+        },
+    );
+
+    let _ = std::fs::remove_dir_all(scratch());
+    m.finish(CASES);
+}
+
+#[test]
+#[ignore = "finding 32 in /tmp/fuzz_findings.md"]
+fn finding_32_round_sig_huge_digits() {
+    reproduce((), |()| {
+        let s = round_sig(1.0, usize::MAX, 0.0);
+        check(s.len() < 100, || format!("{} characters", s.len()))?;
+        Ok(Out::Accepted)
+    });
+}
