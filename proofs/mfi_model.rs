@@ -35,6 +35,7 @@ fn the_fit_rejects_a_rank_deficient_design() {
     // Every sample with γ_r = γ_l: the design cannot separate the two columns.
     let m = Morphology::blowfly().unwrap();
     let vs: Vec<_> = map::unit_box_samples(40, 1)
+        .unwrap()
         .into_iter()
         .map(|mut v| {
             v[1] = v[0];

@@ -71,7 +71,7 @@ pub enum NumericsError {
     )]
     ZeroToPrecision { context: &'static str, ratio: f64 },
     /// The work a call needs exceeds one of its limits; checked before the work starts.
-    #[error("the call needs {} against the limit {limit} = {}: raise that limit (or shorten the horizon, lengthen the period)", num(*needed), num(*allowed))]
+    #[error("the call needs {} against the limit {limit} = {}: raise that limit, or ask for less work (a shorter horizon, a longer period, fewer points)", num(*needed), num(*allowed))]
     WorkLimit {
         limit: &'static str,
         needed: f64,

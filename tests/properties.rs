@@ -142,7 +142,7 @@ proptest! {
 #[test]
 fn gauss_legendre_integrates_polynomials_exactly() {
     for m in 1..20 {
-        let gl = GaussLegendre::new(m);
+        let gl = GaussLegendre::new(m).unwrap();
         for deg in 0..(2 * m) {
             let q: f64 = gl
                 .nodes

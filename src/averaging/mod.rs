@@ -77,7 +77,7 @@ impl<const N: usize> Trajectory<N> {
         n: usize,
         o: &IntegratorOptions,
     ) -> Result<Self, NumericsError> {
-        let times = grid(t0, t1, n);
+        let times = grid(t0, t1, n)?;
         let states = sample(f, &Schedule::none(), t0, x0, &times, o)?;
         let rates = times
             .iter()

@@ -145,6 +145,13 @@ where
         .into());
     }
     s.shooting.validate()?;
+    // Every sweep value's sample grid against its limit before any integration: the
+    // largest grid is usually the last (the smallest period).
+    for &p in s.sweep.values() {
+        let period = exact(p)?.period();
+        let by_period = (s.long_horizon / period * s.samples_per_period as f64).ceil();
+        crate::numerics::integrate::check_grid_len(by_period.max(2000.0) + 1.0)?;
+    }
     let o: IntegratorOptions = s.shooting.integrator;
     let mut points = Vec::new();
     for &p in s.sweep.values() {
@@ -152,7 +159,7 @@ where
         let g = averaged(p)?;
         let schedule = Schedule::of(&f)?;
         let period = f.period();
-        let times = sample_times(s.long_horizon, period, s.samples_per_period, 2000);
+        let times = sample_times(s.long_horizon, period, s.samples_per_period, 2000)?;
         let xs = sample(&f, &schedule, 0.0, &s.x0, &times, &o)?;
         let avg = Trajectory::smooth(&g, 0.0, &s.x0, s.long_horizon, 4000, &o)?;
         let ys: Vec<SVector<f64, N>> = times.iter().map(|&t| avg.at(t)).collect();

@@ -12,12 +12,24 @@ use rand_chacha::ChaCha8Rng;
 /// Seed of the random kinematic parameters (fixed: the same fit on every run).
 pub const SEED: u64 = 5_17;
 
-/// `n` points uniform in the unit box `‖v‖∞ ≤ 1`, from a ChaCha8 stream seeded with `seed`.
-pub fn unit_box_samples(n: usize, seed: u64) -> Vec<SVector<f64, 6>> {
+/// Most samples of [`unit_box_samples`] and [`fit_map`] (2^20: 48 MB of parameters, and
+/// a fit evaluates one mean wrench per sample, about 7 µs each).
+pub const MAX_MAP_SAMPLES: usize = 1 << 20;
+
+/// `n` points uniform in the unit box `‖v‖∞ ≤ 1`, from a ChaCha8 stream seeded with `seed`;
+/// `n` at most [`MAX_MAP_SAMPLES`], checked before anything is allocated.
+pub fn unit_box_samples(n: usize, seed: u64) -> Result<Vec<SVector<f64, 6>>, NumericsError> {
+    if n > MAX_MAP_SAMPLES {
+        return Err(NumericsError::WorkLimit {
+            limit: "map::MAX_MAP_SAMPLES (a constant)",
+            needed: n as f64,
+            allowed: MAX_MAP_SAMPLES as f64,
+        });
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    (0..n)
+    Ok((0..n)
         .map(|_| SVector::<f64, 6>::from_fn(|_, _| rng.random_range(-1.0..=1.0)))
-        .collect()
+        .collect())
 }
 
 /// A fitted map with its quality, like Figure 5.3.
@@ -33,7 +45,7 @@ pub struct MapFit {
 
 /// Fits (5.16) from `n` random samples (seed `seed`). A rank-deficient design is an error.
 pub fn fit_map(m: &Morphology, n: usize, seed: u64) -> Result<MapFit, Error> {
-    let vs = unit_box_samples(n, seed);
+    let vs = unit_box_samples(n, seed)?;
     fit_map_on(m, &vs)
 }
 

@@ -15,7 +15,7 @@
 //! `τ̄_x = Σ σ K r cos c sinc a/S`, `τ̄_y = −Σ K r sin c sinc a/S`, `τ̄_z = −Σ σ K r D/S`.
 
 use super::morphology::Morphology;
-use crate::error::ModelError;
+use crate::error::{ModelError, NumericsError};
 use crate::numerics::quadrature::GaussLegendre;
 use nalgebra::SVector;
 
@@ -116,16 +116,18 @@ impl Sawtooth {
         )
     }
 
-    /// The mean by Gauss–Legendre on the four smooth pieces (both wings' switches).
+    /// The mean by Gauss–Legendre with `nodes` nodes (at most
+    /// [`MAX_GAUSS_NODES`](crate::numerics::quadrature::MAX_GAUSS_NODES)) on each of the
+    /// four smooth pieces (both wings' switches).
     pub fn mean_by_quadrature(
         &self,
         left: &SawParams,
         right: &SawParams,
         nodes: usize,
-    ) -> SVector<f64, 6> {
+    ) -> Result<SVector<f64, 6>, NumericsError> {
         let mut cuts = [0.0, left.rho, right.rho, 1.0];
         cuts.sort_by(f64::total_cmp);
-        let gl = GaussLegendre::cached(nodes);
+        let gl = GaussLegendre::cached(nodes)?;
         let mut acc = SVector::<f64, 6>::zeros();
         for w in cuts.windows(2) {
             let (a, b) = (w[0], w[1]);
@@ -136,7 +138,7 @@ impl Sawtooth {
                 acc += self.wrench(left, right, (a + (b - a) * x) * self.period) * ((b - a) * wt);
             }
         }
-        acc
+        Ok(acc)
     }
 
     /// The derived closed form of the mean (module docs).

@@ -333,7 +333,7 @@ pub fn mean_wrench_with(
         let (a, b) = (w[0], w[1]);
         let n = ((nodes as f64 * (b - a)).ceil() as usize).max(MIN_NODES);
         total += n;
-        let gl = GaussLegendre::cached(n);
+        let gl = GaussLegendre::cached(n)?;
         for (x, wt) in gl.nodes.iter().zip(&gl.weights) {
             let s = start + a + (b - a) * x;
             acc += stroke_plane_wrench_at_rest(m, &pr, &pl, s * period) * ((b - a) * wt);

@@ -8,7 +8,7 @@
 //!   reading that gives the printed closed loop `2(1 − x)² cos²(2πt/T) − 1`.
 
 use super::{ControlSystem, Feedback, Parametrization, PeriodicField, VectorField};
-use crate::error::{ModelError, positive};
+use crate::error::{IntegrationFailure, ModelError, NumericsError, positive};
 use crate::numerics::roots::real_cubic_roots;
 use nalgebra::{SMatrix, Vector1, Vector2, Vector3};
 use std::f64::consts::PI;
@@ -338,6 +338,10 @@ pub fn ex_4_3_3(period: f64) -> Result<Ex433, ModelError> {
     Ok(Ex433::new(CubicPair, pwm, PwmInverseFeedback { pwm }))
 }
 
+/// Most PWM periods [`Ex433Tracking::simulate_sampled`] steps through (one cubic solve
+/// each, about 0.1 µs: 2^22 periods is under a second).
+pub const MAX_SAMPLED_PERIODS: usize = 1 << 22;
+
 /// Figure-eight tracking, (4.26) with (4.27): `V = −(x − sin 2πt, y − sin 4πt)`.
 /// Not periodic in `T` (the reference has period 1 s); integrate with `Schedule::of_pwm`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -365,9 +369,42 @@ impl Ex433Tracking {
     /// Why not continuous-time: φ⁻¹ has no continuous selection where the cubic has
     /// three real roots, so the continuous loop can slide along the switching curve
     /// (Filippov chattering) while following the figure eight, and the integrator stalls.
-    /// `times` must be non-decreasing and ≥ 0.
-    pub fn simulate_sampled(&self, x0: &Vector2<f64>, times: &[f64]) -> Vec<Vector2<f64>> {
+    ///
+    /// `x0` finite; `times` (s) finite, ≥ 0 and non-decreasing, the last at most
+    /// [`MAX_SAMPLED_PERIODS`] periods: checked before the loop (a NaN time never ended
+    /// it). A state that overflows is an `Integration { kind: NonFinite }` error.
+    pub fn simulate_sampled(
+        &self,
+        x0: &Vector2<f64>,
+        times: &[f64],
+    ) -> Result<Vec<Vector2<f64>>, NumericsError> {
         let t_per = self.pwm.period;
+        if let Some(&bad) = x0.iter().find(|x| !x.is_finite()) {
+            return Err(NumericsError::InvalidArgument {
+                name: "x0",
+                value: bad,
+                reason: "must be finite",
+            });
+        }
+        let mut prev = 0.0;
+        for &t in times {
+            if !(t.is_finite() && t >= prev) {
+                return Err(NumericsError::InvalidArgument {
+                    name: "times",
+                    value: t,
+                    reason: "must be finite, ≥ 0 and non-decreasing",
+                });
+            }
+            prev = t;
+        }
+        let periods = prev / t_per;
+        if periods > MAX_SAMPLED_PERIODS as f64 {
+            return Err(NumericsError::WorkLimit {
+                limit: "catalogue::MAX_SAMPLED_PERIODS (a constant)",
+                needed: periods,
+                allowed: MAX_SAMPLED_PERIODS as f64,
+            });
+        }
         let mut out = Vec::with_capacity(times.len());
         let mut x = *x0;
         let mut k = 0u64;
@@ -384,13 +421,20 @@ impl Ex433Tracking {
                 x + Vector2::new(u1 * d1 + u2 * d2, u1.powi(3) * d1 + u2.powi(3) * d2)
             };
             while idx < times.len() && times[idx] <= t_end {
-                out.push(at(times[idx], &x));
+                let xi = at(times[idx], &x);
+                if !(xi[0].is_finite() && xi[1].is_finite()) {
+                    return Err(NumericsError::Integration {
+                        t: times[idx],
+                        kind: IntegrationFailure::NonFinite,
+                    });
+                }
+                out.push(xi);
                 idx += 1;
             }
             x = at(t_end, &x);
             k += 1;
         }
-        out
+        Ok(out)
     }
 }
 

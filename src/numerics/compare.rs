@@ -2,19 +2,41 @@
 //! over a continuous trajectory as an interval `[lower, upper]`: a sampled maximum
 //! alone runs low, the direction that helps every `≤` bound pass.
 
-/// A grid on `[0, t_end]` with `per_period` points per `period` (at least `min_points`).
+use super::integrate::check_grid_len;
+use crate::error::{NumericsError, positive_arg};
+
+/// A grid on `[0, t_end]` with `per_period` points per `period` (at least `min_points`),
+/// ending at `t_end` exactly. `t_end` finite (a negative one runs backwards), `period`
+/// finite and > 0 (in the same time unit); at most
+/// [`MAX_GRID_POINTS`](super::integrate::MAX_GRID_POINTS) points, checked before anything
+/// is allocated (`t_end = 12`, `period = 1e-9` would be 3.8e11 points).
 ///
 /// With 32 points per period the sampled sup of a sinusoid underestimates the
 /// true sup by at most `1 − cos(π/32) ≈ 0.5 %`, the same fraction at every `T`,
 /// so fitted orders are unaffected.
-pub fn sample_times(t_end: f64, period: f64, per_period: usize, min_points: usize) -> Vec<f64> {
-    let by_period = if period.is_finite() && period > 0.0 {
-        (t_end / period * per_period as f64).ceil() as usize
-    } else {
-        0
-    };
-    let n = by_period.max(min_points).max(1);
-    (0..=n).map(|k| t_end * k as f64 / n as f64).collect()
+pub fn sample_times(
+    t_end: f64,
+    period: f64,
+    per_period: usize,
+    min_points: usize,
+) -> Result<Vec<f64>, NumericsError> {
+    if !t_end.is_finite() {
+        return Err(NumericsError::InvalidArgument {
+            name: "t_end",
+            value: t_end,
+            reason: "must be finite",
+        });
+    }
+    positive_arg("period", period)?;
+    // In f64 first: the count may not fit a usize.
+    let by_period = (t_end.abs() / period * per_period as f64).ceil();
+    let n = by_period.max(min_points as f64).max(1.0);
+    check_grid_len(n + 1.0)?;
+    let n = n as usize;
+    let mut ts: Vec<f64> = (0..=n).map(|k| t_end * k as f64 / n as f64).collect();
+    // `t_end·n/n` may miss `t_end` by an ulp: the documented end is `t_end` itself.
+    ts[n] = t_end;
+    Ok(ts)
 }
 
 /// Largest distance `d(a_i, b_i)` and the time at which it occurs.

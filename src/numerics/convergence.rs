@@ -8,6 +8,21 @@
 use crate::error::NumericsError;
 use serde::Serialize;
 
+/// Most values of a [`Sweep`] (a convergence study uses a handful; the values are stored).
+pub const MAX_SWEEP_VALUES: usize = 1 << 16;
+
+/// A sweep's length against [`MAX_SWEEP_VALUES`], before anything is allocated.
+fn check_sweep_len(n: f64) -> Result<(), NumericsError> {
+    if n > MAX_SWEEP_VALUES as f64 {
+        return Err(NumericsError::WorkLimit {
+            limit: "convergence::MAX_SWEEP_VALUES (a constant: ask for fewer values)",
+            needed: n,
+            allowed: MAX_SWEEP_VALUES as f64,
+        });
+    }
+    Ok(())
+}
+
 /// A validated sweep of a small positive parameter (a period `T`, a ratio `ε`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Sweep {
@@ -15,8 +30,9 @@ pub struct Sweep {
 }
 
 impl Sweep {
-    /// At least 3 values, all finite and > 0, strictly decreasing or increasing.
+    /// At least 3 and at most [`MAX_SWEEP_VALUES`] values, all finite and > 0, strictly decreasing or increasing.
     pub fn new(values: Vec<f64>) -> Result<Self, NumericsError> {
+        check_sweep_len(values.len() as f64)?;
         if values.len() < 3 {
             return Err(NumericsError::TooFewPoints {
                 what: "sweep",
@@ -45,7 +61,7 @@ impl Sweep {
         Ok(Self { values })
     }
 
-    /// `start, start·ratio, …` (n values).
+    /// `start, start·ratio, …` (n values, 3 ≤ n ≤ [`MAX_SWEEP_VALUES`]).
     pub fn geometric(start: f64, ratio: f64, n: usize) -> Result<Self, NumericsError> {
         if !(ratio.is_finite() && ratio > 0.0 && ratio != 1.0) {
             return Err(NumericsError::InvalidArgument {
@@ -54,11 +70,15 @@ impl Sweep {
                 reason: "must be finite, > 0 and ≠ 1",
             });
         }
+        // The count is checked before the values are allocated (2^32 of them aborted).
+        check_sweep_len(n as f64)?;
         Self::new((0..n).map(|k| start * ratio.powi(k as i32)).collect())
     }
 
-    /// `2^-k` for k in `k_min..=k_max`, largest first.
+    /// `2^-k` for k in `k_min..=k_max`, largest first (at most [`MAX_SWEEP_VALUES`]
+    /// values; `2^-k` must be a positive finite f64, so −1023 ≤ k ≤ 1074).
     pub fn dyadic(k_min: i32, k_max: i32) -> Result<Self, NumericsError> {
+        check_sweep_len(k_max as f64 - k_min as f64 + 1.0)?;
         Self::new((k_min..=k_max).map(|k| 2f64.powi(-k)).collect())
     }
 

@@ -458,12 +458,44 @@ pub fn sample<const N: usize, F: VectorField<N>>(
     Ok(out)
 }
 
-/// `n + 1` equally spaced times from `t0` to `t1` inclusive.
-pub fn grid(t0: f64, t1: f64, n: usize) -> Vec<f64> {
+/// Most points of a [`grid`] or [`super::compare::sample_times`] grid (2^22: 32 MB of
+/// times, and a sampled trajectory stores an `N`-vector per time).
+pub const MAX_GRID_POINTS: usize = 1 << 22;
+
+/// `n + 1` equally spaced times from `t0` to `t1` inclusive (`n = 0` counts as 1): the
+/// last is `t1` exactly. `t0`, `t1` and `t1 − t0` finite; `n + 1` at most
+/// [`MAX_GRID_POINTS`], checked before anything is allocated.
+pub fn grid(t0: f64, t1: f64, n: usize) -> Result<Vec<f64>, NumericsError> {
     let n = n.max(1);
-    (0..=n)
+    check_grid_len(n as f64 + 1.0)?;
+    for (name, value) in [("t0", t0), ("t1", t1), ("t1 - t0", t1 - t0)] {
+        if !value.is_finite() {
+            return Err(NumericsError::InvalidArgument {
+                name,
+                value,
+                reason: "must be finite",
+            });
+        }
+    }
+    let mut g: Vec<f64> = (0..=n)
         .map(|k| t0 + (t1 - t0) * k as f64 / n as f64)
-        .collect()
+        .collect();
+    // `t0 + (t1 − t0)·n/n` may miss `t1` by a few ulps (or by all of it when the
+    // magnitudes differ widely): the documented end is `t1` itself.
+    g[n] = t1;
+    Ok(g)
+}
+
+/// A grid's point count against [`MAX_GRID_POINTS`].
+pub(crate) fn check_grid_len(points: f64) -> Result<(), NumericsError> {
+    if points.is_nan() || points > MAX_GRID_POINTS as f64 {
+        return Err(NumericsError::WorkLimit {
+            limit: "integrate::MAX_GRID_POINTS (a constant)",
+            needed: points,
+            allowed: MAX_GRID_POINTS as f64,
+        });
+    }
+    Ok(())
 }
 
 /// State and variational equations `Φ' = ∂f/∂x Φ`, packed as `[x; vec(Φ)]`.

@@ -314,7 +314,7 @@ pub fn find_periodic_orbit<const N: usize, F: PeriodicField<N>>(
             });
         }
     }
-    let mut times = grid(t0, t1, opts.samples_per_period.max(8));
+    let mut times = grid(t0, t1, opts.samples_per_period.max(8))?;
     for &s in schedule.phases() {
         times.push(t0 + s * period);
     }

@@ -18,10 +18,12 @@ pub struct GaussLegendre {
 }
 
 impl GaussLegendre {
-    /// `m`-point rule (m ≥ 1), nodes by Newton's method on `P_m` from the
-    /// Chebyshev-like guess `cos(π(i − 1/4)/(m + 1/2))`; accurate to round-off for m ≤ 500.
-    pub fn new(m: usize) -> Self {
+    /// `m`-point rule (`m = 0` counts as 1; at most [`MAX_GAUSS_NODES`], checked before
+    /// the `O(m²)` work), nodes by Newton's method on `P_m` from the Chebyshev-like guess
+    /// `cos(π(i − 1/4)/(m + 1/2))`; accurate to round-off for m ≤ 500.
+    pub fn new(m: usize) -> Result<Self, NumericsError> {
         let m = m.max(1);
+        check_gauss_nodes(m)?;
         let mut nodes = vec![0.0; m];
         let mut weights = vec![0.0; m];
         for i in 0..m.div_ceil(2) {
@@ -57,23 +59,41 @@ impl GaussLegendre {
             nodes[0] = 0.5;
             weights[0] = 1.0;
         }
-        Self { nodes, weights }
+        Ok(Self { nodes, weights })
     }
+}
+
+/// A Gauss–Legendre node count against [`MAX_GAUSS_NODES`].
+pub(crate) fn check_gauss_nodes(m: usize) -> Result<(), NumericsError> {
+    if m > MAX_GAUSS_NODES {
+        return Err(NumericsError::WorkLimit {
+            limit: "quadrature::MAX_GAUSS_NODES (a constant: nodes per smooth piece)",
+            needed: m as f64,
+            allowed: MAX_GAUSS_NODES as f64,
+        });
+    }
+    Ok(())
 }
 
 impl GaussLegendre {
     /// The `m`-point rule from a table built once per process (m ≤ 128), so hot
-    /// loops do not pay for Newton's iterations; a larger `m` is built for the call and
-    /// dropped after it (it used to be leaked on every call).
-    pub fn cached(m: usize) -> std::borrow::Cow<'static, GaussLegendre> {
+    /// loops do not pay for Newton's iterations; a larger `m` (at most
+    /// [`MAX_GAUSS_NODES`]) is built for the call and dropped after it (it used to be
+    /// leaked on every call).
+    pub fn cached(m: usize) -> Result<std::borrow::Cow<'static, GaussLegendre>, NumericsError> {
         use std::sync::OnceLock;
         static TABLE: OnceLock<Vec<GaussLegendre>> = OnceLock::new();
-        let table = TABLE.get_or_init(|| (0..=128).map(|k| GaussLegendre::new(k.max(1))).collect());
         let m = m.max(1);
         if m <= 128 {
-            std::borrow::Cow::Borrowed(&table[m])
+            // 1 ≤ k ≤ 128 is within the limit: the table cannot fail to build.
+            let table = TABLE.get_or_init(|| {
+                (0..=128)
+                    .map(|k| GaussLegendre::new(k).expect("k ≤ 128 ≤ MAX_GAUSS_NODES"))
+                    .collect()
+            });
+            Ok(std::borrow::Cow::Borrowed(&table[m]))
         } else {
-            std::borrow::Cow::Owned(GaussLegendre::new(m))
+            Ok(std::borrow::Cow::Owned(GaussLegendre::new(m)?))
         }
     }
 }
@@ -121,7 +141,7 @@ impl PeriodicRule {
                 reason: "at most MAX_GAUSS_NODES (4096) Gauss–Legendre nodes per piece",
             });
         }
-        let gl = GaussLegendre::new((n / pieces).max(4));
+        let gl = GaussLegendre::new((n / pieces).max(4))?;
         let mut phases = Vec::with_capacity(pieces * gl.nodes.len());
         let mut weights = Vec::with_capacity(phases.capacity());
         for w in cuts.windows(2) {

@@ -44,7 +44,7 @@ pub fn solution() -> Result<Evidence, Error> {
     let f = Ex41::new(1.0, 0.5)?;
     let x0 = 1.0;
     let o = IntegratorOptions::default();
-    let times = sample_times(5.0, f.period, 64, 0);
+    let times = sample_times(5.0, f.period, 64, 0)?;
     let xs = sample(&f, &Schedule::of(&f)?, 0.0, &V1::new(x0), &times, &o)?;
     let xt = sample(&f, &Schedule::of(&f)?, 0.0, &V1::new(x0), &times, &tight())?;
     let run_err = xs
@@ -95,7 +95,7 @@ pub fn distance_bound() -> Result<Evidence, Error> {
     for &t in sweep.values() {
         let f = Ex41::new(1.0, t)?;
         let x0 = 1.0;
-        let times = sample_times(6.0, t, 64, 0);
+        let times = sample_times(6.0, t, 64, 0)?;
         let xs = sample(&f, &Schedule::of(&f)?, 0.0, &V1::new(x0), &times, &o)?;
         // x̄ = e^{−t}x0: the sup of |x − x̄| as an interval (its upper end bounds what
         // lies between samples), with |d/dt (x − x̄)| = |f(t, x) + e^{−t}x0|.

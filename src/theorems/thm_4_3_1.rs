@@ -175,7 +175,7 @@ pub fn ex_4_3_3_checks() -> Result<Vec<Evidence>, Error> {
     let (mut errs, mut finals) = (Vec::new(), Vec::new());
     for &t in sweep.values() {
         let f = ex_4_3_3(t)?;
-        let times = sample_times(8.0, t, 32, 2000);
+        let times = sample_times(8.0, t, 32, 2000)?;
         let xs = sample(&f, &Schedule::of(&f)?, 0.0, &x0, &times, &o)?;
         let (sup, _) = sup_distance(&times, &xs, &times, |a, s| (a - x0 * (-s).exp()).norm());
         errs.push(sup);
@@ -214,9 +214,9 @@ pub fn ex_4_3_3_checks() -> Result<Vec<Evidence>, Error> {
     let mut terrs = Vec::new();
     for &t in sweep.values() {
         let f = Ex433Tracking::new(t)?;
-        let times = sample_times(3.0, t, 32, 2000);
+        let times = sample_times(3.0, t, 32, 2000)?;
         let z0 = Vector2::zeros();
-        let xs = f.simulate_sampled(&z0, &times);
+        let xs = f.simulate_sampled(&z0, &times)?;
         let avg = Trajectory::smooth(&Ex433TrackingAveraged, 0.0, &z0, 3.0, 6000, &o)?;
         let ys: Vec<_> = times.iter().map(|&s| avg.at(s)).collect();
         let (sup, _) = sup_distance(&times, &xs, &ys, |a, b| (a - b).norm());

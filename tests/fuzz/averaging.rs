@@ -369,15 +369,15 @@ fn fuzz_averaging() {
                 Ok(f) => f,
                 Err(e) => return rejected(&e),
             };
-            // Finding 18: a NaN (or far) time never ends the loop.
-            if times.iter().any(|t| !t.is_finite() || *t / period > 1e6) && skip_known() {
-                return Ok(Out::Known(18));
-            }
-            let xs = f.simulate_sampled(&Vector2::new(x0, -x0), &times);
+            let xs = match f.simulate_sampled(&Vector2::new(x0, -x0), &times) {
+                Ok(xs) => xs,
+                Err(e) => return rejected(&e),
+            };
             check(xs.len() == times.len(), || format!("{} states for {} times", xs.len(), times.len()))?;
-            if !(x0.is_finite() && x0.abs() < 1e100) || times.iter().any(|t| *t < 0.0) {
-                return Ok(Out::Survived);
-            }
+            check(
+                x0.is_finite() && times.iter().all(|t| t.is_finite() && *t >= 0.0),
+                || format!("accepted x0 = {x0:e}, times {times:?}"),
+            )?;
             accept_finite("states", xs.iter().flat_map(|x| [x[0], x[1]]))
         },
     );
@@ -510,10 +510,6 @@ fn fuzz_averaging() {
         ),
         |(t0, span, n, t, x0)| {
             let f = Ex41::new(1.0, 0.5).map_err(|e| Bad::Post(e.to_string()))?;
-            // Finding 3: the grid of n + 1 times is allocated whatever n.
-            if n > 1 << 24 && skip_known() {
-                return Ok(Out::Known(3));
-            }
             let t1 = t0 + span;
             // More than 1e4 periods of the forced field: seconds of work the caller asked
             // for (bounded by n·max_steps), not a hang.
@@ -580,12 +576,6 @@ fn fuzz_averaging() {
             s.samples_per_period = samples;
             s.guesses = guesses.iter().map(|g| Vector1::new(*g)).collect();
             s.shooting.tol = tol;
-            // Finding 3: sample_times allocates long_horizon/T·samples points whatever it is.
-            let worst = long / sweep.values().iter().copied().fold(f64::INFINITY, f64::min)
-                * samples as f64;
-            if !(worst <= 1e7) && skip_known() {
-                return Ok(Out::Known(3));
-            }
             let r = run_study(
                 &s,
                 move |t| user_field(k, t),
@@ -972,13 +962,16 @@ fn a_study_with_no_guesses_or_bad_horizons_is_an_error_not_a_panic() {
 // --- reproducers of the findings (/tmp/fuzz_findings.md), un-ignore with the fix -----------
 
 #[test]
-#[ignore = "finding 18 in /tmp/fuzz_findings.md"]
 fn finding_18_simulate_sampled_never_ends_on_a_nan_time() {
     reproduce((), |()| {
         let f = Ex433Tracking::new(0.1).map_err(|e| Bad::Post(e.to_string()))?;
-        let xs = f.simulate_sampled(&Vector2::new(0.1, -0.1), &[0.5, f64::NAN]);
-        check(xs.len() == 2, || "".into())?;
-        Ok(Out::Accepted)
+        match f.simulate_sampled(&Vector2::new(0.1, -0.1), &[0.5, f64::NAN]) {
+            Ok(xs) => {
+                check(xs.len() == 2, || "".into())?;
+                accept_finite("states", xs.iter().flat_map(|x| [x[0], x[1]]))
+            }
+            Err(e) => rejected(&e),
+        }
     });
 }
 

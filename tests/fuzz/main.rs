@@ -127,7 +127,9 @@
 //!   phases}`, `PeriodicRule::{len, is_empty}` (checked in the rule's target), `Side::sign`.
 //! - `TurnLoop::settle` and `HoverLoop::held_wingbeat`/`PwmHover::wingbeat` with huge
 //!   counts of wingbeats: their cost is proportional to an explicit count the caller
-//!   asks for (fuzzed with small counts and hostile states and options).
+//!   asks for (fuzzed with small counts and hostile states and options). Likewise
+//!   `PwmInsect::fourier` with more than 4096 harmonics (linear in the count, nothing
+//!   allocated).
 //! - `Output::write` on a file that another process removes or fills mid-write:
 //!   needs a second process racing the first; covered by the `/dev/full` and
 //!   read-only-directory cases instead.

@@ -666,16 +666,15 @@ fn fuzz_mfi() {
             unit_v(),
         ),
         |(n, seed, which, v)| {
-            // Finding 3 (the family): n samples are allocated whatever n.
-            if n > 1 << 24 && skip_known() {
-                return Ok(Out::Known(3));
-            }
+            let vs = match unit_box_samples(n, seed) {
+                Ok(vs) => vs,
+                Err(e) => return rejected(&e),
+            };
             if n >= 1 << 16 {
                 // A fit's cost is proportional to the count asked for (7 µs a sample).
                 return Ok(Out::Survived);
             }
             let m = blowfly();
-            let vs = unit_box_samples(n, seed);
             check(vs.len() == n && vs.iter().all(|v| v.amax() <= 1.0), || {
                 "samples outside the unit box".into()
             })?;
@@ -1225,11 +1224,10 @@ fn fuzz_mfi() {
                 && sweep(&l) < PI
                 && sweep(&r) < PI
                 && nodes >= 16;
-            // Finding 4 (the family): no limit on the Gauss–Legendre nodes.
-            if nodes > 4096 && skip_known() {
-                return Ok(Out::Known(4));
-            }
-            let q = saw.mean_by_quadrature(&l, &r, nodes);
+            let q = match saw.mean_by_quadrature(&l, &r, nodes) {
+                Ok(q) => q,
+                Err(e) => return rejected(&e),
+            };
             let c = saw.mean_closed_form(&l, &r);
             let p = saw.mean_printed(&l, &r);
             let w = saw.wrench(&l, &r, t);
@@ -1381,9 +1379,10 @@ fn fuzz_mfi() {
                         )
                     },
                 )?;
-            } else if skip_known() {
-                return Ok(Out::Known(4));
             }
+            // Beyond 4096 harmonics `fourier` is not run: its cost is linear in the count
+            // the caller asks for, with no allocation (see its docs and the module's "Not
+            // fuzzed").
             let v = v0() + dv;
             match ins.mean_wrench(&v) {
                 Ok(w) => {
@@ -1410,9 +1409,6 @@ fn fuzz_mfi() {
         ),
         |(nodes, n, seed, v)| {
             let ins = pwm_blowfly();
-            if nodes > 4096 && skip_known() {
-                return Ok(Out::Known(4));
-            }
             let mut out = Out::Rejected;
             match ins.mean_wrench_with(&v, nodes) {
                 Ok(w) => {
@@ -1737,7 +1733,6 @@ fn finding_36_fourier_tail_bound_after_no_harmonic() {
 }
 
 #[test]
-#[ignore = "finding 4 in /tmp/fuzz_findings.md"]
 fn finding_4_sawtooth_and_pwm_node_counts_unbounded() {
     reproduce((), |()| {
         let saw = Sawtooth::balanced(blowfly()).map_err(|e| Bad::Post(e.to_string()))?;
@@ -1746,7 +1741,9 @@ fn finding_4_sawtooth_and_pwm_node_counts_unbounded() {
             kappa: 0.0,
             gamma: 0.0,
         };
-        let _ = saw.mean_by_quadrature(&p, &p, 100_000);
+        if let Ok(q) = saw.mean_by_quadrature(&p, &p, 100_000) {
+            all_finite("mean", q.iter().copied())?;
+        }
         match pwm_blowfly().mean_wrench_with(&v0(), 100_000) {
             Ok(_) => Ok(Out::Accepted),
             Err(e) => rejected(&e),

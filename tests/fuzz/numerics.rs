@@ -40,15 +40,10 @@ fn ex41_exact(f: &Ex41, t0: f64, x0: f64, t: f64) -> f64 {
     (-(t - t0)).exp() * (x0 - f.limit_cycle(t0)) + f.limit_cycle(t)
 }
 
-/// A grid's last point is `t1` "inclusive": exactly, or known finding 12 when it misses
-/// by a few ulps of the grid's largest magnitude (the rounding of `t0 + (t1 − t0)·n/n`).
-fn ends_at(last: f64, t1: f64, t0: f64) -> Res {
+/// A grid's last point is `t1` "inclusive": exactly.
+fn ends_at(last: f64, t1: f64) -> Res {
     if last == t1 {
         return Ok(Out::Accepted);
-    }
-    let ulps = (last - t1).abs() / (f64::EPSILON * t0.abs().max(t1.abs()));
-    if ulps <= 4.0 && skip_known() {
-        return Ok(Out::Known(12));
     }
     Err(Bad::Post(format!("ends at {last:?}, not t1 = {t1:?}")))
 }
@@ -237,15 +232,9 @@ fn fuzz_numerics() {
             mostly(2, 0.5f64..0.9999),
             hostile_usize(),
         ),
-        move |(a, r, n)| {
-            // Finding 1: the values are allocated before they are validated.
-            if (n > 1 << 24) && skip_known() {
-                return Ok(Out::Known(1));
-            }
-            match Sweep::geometric(a, r, n) {
-                Ok(s) => sweep_post(&s, None),
-                Err(e) => rejected(&e),
-            }
+        move |(a, r, n)| match Sweep::geometric(a, r, n) {
+            Ok(s) => sweep_post(&s, None),
+            Err(e) => rejected(&e),
         },
     );
     m.fuzz(
@@ -258,15 +247,9 @@ fn fuzz_numerics() {
                 prop_oneof![Just(i32::MAX), Just(1100), Just(1_000_000), -2000i32..2000]
             ),
         ],
-        move |(a, b)| {
-            // Finding 2: the values are allocated before they are validated.
-            if ((b as i64 - a as i64) > 1 << 24) && skip_known() {
-                return Ok(Out::Known(2));
-            }
-            match Sweep::dyadic(a, b) {
-                Ok(s) => sweep_post(&s, None),
-                Err(e) => rejected(&e),
-            }
+        move |(a, b)| match Sweep::dyadic(a, b) {
+            Ok(s) => sweep_post(&s, None),
+            Err(e) => rejected(&e),
         },
     );
     m.fuzz(
@@ -531,20 +514,20 @@ fn fuzz_numerics() {
             prop_oneof![3 => 0usize..2000, 1 => hostile_usize()],
         ),
         |(t0, t1, n)| {
-            // Finding 3: n + 1 points are allocated whatever n.
-            if (n > 1 << 24) && skip_known() {
-                return Ok(Out::Known(3));
-            }
-            let g = grid(t0, t1, n);
+            let g = match grid(t0, t1, n) {
+                Ok(g) => g,
+                Err(e) => return rejected(&e),
+            };
             check(g.len() == n.max(1) + 1, || {
                 format!("{} points for n = {n}", g.len())
             })?;
-            if !(t0.is_finite() && t1.is_finite() && (t1 - t0).is_finite()) {
-                return Ok(Out::Survived);
-            }
+            check(
+                t0.is_finite() && t1.is_finite() && (t1 - t0).is_finite(),
+                || format!("a grid from {t0:e} to {t1:e} was accepted"),
+            )?;
             all_finite("grid", g.iter().copied())?;
             check(g[0] == t0, || format!("starts at {}", g[0]))?;
-            ends_at(g[g.len() - 1], t1, t0)
+            ends_at(g[g.len() - 1], t1)
         },
     );
     m.fuzz(
@@ -685,14 +668,16 @@ fn fuzz_numerics() {
         100,
         prop_oneof![3 => 0usize..600, 1 => hostile_usize()],
         |m| {
-            // Finding 4: no limit on m (O(m²) time, m nodes allocated).
-            if (m > 4096) && skip_known() {
-                return Ok(Out::Known(4));
-            }
-            for (which, g) in [
-                ("new", GaussLegendre::new(m)),
-                ("cached", GaussLegendre::cached(m).into_owned()),
-            ] {
+            let (new, cached) = (GaussLegendre::new(m), GaussLegendre::cached(m));
+            let (new, cached) = match (new, cached) {
+                (Ok(a), Ok(b)) => (a, b.into_owned()),
+                (Err(a), Err(b)) => {
+                    rejected(&b)?;
+                    return rejected(&a);
+                }
+                _ => return Err(Bad::Post(format!("new and cached disagree on m = {m}"))),
+            };
+            for (which, g) in [("new", new), ("cached", cached)] {
                 let k = m.max(1);
                 check(g.nodes.len() == k && g.weights.len() == k, || {
                     format!("{which}: {} nodes for m = {m}", g.nodes.len())
@@ -1210,22 +1195,16 @@ fn fuzz_numerics() {
             prop_oneof![3 => 0usize..3000, 1 => hostile_usize()],
         ),
         |(t_end, period, per, min)| {
-            let predicted = if period.is_finite() && period > 0.0 {
-                t_end / period * per as f64
-            } else {
-                0.0
+            let ts = match sample_times(t_end, period, per, min) {
+                Ok(ts) => ts,
+                Err(e) => return rejected(&e),
             };
-            // Finding 3: the grid is allocated whatever its size.
-            if (!(predicted <= (1u64 << 24) as f64) || min > 1 << 24) && skip_known() {
-                return Ok(Out::Known(3));
-            }
-            let ts = sample_times(t_end, period, per, min);
             check(ts.len() > min.max(1), || {
                 format!("{} points for at least {min}", ts.len())
             })?;
-            if !t_end.is_finite() {
-                return Ok(Out::Survived);
-            }
+            check(t_end.is_finite(), || {
+                format!("t_end = {t_end} was accepted")
+            })?;
             all_finite("times", ts.iter().copied())?;
             check(ts[0] == 0.0, || format!("starts at {}", ts[0]))?;
             check(
@@ -1238,7 +1217,7 @@ fn fuzz_numerics() {
                 }),
                 || "not monotone".into(),
             )?;
-            ends_at(ts[ts.len() - 1], t_end, 0.0)
+            ends_at(ts[ts.len() - 1], t_end)
         },
     );
     m.fuzz(
@@ -1289,7 +1268,7 @@ fn fuzz_numerics() {
         |(x0, n, o)| {
             let f = Ex41::new(1.0, 0.5).map_err(|e| Bad::Post(e.to_string()))?;
             let s = Schedule::of(&f).map_err(|e| Bad::Post(e.to_string()))?;
-            let times = grid(0.0, 1.0, n);
+            let times = grid(0.0, 1.0, n).map_err(|e| Bad::Post(e.to_string()))?;
             let xs = match sample(&f, &s, 0.0, &Vector1::new(x0), &times, &Default::default()) {
                 Ok(x) => x,
                 Err(e) => return rejected(&e),
@@ -1332,7 +1311,9 @@ fn quadrature_sizes_are_limited_not_allocated() {
     let v = SVector::<f64, 6>::zeros();
     assert!(flapping_flight::mfi::wrench::mean_wrench_with(&m, &v, usize::MAX, 0.0).is_err());
     assert!(flapping_flight::mfi::wrench::mean_wrench_with(&m, &v, 48, f64::NAN).is_err());
-    let gl = GaussLegendre::cached(200);
+    assert!(GaussLegendre::new(usize::MAX).is_err());
+    assert!(GaussLegendre::cached(4097).is_err());
+    let gl = GaussLegendre::cached(200).unwrap();
     let integral: f64 = gl
         .nodes
         .iter()
@@ -1345,7 +1326,6 @@ fn quadrature_sizes_are_limited_not_allocated() {
 // --- reproducers of the findings (/tmp/fuzz_findings.md), un-ignore with the fix -----------
 
 #[test]
-#[ignore = "finding 1 in /tmp/fuzz_findings.md"]
 fn finding_1_sweep_geometric_allocates_before_validating() {
     in_child(
         "numerics::finding_1_sweep_geometric_allocates_before_validating",
@@ -1357,7 +1337,6 @@ fn finding_1_sweep_geometric_allocates_before_validating() {
 }
 
 #[test]
-#[ignore = "finding 2 in /tmp/fuzz_findings.md"]
 fn finding_2_sweep_dyadic_allocates_before_validating() {
     in_child(
         "numerics::finding_2_sweep_dyadic_allocates_before_validating",
@@ -1368,27 +1347,29 @@ fn finding_2_sweep_dyadic_allocates_before_validating() {
 }
 
 #[test]
-#[ignore = "finding 3 in /tmp/fuzz_findings.md"]
 fn finding_3_sizes_allocated_whatever_they_are() {
     in_child(
         "numerics::finding_3_sizes_allocated_whatever_they_are",
         || {
             // run_study's sample grid: a 12 s horizon at T = 1e-9 with 32 samples per period.
-            let n = sample_times(12.0, 1e-9, 32, 2000).len();
-            assert!(n < 1 << 30, "{n}");
+            // Now a typed WorkLimit before anything is allocated.
+            if let Ok(ts) = sample_times(12.0, 1e-9, 32, 2000) {
+                assert!(ts.len() < 1 << 30, "{}", ts.len());
+            }
             let _ = grid(0.0, 1.0, u32::MAX as usize);
         },
     );
 }
 
 #[test]
-#[ignore = "finding 4 in /tmp/fuzz_findings.md"]
 fn finding_4_gauss_legendre_has_no_node_limit() {
     // 1e5 nodes: O(m²) Newton recurrences, far beyond the 5 s limit (m = 2^32 aborts).
-    reproduce(100_000usize, |m| {
-        let g = GaussLegendre::new(m);
-        check(g.nodes.len() == m, || "nodes".into())?;
-        Ok(Out::Accepted)
+    reproduce(100_000usize, |m| match GaussLegendre::new(m) {
+        Ok(g) => {
+            check(g.nodes.len() == m, || "nodes".into())?;
+            Ok(Out::Accepted)
+        }
+        Err(e) => rejected(&e),
     });
 }
 
@@ -1476,14 +1457,14 @@ fn finding_11_map_spectral_radius_hides_nan() {
 }
 
 #[test]
-#[ignore = "finding 12 in /tmp/fuzz_findings.md"]
 fn finding_12_grid_does_not_end_at_t1() {
     reproduce((), |()| {
-        let g = grid(0.0, -7.806082669850182, 11);
+        let g = grid(0.0, -7.806082669850182, 11).map_err(|e| Bad::Post(e.to_string()))?;
         check(g[11] == -7.806082669850182, || {
             format!("grid ends at {:?}", g[11])
         })?;
-        let s = sample_times(1.7331933593770021, 0.005437013827968447, 8, 0);
+        let s = sample_times(1.7331933593770021, 0.005437013827968447, 8, 0)
+            .map_err(|e| Bad::Post(e.to_string()))?;
         check(s[s.len() - 1] == 1.7331933593770021, || {
             format!("sample_times ends at {:?}", s[s.len() - 1])
         })?;

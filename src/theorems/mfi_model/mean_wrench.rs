@@ -12,7 +12,7 @@ use nalgebra::{SVector, Vector3};
 /// does not depend on where the period starts.
 pub fn mean_wrench_convergence() -> Result<Evidence, Error> {
     let m = Morphology::blowfly()?;
-    let vs = map::unit_box_samples(20, SEED + 1);
+    let vs = map::unit_box_samples(20, SEED + 1)?;
     let (mut change, mut shift) = (0.0f64, 0.0f64);
     let scale = m.f0().max(m.tau0() / m.wing_length);
     for v in &vs {

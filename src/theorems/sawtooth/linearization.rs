@@ -25,7 +25,10 @@ pub fn linearization() -> Result<Vec<Evidence>, Error> {
     let v0 = SVector::<f64, 6>::from([0.5, 0.5, 0.0, 0.0, 0.0, 0.0]);
     let mean = |v: &SVector<f64, 6>| {
         let (l, r) = wings(v);
+        // 16 nodes is within MAX_GAUSS_NODES, the only error: it cannot fail here (a NaN
+        // would fail the check rather than hide).
         s.mean_by_quadrature(&l, &r, 16)
+            .unwrap_or_else(|_| SVector::repeat(f64::NAN))
     };
     let j = crate::numerics::differences::central_jacobian_of(mean, &v0, 1e-5);
     let (a0, t, fa) = (s.a0, s.period, s.force_constant);

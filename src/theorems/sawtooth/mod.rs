@@ -39,7 +39,7 @@ pub fn mean_wrench() -> Result<Vec<Evidence>, Error> {
         kappa: 0.0,
         gamma: 0.0,
     };
-    let w0 = s.mean_by_quadrature(&nominal, &nominal, 16);
+    let w0 = s.mean_by_quadrature(&nominal, &nominal, 16)?;
     let mut rng = ChaCha8Rng::seed_from_u64(5_38);
     let mut draw = || SawParams {
         rho: rng.random_range(0.3..0.7),
@@ -50,8 +50,8 @@ pub fn mean_wrench() -> Result<Vec<Evidence>, Error> {
     let mut dev_printed = [0.0f64; 6];
     for _ in 0..20 {
         let (l, r) = (draw(), draw());
-        let q = s.mean_by_quadrature(&l, &r, 16);
-        let q2 = s.mean_by_quadrature(&l, &r, 32);
+        let q = s.mean_by_quadrature(&l, &r, 16)?;
+        let q2 = s.mean_by_quadrature(&l, &r, 32)?;
         let c = s.mean_closed_form(&l, &r);
         let p = s.mean_printed(&l, &r);
         for i in 0..6 {

@@ -16,7 +16,7 @@ fn reduced_errors(eps: f64, t: f64, o: &IntegratorOptions) -> Result<[f64; 3], E
     let f = Ex441::new(eps, t)?;
     let x0 = 0.5;
     let horizon = 4.0;
-    let times = sample_times(horizon, 2.0 * PI * t, 32, 2000);
+    let times = sample_times(horizon, 2.0 * PI * t, 32, 2000)?;
     let xs = sample(
         &f,
         &Schedule::of(&f)?,
