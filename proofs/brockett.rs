@@ -27,6 +27,7 @@ fn the_certificate_can_fail_a_reachable_point() {
         0.1,
         1e-9,
         20_000,
-    );
+    )
+    .unwrap();
     assert!(b.lower <= 0.0 && b.upper < 1e-6, "{b:?}");
 }

@@ -532,8 +532,11 @@ impl Evidence {
 }
 
 /// Rounds to `digits` significant digits, as text: stable across platforms as
-/// long as the value is stable to about `digits + 2` digits.
+/// long as the value is stable to about `digits + 2` digits. `digits` from 1 to 17
+/// (an f64 has no more: 17 round-trips); 0 counts as 1 and more than 17 as 17.
 pub fn round_sig(value: f64, digits: usize, floor: f64) -> String {
+    // A digit count beyond what `format!` takes panicked; beyond 17 it is only noise.
+    let digits = digits.clamp(1, 17);
     if value.is_nan() {
         return "NaN".into();
     }

@@ -59,8 +59,16 @@ pub fn fit_map_on(m: &Morphology, vs: &[SVector<f64, 6>]) -> Result<MapFit, Erro
 }
 
 /// The affine least-squares fit `w ≈ w₀ + W v` of given pairs `(v, w)`, with its quality.
-/// A rank-deficient design is an error.
+/// One `w` per `v` (else an `InvalidArgument` error); a rank-deficient design is an error.
 pub fn fit_pairs(vs: &[SVector<f64, 6>], ws: &[SVector<f64, 6>]) -> Result<MapFit, Error> {
+    if ws.len() != vs.len() {
+        return Err(NumericsError::InvalidArgument {
+            name: "ws (their count)",
+            value: ws.len() as f64,
+            reason: "must equal the count of vs (one wrench per parameter vector)",
+        }
+        .into());
+    }
     let xs = DMatrix::from_fn(vs.len(), 6, |i, j| vs[i][j]);
     let ys = DMatrix::from_fn(vs.len(), 6, |i, j| ws[i][j]);
     let fit = fit_affine(&xs, &ys)?;

@@ -8,6 +8,7 @@
 //! rule holds. Rounding in these sums is ~1e-16 relative: far below the margins that
 //! the crate certifies with it, and not enclosed (this is not interval arithmetic).
 
+use crate::error::NumericsError;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -56,7 +57,8 @@ impl Ord for Cell {
     }
 }
 
-/// Bounds `min g` over the box `[lo, hi]`. `value(c)` is `g` at a point; `slopes(lo, hi,
+/// Bounds `min g` over the box `[lo, hi]` (`lo` and `hi` of the same length, else an
+/// `InvalidArgument` error before any evaluation). `value(c)` is `g` at a point; `slopes(lo, hi,
 /// out)` writes `out[j] ≥ sup |∂g/∂p_j|` over the sub-box (any rigorous over-estimate).
 pub fn minimize_lipschitz(
     lo: Vec<f64>,
@@ -64,7 +66,14 @@ pub fn minimize_lipschitz(
     mut value: impl FnMut(&[f64]) -> f64,
     mut slopes: impl FnMut(&[f64], &[f64], &mut [f64]),
     stop: Stop,
-) -> MinimumBounds {
+) -> Result<MinimumBounds, NumericsError> {
+    if hi.len() != lo.len() {
+        return Err(NumericsError::InvalidArgument {
+            name: "hi (its length)",
+            value: hi.len() as f64,
+            reason: "must equal the length of lo (one interval per coordinate)",
+        });
+    }
     let d = lo.len();
     let mut upper = f64::INFINITY;
     let mut make = |lo: Vec<f64>, hi: Vec<f64>, upper: &mut f64| -> Cell {
@@ -87,11 +96,11 @@ pub fn minimize_lipschitz(
     while let Some(cell) = heap.pop() {
         if cell.lb >= stop.lower_over_upper * upper || upper <= stop.reached || boxes >= stop.budget
         {
-            return MinimumBounds {
+            return Ok(MinimumBounds {
                 lower: cell.lb,
                 upper,
                 boxes,
-            };
+            });
         }
         // Split across the edge with the largest slope × width.
         let w = |j: usize| cell.slopes[j] * (cell.hi[j] - cell.lo[j]);
@@ -104,11 +113,11 @@ pub fn minimize_lipschitz(
         heap.push(make(lo2, cell.hi, &mut upper));
         boxes += 2;
     }
-    MinimumBounds {
+    Ok(MinimumBounds {
         lower: f64::NEG_INFINITY,
         upper,
         boxes,
-    }
+    })
 }
 
 #[cfg(test)]
@@ -128,7 +137,7 @@ mod tests {
             reached: 0.0,
             budget: 100_000,
         };
-        let b = minimize_lipschitz(vec![-1.0, -1.0], vec![1.0, 1.0], g, slopes, stop);
+        let b = minimize_lipschitz(vec![-1.0, -1.0], vec![1.0, 1.0], g, slopes, stop).unwrap();
         assert!(b.lower <= 0.1 && b.lower >= 0.099 * 0.99, "{b:?}");
         assert!(b.upper >= 0.1 && b.upper <= 0.1 / 0.99 + 1e-12, "{b:?}");
     }

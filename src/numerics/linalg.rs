@@ -29,8 +29,33 @@ fn finite(m: &DMatrix<f64>, what: &'static str) -> Result<(), NumericsError> {
     }
 }
 
-/// Eigenvalues of a square matrix (real Schur form, bounded iterations).
+/// A square, non-empty matrix (nalgebra's Schur form panics on the others).
+fn square(m: &DMatrix<f64>) -> Result<(), NumericsError> {
+    if m.nrows() == 0 || m.nrows() != m.ncols() {
+        return Err(NumericsError::InvalidArgument {
+            name: "matrix columns (for its eigenvalues)",
+            value: m.ncols() as f64,
+            reason: "must equal the row count, ≥ 1 (a non-empty square matrix)",
+        });
+    }
+    Ok(())
+}
+
+/// A matrix with at least one row and one column (nalgebra's SVD panics on an empty one).
+fn non_empty(m_rows: usize, m_cols: usize) -> Result<(), NumericsError> {
+    if m_rows == 0 || m_cols == 0 {
+        return Err(NumericsError::InvalidArgument {
+            name: "matrix size (rows × columns, for its SVD)",
+            value: (m_rows * m_cols) as f64,
+            reason: "must be ≥ 1: at least one row and one column",
+        });
+    }
+    Ok(())
+}
+
+/// Eigenvalues of a non-empty square matrix (real Schur form, bounded iterations).
 pub fn eigenvalues_dyn(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, NumericsError> {
+    square(m)?;
     finite(m, "matrix for its eigenvalues")?;
     let n = m.nrows();
     nalgebra::Schur::try_new(m.clone(), f64::EPSILON, iteration_budget(n))
@@ -42,10 +67,11 @@ pub fn eigenvalues_dyn(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, NumericsEr
         })
 }
 
-/// Singular values of a real or complex matrix (bounded iterations).
+/// Singular values of a non-empty real or complex matrix (bounded iterations).
 pub fn singular_values<T: nalgebra::ComplexField<RealField = f64>>(
     m: &DMatrix<T>,
 ) -> Result<DVector<f64>, NumericsError> {
+    non_empty(m.nrows(), m.ncols())?;
     let n = m.nrows().max(m.ncols());
     if !m.iter().all(|v| v.clone().is_finite()) {
         return Err(NumericsError::InvalidArgument {
@@ -63,10 +89,11 @@ pub fn singular_values<T: nalgebra::ComplexField<RealField = f64>>(
         })
 }
 
-/// The full SVD of a real matrix (bounded iterations).
+/// The full SVD of a non-empty real matrix (bounded iterations).
 pub fn svd(
     m: &DMatrix<f64>,
 ) -> Result<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>, NumericsError> {
+    non_empty(m.nrows(), m.ncols())?;
     finite(m, "matrix for its SVD")?;
     let n = m.nrows().max(m.ncols());
     nalgebra::SVD::try_new(m.clone(), true, true, f64::EPSILON, iteration_budget(n)).ok_or(
@@ -78,7 +105,8 @@ pub fn svd(
     )
 }
 
-/// The pseudo-inverse, singular values below `eps` treated as 0 (bounded SVD).
+/// The pseudo-inverse of a non-empty matrix, singular values below `eps` treated as 0
+/// (bounded SVD).
 pub fn pseudo_inverse(m: &DMatrix<f64>, eps: f64) -> Result<DMatrix<f64>, NumericsError> {
     svd(m)?
         .pseudo_inverse(eps)
@@ -100,11 +128,16 @@ pub fn eigenvalues<const N: usize>(
 }
 
 /// Solves `a x = b` for a small square system (LU with partial pivoting);
-/// `None` if `a` is singular to working precision.
+/// `None` if an entry of `a` or `b` is not finite, or `a` is singular to working
+/// precision.
 pub fn solve<const N: usize>(
     a: &SMatrix<f64, N, N>,
     b: &SVector<f64, N>,
 ) -> Option<SVector<f64, N>> {
+    // A finite x from an infinite entry is no solution (A x − b is NaN).
+    if !a.iter().chain(b.iter()).all(|v| v.is_finite()) {
+        return None;
+    }
     let d = DMatrix::from_column_slice(N, N, a.as_slice());
     let rhs = nalgebra::DVector::from_column_slice(b.as_slice());
     let x = d.lu().solve(&rhs)?;
@@ -184,6 +217,7 @@ pub(crate) fn power_of_two_factor(c: f64, r: f64) -> Option<f64> {
 
 /// Eigenvalues of a square matrix computed on its balanced form (see [`balance`]).
 pub fn balanced_eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, NumericsError> {
+    square(m)?;
     finite(m, "matrix for its eigenvalues")?;
     eigenvalues_dyn(&balance(m).0)
 }

@@ -21,7 +21,7 @@ pub struct AffineFit {
 
 /// Fits `y_i ≈ w₀ + W x_i` by SVD least squares. `xs`: n × p, `ys`: n × q.
 /// Errors if `n < p + 1`, on non-finite data, or if the design has rank < p + 1
-/// (relative singular value below 1e-12).
+/// (relative singular value below 1e-12), or if a coefficient overflows f64.
 pub fn fit_affine(xs: &DMatrix<f64>, ys: &DMatrix<f64>) -> Result<AffineFit, NumericsError> {
     let (n, p) = xs.shape();
     let q = ys.ncols();
@@ -66,6 +66,15 @@ pub fn fit_affine(xs: &DMatrix<f64>, ys: &DMatrix<f64>) -> Result<AffineFit, Num
             need: p + 1,
         });
     }
+    // Outputs beyond 2^500 are fitted in units of a power of two (exact), so the sums of
+    // squares behind r² cannot overflow (1e300 gave r² = 1 − ∞/∞ = NaN).
+    let amax = ys.amax();
+    let unit = if amax > 2f64.powi(500) {
+        2f64.powi(amax.log2().floor() as i32)
+    } else {
+        1.0
+    };
+    let ys = &(ys / unit);
     let coef = svd
         .solve(ys, 1e-12 * smax)
         .map_err(|_| NumericsError::Singular {
@@ -95,11 +104,24 @@ pub fn fit_affine(xs: &DMatrix<f64>, ys: &DMatrix<f64>) -> Result<AffineFit, Num
         });
         maxr.push(res.iter().fold(0.0f64, |m, r| m.max(r.abs())));
     }
-    Ok(AffineFit {
-        offset: coef.row(0).transpose(),
-        gain: coef.rows(1, p).transpose(),
+    let fit = AffineFit {
+        offset: coef.row(0).transpose() * unit,
+        gain: coef.rows(1, p).transpose() * unit,
         r_squared: r2,
-        max_residual: maxr,
+        max_residual: maxr.iter().map(|r| r * unit).collect(),
         conditioning: cond,
-    })
+    };
+    let outputs = fit.offset.iter().chain(fit.gain.iter());
+    if let Some(&bad) = outputs
+        .chain(&fit.r_squared)
+        .chain(&fit.max_residual)
+        .find(|v| !v.is_finite())
+    {
+        return Err(NumericsError::InvalidArgument {
+            name: "affine fit coefficient",
+            value: bad,
+            reason: "overflows f64: rescale the samples",
+        });
+    }
+    Ok(fit)
 }

@@ -156,15 +156,23 @@ impl<const N: usize> PeriodicOrbit<N> {
         self.amplitude_about(&SVector::zeros())
     }
 
-    /// Peak-to-peak size of component `i` over the period (the ripple).
-    pub fn ripple(&self, i: usize) -> f64 {
+    /// Peak-to-peak size of component `i < N` over the period (the ripple), in the
+    /// component's unit.
+    pub fn ripple(&self, i: usize) -> Result<f64, NumericsError> {
+        if i >= N {
+            return Err(NumericsError::InvalidArgument {
+                name: "component",
+                value: i as f64,
+                reason: "must be below the state's dimension",
+            });
+        }
         let (lo, hi) = self
             .samples
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
                 (lo.min(x[i]), hi.max(x[i]))
             });
-        hi - lo
+        Ok(hi - lo)
     }
 
     /// Mean of the orbit over the period (trapezoid over the samples).

@@ -23,7 +23,7 @@
 //! feedback stabilizes Example 4.3.3 regardless (`ex-4.3.3/stabilization`).
 
 use super::registry::{Check, Run};
-use crate::error::Error;
+use crate::error::{Error, NumericsError};
 use crate::evidence::Evidence;
 use crate::model::brockett::{ColumnBounds, FullyActuated, NonholonomicIntegrator, eval_joint};
 use crate::model::catalogue::CubicPair;
@@ -44,7 +44,7 @@ pub fn distance_bounds<const N: usize, const M: usize, S: ColumnBounds<N, M>>(
     r_u: f64,
     reach_tol: f64,
     budget: usize,
-) -> DistanceBounds {
+) -> Result<DistanceBounds, NumericsError> {
     let lo: Vec<f64> = (0..N + M)
         .map(|j| if j < N { -r_x } else { -r_u })
         .collect();
@@ -52,8 +52,14 @@ pub fn distance_bounds<const N: usize, const M: usize, S: ColumnBounds<N, M>>(
     minimize_lipschitz(
         lo,
         hi,
-        |c| (eval_joint(s, c) - w).norm(),
-        |lo, hi, out| s.column_bounds(lo, hi, out),
+        // The box has N + M coordinates, so neither call can fail on a length; if one
+        // did, NaN and ∞ slopes would leave nothing proven rather than a wrong bound.
+        |c| eval_joint(s, c).map_or(f64::NAN, |f| (f - w).norm()),
+        |lo, hi, out| {
+            if s.column_bounds(lo, hi, out).is_err() {
+                out.fill(f64::INFINITY);
+            }
+        },
         Stop {
             lower_over_upper: 0.5,
             reached: reach_tol,
@@ -88,13 +94,13 @@ pub fn search<const N: usize, const M: usize, S: ColumnBounds<N, M>>(
     r_x: f64,
     r_u: f64,
     budget: usize,
-) -> Vec<(SVector<f64, N>, DistanceBounds)> {
+) -> Result<Vec<(SVector<f64, N>, DistanceBounds)>, NumericsError> {
     directions::<N>()
         .into_iter()
         .map(|dir| {
             let w = dir * delta;
-            let b = distance_bounds(s, &w, r_x, r_u, 1e-3 * delta, budget);
-            (w, b)
+            let b = distance_bounds(s, &w, r_x, r_u, 1e-3 * delta, budget)?;
+            Ok((w, b))
         })
         .collect()
 }
@@ -107,12 +113,12 @@ fn failing_system<const N: usize, const M: usize, S: ColumnBounds<N, M>>(
     s: &S,
     id: &str,
     claim: &str,
-) -> Evidence {
+) -> Result<Evidence, Error> {
     let mut e = Evidence::new(id, claim);
-    let f00 = eval_joint(s, &vec![0.0; N + M]).norm();
+    let f00 = eval_joint(s, &vec![0.0; N + M])?.norm();
     let mut worst_ratio = f64::INFINITY;
     for &delta in &DELTAS {
-        let res = search(s, delta, RADIUS, RADIUS, BUDGET);
+        let res = search(s, delta, RADIUS, RADIUS, BUDGET)?;
         let (w, best) = res
             .into_iter()
             .max_by(|a, b| a.1.lower.total_cmp(&b.1.lower))
@@ -127,7 +133,7 @@ fn failing_system<const N: usize, const M: usize, S: ColumnBounds<N, M>>(
         }
         worst_ratio = worst_ratio.min(best.lower / delta);
     }
-    e.figure_with_floor("|f(0,0)|", f00, 1e-15)
+    Ok(e.figure_with_floor("|f(0,0)|", f00, 1e-15)
         .figure("neighbourhood radius r (state and input)", RADIUS)
         .require("f(0, 0) = 0", "hypothesis of the condition", f00 == 0.0)
         .demonstration()
@@ -137,7 +143,7 @@ fn failing_system<const N: usize, const M: usize, S: ColumnBounds<N, M>>(
             worst_ratio,
             0.25,
         )
-        .error(1e-12, "floating-point rounding of the bound's sums (not enclosed): a few ε × O(1) values, relative to δ, with a large factor")
+        .error(1e-12, "floating-point rounding of the bound's sums (not enclosed): a few ε × O(1) values, relative to δ, with a large factor"))
 }
 
 /// The three systems.
@@ -148,18 +154,18 @@ pub fn records() -> Result<Vec<Evidence>, Error> {
             &CubicPair,
             "brockett/ex-4.3.3",
             "x' = u, y' = u³ (4.19) fails Brockett's condition: its image is the curve y = x³, so no continuous static feedback stabilizes it",
-        ),
+        )?,
         failing_system(
             &NonholonomicIntegrator,
             "brockett/nonholonomic-integrator",
             "x' = u₁, y' = u₂, z' = x u₂ − y u₁ fails Brockett's condition: points (0, 0, δ) are not in the image of a neighbourhood",
-        ),
+        )?,
     ];
     // The control: a system that satisfies the condition, so the search finds nothing.
     let mut worst_reach = 0.0f64;
     let mut best_lower = f64::NEG_INFINITY;
     for &delta in &DELTAS {
-        for (_, b) in search(&FullyActuated, delta, RADIUS, RADIUS, BUDGET) {
+        for (_, b) in search(&FullyActuated, delta, RADIUS, RADIUS, BUDGET)? {
             worst_reach = worst_reach.max(b.upper / delta);
             best_lower = best_lower.max(b.lower);
         }

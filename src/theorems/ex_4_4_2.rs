@@ -39,7 +39,7 @@ pub fn measure(f: &Ex442) -> Result<([f64; 4], SpectralRadius), Error> {
     }
     let rho = spectral_radius_with_error(f, &orb, &ShootingOptions::default(), 100.0)?;
     Ok((
-        [orb.ripple(0), orb.decay_rate(), vmax / umax, f.period()],
+        [orb.ripple(0)?, orb.decay_rate(), vmax / umax, f.period()],
         rho,
     ))
 }

@@ -191,7 +191,7 @@ pub fn ex_4_3_3_checks() -> Result<Vec<Evidence>, Error> {
         &params,
         &errs,
         &fit,
-    )
+    )?
     .figure("max ‖x(8)‖", last_norm);
     // At every T: ‖x(8)‖ ≤ ‖x̄(8)‖ + (the sup distance measured at that T), i.e. the
     // exact loop has decayed as far as averaging says, not just stayed close.

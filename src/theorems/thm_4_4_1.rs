@@ -59,7 +59,7 @@ pub fn records() -> Result<Vec<Evidence>, Error> {
         &eps,
         &sizes,
         &fit,
-    )
+    )?
     .figure("max Re λ of the Jacobian at (x*, y*)", worst_re)
     .below(
         "Re λ < 0 at every ε",

@@ -660,13 +660,18 @@ fn fuzz_averaging() {
                 max_constant: 1.0,
             };
             let _ = require_order(Evidence::new("x", "c"), &fit, expected, 2.0, "s").verdict();
-            // Finding 20: a fit with fewer local slopes than points panics (index out of range).
-            if slopes.len() + 1 < params.len().min(values.len()) && skip_known() {
-                return Ok(Out::Known(20));
+            match with_sweep_figures(Evidence::new("x", "c"), "T", "e", &params, &values, &fit) {
+                Ok(e) => {
+                    check(
+                        values.len() == params.len()
+                            && (params.is_empty() || slopes.len() + 1 == params.len()),
+                        || "a fit of another sweep accepted".into(),
+                    )?;
+                    let _ = e.verdict();
+                    Ok(Out::Survived)
+                }
+                Err(e) => rejected(&e),
             }
-            let _ = with_sweep_figures(Evidence::new("x", "c"), "T", "e", &params, &values, &fit)
-                .verdict();
-            Ok(Out::Survived)
         },
     );
     m.fuzz(
@@ -818,10 +823,6 @@ fn fuzz_averaging() {
         |(which, w, rx, ru, budget, len)| {
             let dims = [(2usize, 1usize), (3, 2), (2, 2), (1, 1)][which as usize];
             let n = dims.0 + dims.1;
-            // Finding 21: slices shorter than N + M panic (index out of range).
-            if len != n && skip_known() {
-                return Ok(Out::Known(21));
-            }
             let p = vec![0.05; len];
             let lo = vec![-rx; len];
             let hi = vec![rx; len];
@@ -836,17 +837,28 @@ fn fuzz_averaging() {
             macro_rules! sys {
                 ($s:expr, $N:literal) => {{
                     let s = $s;
-                    let _ = eval_joint(&s, &p);
-                    s.column_bounds(&lo, &hi, &mut out);
+                    // A joint vector of another length than N + M is a typed error.
+                    let lens = [
+                        eval_joint(&s, &p).err(),
+                        s.column_bounds(&lo, &hi, &mut out).err(),
+                    ];
+                    for e in lens.iter().flatten() {
+                        rejected(e)?;
+                    }
+                    check(lens.iter().all(|e| e.is_some()) == (len != n), || {
+                        format!("length {len} for N + M = {n}: {lens:?}")
+                    })?;
                     let wv = SVector::<f64, $N>::from_iterator(w.iter().copied().take($N));
-                    let b = distance_bounds(&s, &wv, rx, ru, 1e-6, budget);
+                    let b = distance_bounds(&s, &wv, rx, ru, 1e-6, budget)
+                        .map_err(|e| Bad::Post(e.to_string()))?;
                     let found = search(
                         &s,
                         0.05,
                         rx.abs().min(1.0),
                         ru.abs().min(1.0),
                         budget.min(300),
-                    );
+                    )
+                    .map_err(|e| Bad::Post(e.to_string()))?;
                     check(found.len() == directions::<$N>().len(), || {
                         "one certificate per direction".into()
                     })?;
@@ -864,7 +876,9 @@ fn fuzz_averaging() {
                             let r = if j < $N { rx } else { ru };
                             *pj = r.abs() * (((k * 7 + j * 3) % 11) as f64 / 5.0 - 1.0);
                         }
-                        let d = (eval_joint(&s, &probe) - wv).norm();
+                        let d = (eval_joint(&s, &probe).map_err(|e| Bad::Post(e.to_string()))?
+                            - wv)
+                            .norm();
                         check(d >= b.lower - 1e-12 * (1.0 + d), || {
                             format!("a point at distance {d} below the proven {}", b.lower)
                         })?;
@@ -996,7 +1010,6 @@ fn finding_19_param_fn_phase_outside_0_1() {
 }
 
 #[test]
-#[ignore = "finding 20 in /tmp/fuzz_findings.md"]
 fn finding_20_with_sweep_figures_short_fit_panics() {
     reproduce((), |()| {
         let fit = PowerLawFit {
@@ -1007,26 +1020,29 @@ fn finding_20_with_sweep_figures_short_fit_panics() {
             local_slopes: vec![],
             max_constant: 1.0,
         };
-        let _ = with_sweep_figures(
+        match with_sweep_figures(
             Evidence::new("x", "c"),
             "T",
             "e",
             &[0.1, 0.05],
             &[0.1, 0.05],
             &fit,
-        );
-        Ok(Out::Accepted)
+        ) {
+            Ok(_) => Err(Bad::Post("a fit without slopes accepted".into())),
+            Err(e) => rejected(&e),
+        }
     });
 }
 
 #[test]
-#[ignore = "finding 21 in /tmp/fuzz_findings.md"]
 fn finding_21_brockett_slices_of_the_wrong_length_panic() {
     reproduce((), |()| {
-        let _ = eval_joint(&CubicPair, &[0.1]);
+        rejected(&eval_joint(&CubicPair, &[0.1]).expect_err("a 1-point joint vector"))?;
         let mut out = [0.0; 5];
-        FullyActuated.column_bounds(&[0.0; 4], &[0.0; 4], &mut out);
-        Ok(Out::Accepted)
+        match FullyActuated.column_bounds(&[0.0; 4], &[0.0; 4], &mut out) {
+            Ok(()) => Err(Bad::Post("an out of length 5 accepted".into())),
+            Err(e) => rejected(&e),
+        }
     });
 }
 

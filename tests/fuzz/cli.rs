@@ -548,10 +548,6 @@ fn fuzz_cli() {
             })?;
             let _ = serde_json::to_string(&recs[0].rounded(3))
                 .map_err(|x| Bad::Post(format!("rounded: {x}")))?;
-            // Finding 32: a huge digit count formats a string of that many digits.
-            if digits > 1000 && skip_known() {
-                return Ok(Out::Known(32));
-            }
             for (v, l, ..) in &reqs {
                 let s = round_sig(*v, digits, l.abs());
                 check(!s.is_empty(), || "round_sig gave nothing".into())?;
@@ -633,7 +629,6 @@ fn fuzz_cli() {
 }
 
 #[test]
-#[ignore = "finding 32 in /tmp/fuzz_findings.md"]
 fn finding_32_round_sig_huge_digits() {
     reproduce((), |()| {
         let s = round_sig(1.0, usize::MAX, 0.0);

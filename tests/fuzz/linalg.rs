@@ -344,10 +344,6 @@ fn fuzz_linalg() {
         |(v, w)| {
             let a = SMatrix::<f64, 3, 3>::from_column_slice(&v);
             let b = SVector::<f64, 3>::from_column_slice(&w);
-            // Finding 16: a matrix with infinite entries gets Some(x).
-            if !a.iter().all(|x| x.is_finite()) && skip_known() {
-                return Ok(Out::Known(16));
-            }
             match solve(&a, &b) {
                 Some(x) => {
                     all_finite("x", x.iter().copied())?;
@@ -379,10 +375,6 @@ fn fuzz_linalg() {
             } else {
                 a0.clone()
             };
-            // Finding 14: a non-square or empty matrix panics inside nalgebra's Schur.
-            if (!a.is_square() || a.is_empty()) && skip_known() {
-                return Ok(Out::Known(14));
-            }
             let e1 = eigenvalues_dyn(&a);
             let e2 = balanced_eigenvalues(&a);
             if a.is_square() {
@@ -437,10 +429,6 @@ fn fuzz_linalg() {
             }),
         |(a0, s, eps)| {
             let a = &a0 * 10f64.powf(s);
-            // Finding 15: an empty matrix panics inside nalgebra's SVD.
-            if a.is_empty() && skip_known() {
-                return Ok(Out::Known(15));
-            }
             let norm = safe_norm(&a);
             let finite_in = a.iter().all(|v| v.is_finite());
             if finite_in {
@@ -505,8 +493,6 @@ fn fuzz_linalg() {
         (0usize..8, 0usize..4, 0usize..3, 0usize..8)
             .prop_flat_map(|(n, p, q, n2)| (hostile_mat(n, p), hostile_mat(n2, q))),
         |(xs, ys)| match fit_affine(&xs, &ys) {
-            // Finding 17: outputs whose squares overflow give r² = NaN.
-            Ok(_) if ys.iter().any(|y| y.abs() > 1e150) && skip_known() => Ok(Out::Known(17)),
             Ok(f) => {
                 all_finite(
                     "fit",
@@ -603,7 +589,6 @@ fn finding_13_lqr_refuses_a_scaled_controllable_system() {
 }
 
 #[test]
-#[ignore = "finding 14 in /tmp/fuzz_findings.md"]
 fn finding_14_eigenvalues_of_non_square_or_empty_panic() {
     reproduce((), |()| {
         let _ = eigenvalues_dyn(&DMatrix::<f64>::zeros(3, 1));
@@ -613,7 +598,6 @@ fn finding_14_eigenvalues_of_non_square_or_empty_panic() {
 }
 
 #[test]
-#[ignore = "finding 15 in /tmp/fuzz_findings.md"]
 fn finding_15_svd_of_empty_panics() {
     reproduce((), |()| {
         let e = DMatrix::<f64>::zeros(2, 0);
@@ -625,7 +609,6 @@ fn finding_15_svd_of_empty_panics() {
 }
 
 #[test]
-#[ignore = "finding 16 in /tmp/fuzz_findings.md"]
 fn finding_16_solve_with_infinite_entries() {
     reproduce((), |()| {
         let a = SMatrix::<f64, 3, 3>::from_column_slice(&[
@@ -648,7 +631,6 @@ fn finding_16_solve_with_infinite_entries() {
 }
 
 #[test]
-#[ignore = "finding 17 in /tmp/fuzz_findings.md"]
 fn finding_17_fit_affine_r_squared_nan() {
     reproduce((), |()| {
         let xs = DMatrix::<f64>::zeros(3, 0);

@@ -750,20 +750,14 @@ fn fuzz_mfi() {
             prop::collection::vec(unit_v(), 0..12),
             prop::collection::vec(v6(hostile()), 0..12),
         ),
-        |(vs, ws)| {
-            // Finding 24: fewer outputs than inputs index out of range (a panic).
-            if ws.len() < vs.len() && skip_known() {
-                return Ok(Out::Known(24));
+        |(vs, ws)| match fit_pairs(&vs, &ws) {
+            Ok(f) => {
+                check(vs.len() == ws.len(), || {
+                    format!("{} inputs and {} outputs fitted", vs.len(), ws.len())
+                })?;
+                accept_finite("fit", f.w0.iter().chain(f.w.iter()).copied())
             }
-            match fit_pairs(&vs, &ws) {
-                Ok(f) => {
-                    check(vs.len() == ws.len(), || {
-                        format!("{} inputs and {} outputs fitted", vs.len(), ws.len())
-                    })?;
-                    accept_finite("fit", f.w0.iter().chain(f.w.iter()).copied())
-                }
-                Err(e) => rejected(&e),
-            }
+            Err(e) => rejected(&e),
         },
     );
     m.fuzz(
@@ -1557,7 +1551,6 @@ fn hurwitz_design(d: &HoverDesign) -> Res {
 // --- reproducers of the findings (/tmp/fuzz_findings.md), un-ignore with the fix -----------
 
 #[test]
-#[ignore = "finding 24 in /tmp/fuzz_findings.md"]
 fn finding_24_fit_pairs_with_fewer_outputs_panics() {
     reproduce((), |()| {
         match fit_pairs(&[V6::zeros(); 8], &[V6::zeros(); 2]) {

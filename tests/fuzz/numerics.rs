@@ -800,13 +800,20 @@ fn fuzz_numerics() {
                 orbit.decay_rate(),
             ];
             all_finite("orbit figures", plain)?;
-            // Only component 0 exists: ripple(i ≥ 1) is out of range.
-            // Finding 5: ripple(i) panics for i ≥ N.
-            if i >= 1 && skip_known() {
-                return Ok(Out::Known(5));
-            }
-            let r = orbit.ripple(i);
-            all_finite("ripple", [r])?;
+            // Only component 0 exists: ripple(i ≥ 1) is out of range, a typed error.
+            // (NaN when refused: ripple_bounds must refuse it too, or the check below fails.)
+            let r = match orbit.ripple(i) {
+                Ok(r) => {
+                    check(i == 0, || format!("ripple({i}) of a 1-D orbit accepted"))?;
+                    all_finite("ripple", [r])?;
+                    r
+                }
+                Err(e) => {
+                    check(i >= 1, || format!("ripple(0) refused: {e}"))?;
+                    rejected(&e)?;
+                    f64::NAN
+                }
+            };
             let e = orbit.fixed_point_error(rtol);
             if c.is_finite() && c.abs() < 1e100 {
                 all_finite("amplitude_about", [amp])?;
@@ -1136,9 +1143,6 @@ fn fuzz_numerics() {
             let mut hi: Vec<f64> = lo.iter().map(|v| -v).collect();
             if !matched {
                 // Inconsistent lengths of lo and hi.
-                if skip_known() {
-                    return Ok(Out::Known(6));
-                }
                 hi.pop();
             }
             let cc = center.clone();
@@ -1156,7 +1160,13 @@ fn fuzz_numerics() {
                 reached: 0.0,
                 budget,
             };
-            let b = minimize_lipschitz(lo.clone(), hi.clone(), &g, slopes, stop);
+            let b = match minimize_lipschitz(lo.clone(), hi.clone(), &g, slopes, stop) {
+                Ok(b) => b,
+                Err(e) => return rejected(&e),
+            };
+            check(lo.len() == hi.len(), || {
+                "a box with mismatched lengths accepted".into()
+            })?;
             let domain = center
                 .iter()
                 .chain(&width)
@@ -1374,7 +1384,6 @@ fn finding_4_gauss_legendre_has_no_node_limit() {
 }
 
 #[test]
-#[ignore = "finding 5 in /tmp/fuzz_findings.md"]
 fn finding_5_ripple_out_of_range_panics() {
     reproduce(1usize, |i| {
         let (_, orbit) = ex41_orbit();
@@ -1473,7 +1482,6 @@ fn finding_12_grid_does_not_end_at_t1() {
 }
 
 #[test]
-#[ignore = "finding 6 in /tmp/fuzz_findings.md"]
 fn finding_6_minimize_lipschitz_mismatched_box() {
     reproduce((), |()| {
         let b = minimize_lipschitz(
@@ -1487,7 +1495,9 @@ fn finding_6_minimize_lipschitz_mismatched_box() {
                 budget: 100,
             },
         );
-        let _ = b;
-        Ok(Out::Accepted)
+        match b {
+            Ok(_) => Err(Bad::Post("a box with mismatched lengths accepted".into())),
+            Err(e) => rejected(&e),
+        }
     });
 }

@@ -128,9 +128,9 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
     )
     .figure("max Floquet multiplier modulus", orbit.spectral_radius())
     .figure("decay rate from the multipliers, 1/s", orbit.decay_rate())
-    .figure("pitch ripple (peak-to-peak), deg", orbit.ripple(7).to_degrees())
-    .figure("roll ripple, deg", orbit.ripple(6).to_degrees())
-    .figure("z ripple, m", orbit.ripple(2))
+    .figure("pitch ripple (peak-to-peak), deg", orbit.ripple(7)?.to_degrees())
+    .figure("roll ripple, deg", orbit.ripple(6)?.to_degrees())
+    .figure("z ripple, m", orbit.ripple(2)?)
     .figure("mean position offset |p̄|, m", Vector3::new(mean[0], mean[1], mean[2]).norm())
     .figure("mean pitch offset, deg", mean[7].to_degrees())
     .figure_with_floor("max distance between orbits from the three starts", spread, 1e-6)
@@ -235,7 +235,7 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
         &periods,
         &sup,
         &f_sup,
-    );
+    )?;
     Ok(e.figure("fitted order of the mean attitude offset", f_att.order)
         .figure("fitted order of the angular-rate ripple", f_rate.order)
         .figure("max Floquet multiplier modulus over the sweep", rho)

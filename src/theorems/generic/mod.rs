@@ -5,7 +5,7 @@
 //! This is the code path every chapter-4 example goes through; see
 //! `examples/custom_system.rs` for a system that is not in the thesis.
 
-use crate::error::Error;
+use crate::error::{Error, NumericsError};
 use crate::evidence::Evidence;
 use crate::numerics::convergence::{PowerLawFit, fit_power_law};
 
@@ -21,7 +21,9 @@ mod bullets;
 
 pub use crate::averaging::study::{AveragingStudy, StudyPoint, StudyResult, run_study};
 
-/// Adds a sweep's values and a fit's figures to a record.
+/// Adds a sweep's values and a fit's figures to a record. `values` has one entry per
+/// parameter and `fit` is the fit of this sweep (one local slope fewer than points),
+/// else an `InvalidArgument` error.
 pub fn with_sweep_figures(
     mut e: Evidence,
     parameter: &str,
@@ -29,7 +31,21 @@ pub fn with_sweep_figures(
     params: &[f64],
     values: &[f64],
     fit: &PowerLawFit,
-) -> Evidence {
+) -> Result<Evidence, NumericsError> {
+    if values.len() != params.len() {
+        return Err(NumericsError::InvalidArgument {
+            name: "values (their count)",
+            value: values.len() as f64,
+            reason: "must equal the count of sweep parameters",
+        });
+    }
+    if !params.is_empty() && fit.local_slopes.len() + 1 != params.len() {
+        return Err(NumericsError::InvalidArgument {
+            name: "fit.local_slopes (their count)",
+            value: fit.local_slopes.len() as f64,
+            reason: "must be one fewer than the sweep's points (the fit of this sweep)",
+        });
+    }
     e = e
         .figure("fitted order", fit.order)
         .figure_with_floor("standard error of the order", fit.order_std_error, 1e-6)
@@ -58,7 +74,7 @@ pub fn with_sweep_figures(
             );
         }
     }
-    e
+    Ok(e)
 }
 
 fn params_span(p: &[f64]) -> f64 {
@@ -145,7 +161,7 @@ pub fn order_evidence(
     let (ps, vs): (Vec<f64>, Vec<f64>) = above.into_iter().unzip();
     let fit = fit_power_law(&ps, &vs)?;
     let span = params_span(&ps);
-    let e = with_sweep_figures(e, parameter, what, &ps, &vs, &fit);
+    let e = with_sweep_figures(e, parameter, what, &ps, &vs, &fit)?;
     let e = if ps.len() < params.len() {
         e.figure(
             "points at the noise floor, left out of the fit",
