@@ -151,6 +151,14 @@ pub fn singular_values(w: &SMatrix<f64, 6, 6>) -> Result<[f64; 6], NumericsError
 pub fn decoupling(
     w: &SMatrix<f64, 6, 6>,
 ) -> Result<(SMatrix<f64, 6, 5>, f64, SVector<f64, 5>), NumericsError> {
+    // All of W, the lateral row too: it is not used for T but its image is returned.
+    if let Some(&bad) = w.iter().find(|v| !v.is_finite()) {
+        return Err(NumericsError::InvalidArgument {
+            name: "W entry",
+            value: bad,
+            reason: "must be finite",
+        });
+    }
     let rows = [0usize, 2, 3, 4, 5];
     let w5 = DMatrix::from_fn(5, 6, |i, j| w[(rows[i], j)]);
     let pinv = crate::numerics::linalg::pseudo_inverse(

@@ -115,7 +115,9 @@ impl Morphology {
         }
     }
 
-    /// Checks every field; the error names the field.
+    /// Checks every field (the error names the field), then the derived units
+    /// [`period`](Self::period), [`f0`](Self::f0), [`tau0`](Self::tau0) and
+    /// [`max_chord`](Self::max_chord): each finite and at least `f64::MIN_POSITIVE`.
     pub fn validate(&self) -> Result<(), ModelError> {
         use crate::error::{finite, positive};
         positive("mass", self.mass)?;
@@ -180,6 +182,25 @@ impl Morphology {
                 value: self.stroke_sign,
                 reason: "must be +1 (toward the head) or -1 (toward the tail)",
             });
+        }
+        // Each field in range can still give a derived unit that over- or underflows
+        // (a wing_length of 5e-324 made max_chord ∞): those are errors too.
+        for (name, v) in [
+            ("period = 1 / wingbeat_frequency", self.period()),
+            ("f0 = mass·gravity", self.f0()),
+            ("tau0 = mass·gravity·wing_length", self.tau0()),
+            (
+                "max_chord = max_chord_ratio·wing_area / wing_length",
+                self.max_chord(),
+            ),
+        ] {
+            if !(v.is_finite() && v >= f64::MIN_POSITIVE) {
+                return Err(ModelError::InvalidParameter {
+                    name,
+                    value: v,
+                    reason: "must be a finite normal f64 (> 2.2e-308): the fields' scales are out of range",
+                });
+            }
         }
         Ok(())
     }

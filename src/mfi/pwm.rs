@@ -228,6 +228,24 @@ impl PwmInsect {
         me.voltage = (2.0 * PI / 3.0) / (hi - lo);
         let fz = me.mean_wrench(&v0())?[2];
         me.force_constant = morphology.f0() / fz;
+        // Each actuator field can be positive and the derived constants still overflow
+        // (ω₀ = 1e-300 gave force_constant = ∞).
+        for (name, v) in [
+            ("voltage (derived from omega0, q, gain)", me.voltage),
+            (
+                "force_constant (derived from omega0, q, gain)",
+                me.force_constant,
+            ),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ModelError::InvalidParameter {
+                    name,
+                    value: v,
+                    reason: "must be finite and > 0: the actuator's scales are out of range",
+                }
+                .into());
+            }
+        }
         Ok(me)
     }
 

@@ -182,8 +182,8 @@ impl TurnLoop {
         self.trim.v - self.k * dz
     }
 
-    /// `beats` wingbeats from `z0` at `t = 0`: the final state and the largest unclipped
-    /// `‖v‖∞` seen at the wingbeat ends (saturation reported, not hidden).
+    /// `beats` wingbeats from `z0` (finite) at `t = 0`: the final state and the largest
+    /// unclipped `‖v‖∞` seen at the wingbeat ends (saturation reported, not hidden).
     pub fn settle(
         &self,
         z0: &SVector<f64, 9>,
@@ -191,6 +191,15 @@ impl TurnLoop {
         o: &crate::numerics::integrate::IntegratorOptions,
     ) -> Result<(SVector<f64, 9>, f64), Error> {
         use crate::numerics::integrate::{Schedule, flow};
+        // Checked here, not only by `flow`: with 0 beats z0 is the answer.
+        if let Some(&bad) = z0.iter().find(|v| !v.is_finite()) {
+            return Err(crate::error::NumericsError::InvalidArgument {
+                name: "z0",
+                value: bad,
+                reason: "must be finite",
+            }
+            .into());
+        }
         let sched = Schedule::of(self)?;
         let t = self.morphology.period();
         let (mut z, mut peak) = (*z0, 0.0f64);

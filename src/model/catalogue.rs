@@ -241,14 +241,16 @@ pub struct Pwm {
 }
 
 impl Pwm {
-    /// Errors on a non-positive period or a duty outside (0, 1) or equal to 1/2
-    /// (where the map (4.22)–(4.23) degenerates: its cubic loses its leading term).
+    /// `period` in s, finite and > 0; `duty` in `[1e-6, 1 − 1e-6]` and more than 1e-9
+    /// from 1/2. At 1/2 the map (4.22)–(4.23) degenerates (its cubic loses its leading
+    /// term); within 1e-6 of 0 or 1 the preimages grow like `duty^(−1/3)` and the cubic's
+    /// coefficients under- or overflow (`duty = 5e-324` gave NaN preimages).
     pub fn new(period: f64, duty: f64) -> Result<Self, ModelError> {
-        if !(duty.is_finite() && duty > 0.0 && duty < 1.0 && (duty - 0.5).abs() > 1e-9) {
+        if !(duty.is_finite() && (1e-6..=1.0 - 1e-6).contains(&duty) && (duty - 0.5).abs() > 1e-9) {
             return Err(ModelError::InvalidParameter {
                 name: "duty",
                 value: duty,
-                reason: "must lie in (0, 1) and differ from 1/2",
+                reason: "must lie in [1e-6, 1 − 1e-6] and differ from 1/2 by more than 1e-9",
             });
         }
         Ok(Self {

@@ -81,7 +81,8 @@ where
 /// steps `h(1 + |x_j|)` for each `h` of `steps`: the first step's value, and the spread
 /// over all the steps as its error (a step study: truncation grows with `h`, round-off
 /// and the map's own integration error with `1/h`). The map should be integrated
-/// tighter than the steps resolve (rtol ≤ 1e-12 for steps ≥ 1e-6).
+/// tighter than the steps resolve (rtol ≤ 1e-12 for steps ≥ 1e-6). At least one step,
+/// each in `[1e-12, 1]`; a map that is NaN or ∞ near `x` is an error.
 pub fn map_spectral_radius<const N: usize, E>(
     map: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
     x: &SVector<f64, N>,
@@ -90,16 +91,43 @@ pub fn map_spectral_radius<const N: usize, E>(
 where
     E: From<crate::error::NumericsError>,
 {
+    use crate::error::NumericsError;
+    if steps.is_empty() {
+        return Err(NumericsError::TooFewPoints {
+            what: "steps of the spectral radius' step study",
+            need: 1,
+            got: 0,
+        }
+        .into());
+    }
+    // Steps are checked before any map evaluation: a zero, subnormal or NaN step gave
+    // ρ = 0 (0/0 differences whose NaN modulus a max dropped).
+    for &h in steps {
+        if !(h.is_finite() && (1e-12..=1.0).contains(&h)) {
+            return Err(NumericsError::InvalidArgument {
+                name: "step",
+                value: h,
+                reason: "must lie in [1e-12, 1] (relative central-difference step)",
+            }
+            .into());
+        }
+    }
     let mut values = Vec::with_capacity(steps.len());
     for &h in steps {
         let j = super::differences::central_jacobian_rel(&map, x, h)?;
-        values.push(
-            super::linalg::eigenvalues(&j)
-                .map_err(E::from)?
-                .iter()
-                .map(|l| l.norm())
-                .fold(0.0, f64::max),
-        );
+        if let Some(&bad) = j.iter().find(|v| !v.is_finite()) {
+            return Err(NumericsError::InvalidArgument {
+                name: "map Jacobian entry",
+                value: bad,
+                reason: "must be finite (the map is NaN or ∞ near x)",
+            }
+            .into());
+        }
+        let mut rho = 0.0f64;
+        for l in super::linalg::eigenvalues(&j).map_err(E::from)? {
+            rho = rho.max(l.norm());
+        }
+        values.push(rho);
     }
     let first = values.first().copied().unwrap_or(f64::NAN);
     let spread = values.iter().map(|v| (v - first).abs()).fold(0.0, f64::max);

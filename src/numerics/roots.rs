@@ -3,9 +3,23 @@
 
 use std::f64::consts::PI;
 
-/// Real roots of `c3 x³ + c2 x² + c1 x + c0` (c3 ≠ 0), ascending, Newton-polished.
+/// Real roots of `c3 x³ + c2 x² + c1 x + c0` (finite coefficients, c3 ≠ 0), ascending,
+/// Newton-polished. Outside that domain (c3 = 0, NaN, ∞) the roots are NaN or ∞: NaN in,
+/// NaN out, a plain value by design (the callers pass validated coefficients).
 pub fn real_cubic_roots(c3: f64, c2: f64, c1: f64, c0: f64) -> Vec<f64> {
     let (a, b, c) = (c2 / c3, c1 / c3, c0 / c3);
+    // The roots' scale: beyond 2^±100 the formulas' squares and cubes under- or overflow
+    // (−x³ + 1e-300 gave the root 0, −x³ + 5e-324 x gave NaN), so solve for y = x/s with
+    // s a power of two (exact) and O(1) coefficients.
+    let m = a.abs().max(b.abs().sqrt()).max(c.abs().cbrt());
+    // (m = 0 is x³ = 0, which the formulas below solve exactly.)
+    if m > 0.0 && m.is_finite() && !(2f64.powi(-100)..=2f64.powi(100)).contains(&m) {
+        let s = 2f64.powi(m.log2().floor() as i32);
+        return real_cubic_roots(1.0, a / s, b / s / s, c / s / s / s)
+            .into_iter()
+            .map(|y| y * s)
+            .collect();
+    }
     // Depressed cubic t³ + p t + q with x = t − a/3.
     let p = b - a * a / 3.0;
     let q = 2.0 * a.powi(3) / 27.0 - a * b / 3.0 + c;

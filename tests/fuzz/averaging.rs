@@ -320,11 +320,6 @@ fn fuzz_averaging() {
                 Ok(p) => p,
                 Err(e) => return rejected(&e),
             };
-            // Finding 22: a duty that Pwm::new accepts but that degenerates the map
-            // (within 1e-6 of 0 or 1) gives NaN preimages.
-            if !(1e-6..1.0 - 1e-6).contains(&duty) && skip_known() {
-                return Ok(Out::Known(22));
-            }
             let big = Vector2::new(v1, v2);
             let pre = pwm.preimages(&big);
             let inv = pwm.inverse(&big);
@@ -1047,10 +1042,13 @@ fn finding_21_brockett_slices_of_the_wrong_length_panic() {
 }
 
 #[test]
-#[ignore = "finding 22 in /tmp/fuzz_findings.md"]
 fn finding_22_pwm_degenerate_duty_gives_nan_preimages() {
     reproduce((), |()| {
-        let pwm = Pwm::new(0.1, 5e-324).map_err(|e| Bad::Post(e.to_string()))?;
+        // Refused now (duty within 1e-6 of 0): a typed error is the fix.
+        let pwm = match Pwm::new(0.1, 5e-324) {
+            Ok(p) => p,
+            Err(e) => return rejected(&e),
+        };
         let pre = pwm.preimages(&Vector2::new(0.0, -0.31380613045508554));
         accept_finite("preimages", pre.iter().flat_map(|p| [p[0], p[1]]))
     });

@@ -150,10 +150,6 @@ fn fuzz_mfi() {
             match m.validate() {
                 Ok(()) => {
                     let acc = [m.period(), m.f0(), m.tau0(), m.max_chord(), m.c_rot()];
-                    // Finding 25: validate accepts values whose derived quantities overflow.
-                    if !acc.iter().all(|x| x.is_finite()) && skip_known() {
-                        return Ok(Out::Known(25));
-                    }
                     accept_finite("accessors", acc)
                 }
                 Err(e) => rejected(&e),
@@ -774,10 +770,6 @@ fn fuzz_mfi() {
             for j in 0..6 {
                 w[(i, j)] = row[j];
             }
-            // Finding 28: a non-finite lateral row (not used by the decoupling) reaches the Ok.
-            if i == 1 && !row.iter().all(|x| x.is_finite()) && skip_known() {
-                return Ok(Out::Known(28));
-            }
             let nw = normalized(m, &w);
             let finite_w = w.iter().all(|x| x.is_finite());
             if finite_w {
@@ -975,10 +967,6 @@ fn fuzz_mfi() {
                 z0[i] += dz[i];
             }
             let _ = (lp.unclipped_command(&z0), lp.command(&z0));
-            // Finding 29: settle with 0 wingbeats returns an unchecked (NaN) start as Ok.
-            if beats == 0 && !z0.iter().all(|x| x.is_finite()) && skip_known() {
-                return Ok(Out::Known(29));
-            }
             match lp.settle(&z0, beats, &flapping_integrator()) {
                 Ok((z, peak)) => accept_finite("settled", z.iter().copied().chain([peak])),
                 Err(e) => rejected(&e),
@@ -1270,10 +1258,6 @@ fn fuzz_mfi() {
                 q,
                 gain,
             };
-            // Finding 31: a tiny ω₀ (or gain) is accepted and gives an infinite force constant.
-            if (w0.abs() < 1e-100 || gain.abs() < 1e-100) && skip_known() {
-                return Ok(Out::Known(31));
-            }
             match PwmInsect::new(base, act) {
                 Ok(ins) => {
                     all_finite(
@@ -1561,7 +1545,6 @@ fn finding_24_fit_pairs_with_fewer_outputs_panics() {
 }
 
 #[test]
-#[ignore = "finding 25 in /tmp/fuzz_findings.md"]
 fn finding_25_validate_accepts_overflowing_derived_values() {
     reproduce((), |()| {
         let m = Morphology {
@@ -1610,7 +1593,6 @@ fn finding_27_mean_wrench_at_a_huge_start_phase() {
 }
 
 #[test]
-#[ignore = "finding 28 in /tmp/fuzz_findings.md"]
 fn finding_28_decoupling_nan_lateral_row() {
     reproduce((), |()| {
         let mut w = blowfly_fit().w;
@@ -1625,7 +1607,6 @@ fn finding_28_decoupling_nan_lateral_row() {
 }
 
 #[test]
-#[ignore = "finding 29 in /tmp/fuzz_findings.md"]
 fn finding_29_settle_zero_beats_returns_a_nan_start() {
     reproduce((), |()| {
         let (m, fit) = (blowfly(), blowfly_fit());
@@ -1672,7 +1653,6 @@ fn finding_30_far_heading_gives_a_wrong_monodromy() {
 }
 
 #[test]
-#[ignore = "finding 31 in /tmp/fuzz_findings.md"]
 fn finding_31_pwm_insect_with_a_tiny_omega() {
     reproduce((), |()| {
         let act = PwmActuator {

@@ -917,11 +917,6 @@ fn fuzz_numerics() {
             if !in_domain {
                 return Ok(Out::Survived);
             }
-            // Finding 10: terms that underflow give NaN or wrong roots.
-            let scaled = [c2 / c3, c1 / c3, c0 / c3];
-            if scaled.iter().any(|c| *c != 0.0 && c.abs() < 1e-90) && skip_known() {
-                return Ok(Out::Known(10));
-            }
             all_finite("roots", r.iter().copied())?;
             check((1..=3).contains(&r.len()), || {
                 format!("{} roots: {r:?}", r.len())
@@ -1077,18 +1072,7 @@ fn fuzz_numerics() {
                 Ok(Vector1::new(c + lam * (x[0] - c)))
             };
             let fp = fixed_point(map, &Vector1::new(g), tol);
-            // Finding 11: no steps gives Ok(NaN); a NaN or zero step, or a map with NaN
-            // values, gives Ok(ρ = 0) (the NaN modulus is dropped by a max).
-            let bad_map = !([c, lam, g].iter().all(|v| v.is_finite() && v.abs() < 1e100));
-            let sr = if (steps.is_empty()
-                || bad_map
-                || steps.iter().any(|h| !(h.is_finite() && *h >= 1e-10)))
-                && skip_known()
-            {
-                None
-            } else {
-                Some(map_spectral_radius(map, &Vector1::new(g), &steps))
-            };
+            let sr = map_spectral_radius(map, &Vector1::new(g), &steps);
             let mut out = Out::Rejected;
             match fp {
                 Ok((x, j, res)) => {
@@ -1103,12 +1087,7 @@ fn fuzz_numerics() {
                     readable(&e.to_string())?;
                 }
             }
-            let skipped = sr.is_none();
-            match sr.unwrap_or(Err(NumericsError::NotConverged {
-                what: "skipped (finding 11)",
-                change: 0.0,
-                evaluations: 0,
-            })) {
+            match sr {
                 Ok((rho, spread)) => {
                     all_finite("ρ", [rho, spread])?;
                     check(close(rho, lam.abs(), 1e-6), || {
@@ -1120,7 +1099,7 @@ fn fuzz_numerics() {
                     readable(&e.to_string())?;
                 }
             }
-            Ok(if skipped { Out::Known(11) } else { out })
+            Ok(out)
         },
     );
 
@@ -1427,7 +1406,6 @@ fn finding_9_periodic_mean_at_a_huge_start() {
 }
 
 #[test]
-#[ignore = "finding 10 in /tmp/fuzz_findings.md"]
 fn finding_10_cubic_roots_underflow() {
     reproduce((), |()| {
         let r = real_cubic_roots(-1.0, 0.0, 5e-324, 0.0);
@@ -1442,7 +1420,6 @@ fn finding_10_cubic_roots_underflow() {
 }
 
 #[test]
-#[ignore = "finding 11 in /tmp/fuzz_findings.md"]
 fn finding_11_map_spectral_radius_hides_nan() {
     reproduce((), |()| {
         let map = |x: &Vector1<f64>| -> Result<Vector1<f64>, NumericsError> { Ok(x * 0.5) };
