@@ -16,7 +16,8 @@ pub fn spectral_abscissa<const K: usize>(a: &SMatrix<f64, K, K>) -> Result<f64, 
 }
 
 /// `h_T(t)` for `ε z' = A z + g(t)`, `g` of period `period` with switching phases
-/// `breakpoints`. Errors if `A` is not Hurwitz or `ε ≤ 0`. The system is linear, so
+/// `breakpoints`. Errors if `A` is not Hurwitz, if `−max Re λ(A)·T/ε < 1e-8` (the
+/// multiplier is 1 to working precision), or if `ε ≤ 0`. The system is linear, so
 /// one Newton step of the shooting method is exact up to the integrator's error.
 pub fn steady_state<const K: usize>(
     a: &SMatrix<f64, K, K>,
@@ -33,6 +34,16 @@ pub fn steady_state<const K: usize>(
             name: "A (spectral abscissa)",
             value: abscissa,
             reason: "the fast system matrix must be Hurwitz",
+        });
+    }
+    // The slowest multiplier e^{αT/ε} must differ from 1 in f64, or the periodic
+    // solution is not isolated to working precision (α = −5e-324 returned the guess).
+    let contraction = -abscissa * period / eps;
+    if contraction.is_nan() || contraction < 1e-8 {
+        return Err(NumericsError::InvalidArgument {
+            name: "A (spectral abscissa)",
+            value: abscissa,
+            reason: "too close to 0 for this period and ε: need −max Re λ · T/ε ≥ 1e-8 for an isolated periodic solution",
         });
     }
     let a = *a;

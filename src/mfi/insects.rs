@@ -25,9 +25,51 @@ impl Morphology {
     /// The same insect with `A_w` scaled so that the mean vertical force at v = 0 is `mg`.
     ///
     /// Lift is `a·A_w + b·A_w²` (translational ∝ A_w; rotational ∝ A_w·c_max ∝ A_w²),
-    /// so two evaluations fix `a`, `b` and the positive root is exact.
+    /// so two evaluations fix `a`, `b` and the positive root is exact up to the
+    /// cancellation in the fit; from a starting area far from the answer the fit is
+    /// repeated from the root (at most 4 times). The result carries the weight to 1e-10
+    /// relative, else "no wing area balances the weight" (a stroke plane tilted past
+    /// 90° lifts downward at every area).
     pub fn balanced(&self) -> Result<Self, Error> {
         self.validate()?;
+        let target = self.f0();
+        let mut area = self.balanced_area(self.wing_area)?;
+        for _ in 0..4 {
+            let l = mean_wrench(
+                &Self {
+                    wing_area: area,
+                    ..*self
+                },
+                &nalgebra::SVector::<f64, 6>::zeros(),
+            )?
+            .wrench[2];
+            let miss = (l / target - 1.0).abs();
+            if miss <= 1e-12 {
+                break;
+            }
+            // Refit from the root: a fit near the answer cancels little (a starting area
+            // 1e12 times the balanced one carried the weight to only 7e-7).
+            area = self.balanced_area(area)?;
+        }
+        let out = Self {
+            wing_area: area,
+            ..*self
+        };
+        out.validate()?;
+        let l = mean_wrench(&out, &nalgebra::SVector::<f64, 6>::zeros())?.wrench[2];
+        let miss = (l / target - 1.0).abs();
+        if miss.is_nan() || miss > 1e-10 {
+            return Err(Error::Model(ModelError::InvalidParameter {
+                name: "wing_area",
+                value: self.wing_area,
+                reason: "no wing area balances the weight with this morphology",
+            }));
+        }
+        Ok(out)
+    }
+
+    /// The positive root of the two-point fit of lift from `a1` and `2·a1`, m².
+    fn balanced_area(&self, a1: f64) -> Result<f64, Error> {
         let lift = |area: f64| -> Result<f64, Error> {
             let m = Self {
                 wing_area: area,
@@ -35,7 +77,7 @@ impl Morphology {
             };
             Ok(mean_wrench(&m, &nalgebra::SVector::<f64, 6>::zeros())?.wrench[2])
         };
-        let (a1, a2) = (self.wing_area, 2.0 * self.wing_area);
+        let a2 = 2.0 * a1;
         let (l1, l2) = (lift(a1)?, lift(a2)?);
         // l = a·A + b·A²: from l1 = a a1 + b a1², l2 = 2 a a1 + 4 b a1².
         let b = (l2 - 2.0 * l1) / (2.0 * a1 * a1);
@@ -51,13 +93,7 @@ impl Morphology {
                 reason: "no wing area balances the weight with this morphology",
             }));
         }
-        let area = 2.0 * target / (a + disc.sqrt());
-        let out = Self {
-            wing_area: area,
-            ..*self
-        };
-        out.validate()?;
-        Ok(out)
+        Ok(2.0 * target / (a + disc.sqrt()))
     }
 
     /// Parses TOML; absent fields take the (balanced) blowfly's value.

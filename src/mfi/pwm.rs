@@ -334,13 +334,22 @@ impl PwmInsect {
     /// The rigorous tail bounds of the series after `n` harmonics, for `h` and `ḣ`:
     /// `|aₙ||F(jnω₀)| ≤ (4V_a/πn)·K/(n² − 1)`, and `Σ_{n>N} 1/(n(n² − 1)) = 1/(2N(N + 1))`,
     /// `Σ_{n>N} 1/(n² − 1) = (1/N + 1/(N + 1))/2`.
+    /// For `n = 0` the first harmonic (where `1/(n² − 1)` has no bound) is bounded
+    /// directly, `|a₁||F(jω₀)| ≤ (4|V_a|/π)|F(jω₀)|`, and added to the tail after one.
     pub fn fourier_tail_bounds(&self, p: &PwmParams, n: usize) -> (f64, f64) {
         let nf = n.max(1) as f64;
-        let c = 4.0 * self.levels(p).0.abs() * self.actuator.gain / PI;
-        (
+        let va = self.levels(p).0.abs();
+        let c = 4.0 * va * self.actuator.gain / PI;
+        let tail = (
             c / (2.0 * nf * (nf + 1.0)),
             c * self.actuator.omega0 * 0.5 * (1.0 / nf + 1.0 / (nf + 1.0)),
-        )
+        );
+        if n > 0 {
+            return tail;
+        }
+        let w0 = self.actuator.omega0;
+        let first = 4.0 * va / PI * self.actuator.transfer(w0).norm();
+        (tail.0 + first, tail.1 + first * w0)
     }
 
     /// `(min, max)` of the steady-state stroke angle (at the reversals).

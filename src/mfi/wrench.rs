@@ -275,7 +275,10 @@ pub fn mean_wrench(m: &Morphology, v: &SVector<f64, 6>) -> Result<MeanWrench, Nu
     mean_wrench_with(m, v, 48, 0.0)
 }
 
-/// As [`mean_wrench`] with `nodes` per period and the period starting at phase `start`.
+/// As [`mean_wrench`] with `nodes` per period (at most
+/// [`MAX_GAUSS_NODES`](crate::numerics::quadrature::MAX_GAUSS_NODES)) and the period
+/// starting at phase `start` (in periods, finite; reduced mod 1 exactly, since the mean
+/// is periodic in it).
 pub fn mean_wrench_with(
     m: &Morphology,
     v: &SVector<f64, 6>,
@@ -296,6 +299,14 @@ pub fn mean_wrench_with(
             reason: "at most MAX_GAUSS_NODES (4096) nodes per period, and a finite start phase",
         });
     }
+    // The mean is 1-periodic in the start phase: reduce it exactly (fmod) so the nodes
+    // start + a + (b − a)x keep their resolution (at start = 1e300 they all collapsed).
+    let start = if (0.0..1.0).contains(&start) {
+        start
+    } else {
+        let s = start.rem_euclid(1.0);
+        if s < 1.0 { s } else { 0.0 }
+    };
     let period = m.period();
     let (pr, pl) = split(v);
     // Phase 0 is a kink too: g_γ = g_β = (π/15) sin³(π·frac(t/T)) is only C² there.

@@ -101,6 +101,20 @@ where
     }
 }
 
+/// `t/T mod 1` in `[0, 1)` for a finite `t` (NaN for a NaN or infinite `t`).
+///
+/// `(t/T).rem_euclid(1)` rounds a tiny negative phase up to 1 and is NaN when `t/T`
+/// overflows; those cases take the exact `t mod T` (fmod is exact) instead, and a
+/// phase that still rounds to 1 is 0 (the same point of the period).
+fn phase(t: f64, period: f64) -> f64 {
+    let s = (t / period).rem_euclid(1.0);
+    if (0.0..1.0).contains(&s) || !t.is_finite() {
+        return s;
+    }
+    let s = t.rem_euclid(period) / period;
+    if (0.0..1.0).contains(&s) { s } else { 0.0 }
+}
+
 /// `u = g(v, t/T)` from a closure `g(v, phase)` with `phase = t/T mod 1 ∈ [0, 1)`.
 pub struct ParamFn<F> {
     g: F,
@@ -130,7 +144,7 @@ where
         self.period
     }
     fn eval(&self, v: &SVector<f64, P>, t: f64) -> SVector<f64, M> {
-        (self.g)(v, (t / self.period).rem_euclid(1.0))
+        (self.g)(v, phase(t, self.period))
     }
     fn breakpoints(&self) -> Vec<f64> {
         self.breakpoints.clone()

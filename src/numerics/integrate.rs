@@ -156,6 +156,9 @@ impl Schedule {
     }
 
     /// The first switching time strictly after `t` (by more than round-off), or +∞.
+    /// Where the switching grid is finer than `t`'s resolution (beyond about 2^50
+    /// periods from 0), the first float past `t` plus the round-off slack: every float
+    /// there is within round-off of a switching time. Always `> t` for a finite `t`.
     pub fn next_after(&self, t: f64) -> f64 {
         if !self.period.is_finite() {
             return f64::INFINITY;
@@ -170,7 +173,13 @@ impl Schedule {
                 }
             }
         }
-        (k + 2.0) * self.period
+        let c = (k + 2.0) * self.period;
+        if c > t {
+            c
+        } else {
+            // k ± 2 periods are below t's resolution: (k + 2)·T rounded back to t or below.
+            (t + slack).next_up()
+        }
     }
 }
 

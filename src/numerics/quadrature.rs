@@ -187,7 +187,10 @@ pub struct QuadratureInfo {
 }
 
 /// The mean over one period `[t0, t0 + T]`, doubling the rule from 16 nodes until
-/// two successive rules agree to `tol·(1 + ‖mean‖∞)` (at most 2^16 nodes).
+/// two successive rules agree to `tol·(1 + ‖mean‖∞)` (at most 2^16 nodes). `period` and
+/// `tol` finite and > 0; `t0` finite with `64 ε |t0| ≤ tol·period`: farther from 0 the
+/// node times `t0 + s·T` are resolved worse than the tolerance (at `t0 = 1e300`,
+/// `T = 1` every node was `t0`), an `InvalidArgument` error.
 pub fn periodic_mean<const N: usize>(
     mut f: impl FnMut(f64) -> SVector<f64, N>,
     period: f64,
@@ -197,6 +200,13 @@ pub fn periodic_mean<const N: usize>(
 ) -> Result<(SVector<f64, N>, QuadratureInfo), NumericsError> {
     positive_arg("period", period)?;
     positive_arg("tol", tol)?;
+    if !(t0.is_finite() && 64.0 * f64::EPSILON * t0.abs() <= tol * period) {
+        return Err(NumericsError::InvalidArgument {
+            name: "t0",
+            value: t0,
+            reason: "must be finite with 64 ε |t0| ≤ tol·period (the nodes t0 + s·T are resolved worse than tol beyond): shift the time origin",
+        });
+    }
     let mut n = 16;
     let mut prev = PeriodicRule::new(breakpoints, n)?.mean(period, t0, &mut f);
     let mut evals = n;

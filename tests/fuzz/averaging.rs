@@ -422,13 +422,6 @@ fn fuzz_averaging() {
                             if !t.is_finite() {
                                 return Ok(Out::Survived);
                             }
-                            // Finding 19: rem_euclid(1.0) rounds a tiny negative phase to 1.0.
-                            // (and t/T overflowing to ∞ gives NaN).
-                            if (s == 1.0 || (s.is_nan() && (t / period).is_infinite()))
-                                && skip_known()
-                            {
-                                return Ok(Out::Known(19));
-                            }
                             check((0.0..1.0).contains(&s), || {
                                 format!("phase {s:?} at t = {t:?} (T = {period:?})")
                             })?;
@@ -775,11 +768,6 @@ fn fuzz_averaging() {
             }
             let am = SMatrix::<f64, 1, 1>::new(-a);
             let w = 2.0 * PI / period;
-            // Finding 23: an A so close to 0 that the multiplier e^{−aT/ε} is 1 to working
-            // precision is accepted, and a non-unique "steady state" returned.
-            if a * period / eps < 1e-8 && skip_known() {
-                return Ok(Out::Known(23));
-            }
             let opts = ShootingOptions::default();
             match steady_state(
                 &am,
@@ -985,7 +973,6 @@ fn finding_18_simulate_sampled_never_ends_on_a_nan_time() {
 }
 
 #[test]
-#[ignore = "finding 19 in /tmp/fuzz_findings.md"]
 fn finding_19_param_fn_phase_outside_0_1() {
     reproduce((), |()| {
         let g = ParamFn::new(1e300, |_: &Vector1<f64>, s: f64| Vector1::new(s))
@@ -1055,7 +1042,6 @@ fn finding_22_pwm_degenerate_duty_gives_nan_preimages() {
 }
 
 #[test]
-#[ignore = "finding 23 in /tmp/fuzz_findings.md"]
 fn finding_23_steady_state_of_a_barely_hurwitz_a() {
     reproduce((), |()| {
         let amp = 0.8628311198935703;

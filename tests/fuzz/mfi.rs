@@ -82,12 +82,6 @@ fn perturbed(i: usize, u: f64) -> Morphology {
 /// `Ok(false)`: missed within finding 26's region (the caller counts it as known).
 fn carries_weight(m: &Morphology) -> Result<bool, Bad> {
     let w = mean_wrench(m, &V6::zeros()).map_err(|e| Bad::Post(format!("mean wrench: {e}")))?;
-    let rel = (w.wrench[2] / m.f0() - 1.0).abs();
-    // Finding 26: from a starting area far from the balanced one, the closed-form root
-    // loses digits to cancellation (carried only to ~1e-6).
-    if rel > 1e-8 && rel <= 1e-4 && skip_known() {
-        return Ok(false);
-    }
     check(close(w.wrench[2] / m.f0(), 1.0, 1e-8), || {
         format!(
             "balanced wing lifts {:e} N for a weight of {:e} N",
@@ -174,8 +168,8 @@ fn fuzz_mfi() {
                         "morphology",
                         [m.mass, m.wing_length, m.wing_area, m.wingbeat_frequency],
                     )?;
-                    if balance && !carries_weight(&m)? {
-                        return Ok(Out::Known(26));
+                    if balance {
+                        carries_weight(&m)?;
                     }
                     Ok(Out::Accepted)
                 }
@@ -218,8 +212,8 @@ fn fuzz_mfi() {
             Ok(m) => {
                 m.validate()
                     .map_err(|e| Bad::Post(format!("Ok but invalid: {e}")))?;
-                if text.contains("balance_wing_area = true") && !carries_weight(&m)? {
-                    return Ok(Out::Known(26));
+                if text.contains("balance_wing_area = true") {
+                    carries_weight(&m)?;
                 }
                 Ok(Out::Accepted)
             }
@@ -243,14 +237,7 @@ fn fuzz_mfi() {
                 Ok(m) => {
                     m.validate()
                         .map_err(|e| Bad::Post(format!("Ok but invalid: {e}")))?;
-                    // Finding 34: a stroke plane tilted past 90° (no lift at v = 0) is
-                    // "balanced" with an area whose lift is negative.
-                    if base.stroke_plane_tilt.cos() <= 0.1 && skip_known() {
-                        return Ok(Out::Known(34));
-                    }
-                    if !carries_weight(&m)? {
-                        return Ok(Out::Known(26));
-                    }
+                    carries_weight(&m)?;
                     Ok(Out::Accepted)
                 }
                 Err(e) => rejected(&e),
@@ -506,10 +493,6 @@ fn fuzz_mfi() {
         |(v, sym, start, nodes)| {
             let m = blowfly();
             let v = if sym { symmetric(&v) } else { v };
-            // Finding 27: a start phase beyond f64's resolution collapses every node.
-            if start.is_finite() && start.abs() > 1e6 && skip_known() {
-                return Ok(Out::Known(27));
-            }
             let a = match mean_wrench(m, &v) {
                 Ok(a) => a,
                 Err(e) => return rejected(&e),
@@ -1339,10 +1322,6 @@ fn fuzz_mfi() {
             check(rev.iter().all(|s| (0.0..1.0).contains(s)), || {
                 format!("reversals {rev:?}")
             })?;
-            // Finding 36: the tail bound after 0 harmonics is the one after 1.
-            if n == 0 && skip_known() {
-                return Ok(Out::Known(36));
-            }
             if n <= 4096 {
                 let h = ins.fourier(&p, n, t, false);
                 let _ = ins.fourier(&p, n, t, true);
@@ -1471,8 +1450,8 @@ fn fuzz_mfi() {
                 Ok(s) => {
                     hurwitz_design(&s.design)?;
                     all_finite("scenario", [s.wingbeat_over_bandwidth()])?;
-                    if which == 0 && !carries_weight(&s.morphology)? {
-                        return Ok(Out::Known(26));
+                    if which == 0 {
+                        carries_weight(&s.morphology)?;
                     }
                     let _ = s.hover_loop();
                     Ok(Out::Accepted)
@@ -1559,7 +1538,6 @@ fn finding_25_validate_accepts_overflowing_derived_values() {
 }
 
 #[test]
-#[ignore = "finding 26 in /tmp/fuzz_findings.md"]
 fn finding_26_balanced_from_a_far_area_loses_digits() {
     reproduce((), |()| {
         let m = Morphology::from_toml_str(
@@ -1577,7 +1555,6 @@ fn finding_26_balanced_from_a_far_area_loses_digits() {
 }
 
 #[test]
-#[ignore = "finding 27 in /tmp/fuzz_findings.md"]
 fn finding_27_mean_wrench_at_a_huge_start_phase() {
     reproduce((), |()| {
         match mean_wrench_with(blowfly(), &V6::zeros(), 48, 1e300) {
@@ -1668,7 +1645,6 @@ fn finding_31_pwm_insect_with_a_tiny_omega() {
 }
 
 #[test]
-#[ignore = "finding 34 in /tmp/fuzz_findings.md"]
 fn finding_34_balanced_with_a_tilted_stroke_plane() {
     reproduce((), |()| {
         let base = Morphology {
@@ -1686,7 +1662,6 @@ fn finding_34_balanced_with_a_tilted_stroke_plane() {
 }
 
 #[test]
-#[ignore = "finding 36 in /tmp/fuzz_findings.md"]
 fn finding_36_fourier_tail_bound_after_no_harmonic() {
     reproduce((), |()| {
         let ins = pwm_blowfly();

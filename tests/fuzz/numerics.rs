@@ -372,11 +372,6 @@ fn fuzz_numerics() {
                         let _ = s.next_after(t);
                         return Ok(Out::Survived);
                     }
-                    // Finding 7: beyond 2^50 periods the switching times are below t's
-                    // resolution and next_after returns a time that is not after t.
-                    if t.abs() / period >= 2f64.powi(50) && skip_known() {
-                        return Ok(Out::Known(7));
-                    }
                     let n = s.next_after(t);
                     check(n > t, || format!("next_after({t}) = {n}, not after it"))?;
                     // Not beyond the next period start (by more than round-off).
@@ -646,10 +641,6 @@ fn fuzz_numerics() {
         ),
         |(period, t0, b, tol)| {
             let f = |t: f64| SVector::<f64, 1>::new((2.0 * PI * t / period).cos().powi(2));
-            // Finding 9: a start so large that the nodes collapse gives a wrong "converged" mean.
-            if t0.abs() / period > 1e6 && skip_known() {
-                return Ok(Out::Known(9));
-            }
             match periodic_mean(f, period, t0, &b, tol) {
                 Ok((mean, info)) => {
                     all_finite("mean", [mean[0], info.last_change])?;
@@ -1372,7 +1363,6 @@ fn finding_5_ripple_out_of_range_panics() {
 }
 
 #[test]
-#[ignore = "finding 7 in /tmp/fuzz_findings.md"]
 fn finding_7_next_after_is_not_after_t() {
     reproduce((1.0, 1e300), |(period, t): (f64, f64)| {
         let s = Schedule::periodic(period, &[]).map_err(|e| Bad::Post(e.to_string()))?;
@@ -1389,7 +1379,6 @@ fn finding_7_next_after_is_not_after_t() {
 }
 
 #[test]
-#[ignore = "finding 9 in /tmp/fuzz_findings.md"]
 fn finding_9_periodic_mean_at_a_huge_start() {
     reproduce((1.0, 1e300), |(period, t0): (f64, f64)| {
         let f = |t: f64| SVector::<f64, 1>::new((2.0 * PI * t / period).cos().powi(2));
