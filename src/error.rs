@@ -86,6 +86,29 @@ pub enum NumericsError {
     },
 }
 
+/// A computer-assisted proof could not be completed (`certified`). Never a weaker
+/// claim: the enclosure that would have been reported does not exist.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ProofError {
+    /// The interval Picard operator did not map a box into its interior: the step is
+    /// too long for the field's growth there.
+    #[error("no a priori enclosure on step {step}: take more steps per period")]
+    NoAprioriEnclosure { step: usize },
+    /// An enclosure became unbounded or empty.
+    #[error("the enclosure became unbounded on step {step}")]
+    Unbounded { step: usize },
+    /// Krawczyk's image was not inside the box for any radius tried, up to `radius`.
+    #[error("Krawczyk's operator did not map the box into its interior (radius up to {})", num(*radius))]
+    NoInclusion { radius: f64 },
+    /// The Jacobian of `P(x) − x` is singular at working precision.
+    #[error("the Jacobian of P(x) − x is singular at working precision")]
+    Singular,
+    #[error("steps per period = {steps}: must be in 1..={max}")]
+    InvalidSteps { steps: usize, max: usize },
+    #[error("invalid certified field: {reason}")]
+    InvalidField { reason: &'static str },
+}
+
 /// Invalid model parameters.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
@@ -107,6 +130,8 @@ pub enum Error {
     Numerics(#[from] NumericsError),
     #[error(transparent)]
     Model(#[from] ModelError),
+    #[error(transparent)]
+    Proof(#[from] ProofError),
     /// A configuration text could not be parsed (bad TOML, unknown field, wrong type).
     #[error("configuration: {message}")]
     Config { message: String },

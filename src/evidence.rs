@@ -77,6 +77,10 @@ pub struct Figure {
     /// kept in JSON and the table, left out of goldens, where its digits would not be
     /// stable across platforms.
     pub diagnostic: bool,
+    /// A proved enclosure `[lower, upper]` of the quantity (outward-rounded interval
+    /// arithmetic); `value` is then its midpoint. JSON writes the figure as
+    /// `{"value", "lower", "upper"}`.
+    pub enclosure: Option<(f64, f64)>,
 }
 
 /// One requirement a check holds its figures to.
@@ -260,6 +264,7 @@ impl Evidence {
             floor: DEFAULT_FLOOR,
             detail: false,
             diagnostic: false,
+            enclosure: None,
         });
         self
     }
@@ -272,6 +277,7 @@ impl Evidence {
             floor: DEFAULT_FLOOR,
             detail: true,
             diagnostic: false,
+            enclosure: None,
         });
         self
     }
@@ -284,6 +290,27 @@ impl Evidence {
             floor: DEFAULT_FLOOR,
             detail: false,
             diagnostic: true,
+            enclosure: None,
+        });
+        self
+    }
+
+    /// Records a proved enclosure `[lower, upper]` ([`Figure::enclosure`]); `detail`
+    /// as for [`Evidence::detail`].
+    pub fn enclosure(
+        mut self,
+        name: impl Into<String>,
+        lower: f64,
+        upper: f64,
+        detail: bool,
+    ) -> Self {
+        self.figures.push(Figure {
+            name: name.into(),
+            value: 0.5 * lower + 0.5 * upper,
+            floor: DEFAULT_FLOOR,
+            detail,
+            diagnostic: false,
+            enclosure: Some((lower, upper)),
         });
         self
     }
@@ -296,6 +323,7 @@ impl Evidence {
             floor,
             detail: false,
             diagnostic: false,
+            enclosure: None,
         });
         self
     }
@@ -565,11 +593,57 @@ pub fn round_sig(value: f64, digits: usize, floor: f64) -> String {
 
 struct FiguresMap<'a>(&'a [Figure], Option<usize>);
 
+/// JSON form of an enclosure figure (NaN/inf as strings, like plain figures).
+struct EnclosureJson {
+    value: f64,
+    lower: f64,
+    upper: f64,
+}
+
+impl Serialize for EnclosureJson {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(3))?;
+        for (k, v) in [
+            ("value", self.value),
+            ("lower", self.lower),
+            ("upper", self.upper),
+        ] {
+            if v.is_finite() {
+                m.serialize_entry(k, &v)?;
+            } else {
+                m.serialize_entry(k, &round_sig(v, 3, 0.0))?;
+            }
+        }
+        m.end()
+    }
+}
+
 impl Serialize for FiguresMap<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut m = s.serialize_map(None)?;
         for f in self.0 {
             if self.1.is_some() && f.diagnostic {
+                continue;
+            }
+            if let Some((lo, hi)) = f.enclosure {
+                match self.1 {
+                    Some(d) => m.serialize_entry(
+                        &f.name,
+                        &format!(
+                            "[{}, {}]",
+                            round_sig(lo, d, f.floor),
+                            round_sig(hi, d, f.floor)
+                        ),
+                    )?,
+                    None => m.serialize_entry(
+                        &f.name,
+                        &EnclosureJson {
+                            value: f.value,
+                            lower: lo,
+                            upper: hi,
+                        },
+                    )?,
+                }
                 continue;
             }
             match self.1 {

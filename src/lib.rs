@@ -11,6 +11,7 @@
 //! |---|---|---|
 //! | [`error`], [`evidence`] | typed errors; the records | — |
 //! | [`numerics`] | the field traits, integration, periodic quadrature, periodic orbits, order fits, linear algebra, roots, branch and bound, LQR | — |
+//! | [`certified`] | interval arithmetic (inari), fields generic over the number type, the validated Taylor integrator, Krawczyk's operator, certified orbits | §4.2–4.3 (issue #12) |
 //! | [`model`] | models: the chapter-4 catalogue, Brockett's systems, closures as models | §4.1–4.4 |
 //! | [`averaging`] | averaged fields, trajectories, the study driver, the two-timescale steady state `h_T` | (4.10), (4.14), Thm 4.4.2 |
 //! | [`mfi`] | the flying insect: morphology, kinematics, aerodynamics, rigid body, mean-wrench maps, hover/cruise/turn control, thorax actuators, the sawtooth and PWM wings, the shared scenarios | ch. 3, §5.1–5.4 |
@@ -23,6 +24,7 @@
 //! period `T` explicitly (a printed forcing `sin(t/T)` has period `2πT`).
 
 pub mod averaging;
+pub mod certified;
 pub mod error;
 pub mod evidence;
 pub mod mfi;
@@ -31,5 +33,5 @@ pub mod numerics;
 pub mod report;
 pub mod theorems;
 
-pub use error::{Error, ModelError, NumericsError};
+pub use error::{Error, ModelError, NumericsError, ProofError};
 pub use evidence::{Evidence, Verdict};

@@ -11,6 +11,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("error", 0),
     ("evidence", 0),
     ("numerics", 1),
+    ("certified", 1),
     ("model", 2),
     ("averaging", 3),
     ("mfi", 3),

@@ -8,8 +8,11 @@
 //!   reading that gives the printed closed loop `2(1 − x)² cos²(2πt/T) − 1`.
 
 use super::{ControlSystem, Feedback, Parametrization, PeriodicField, VectorField};
+use crate::certified::field::CertifiedField;
+use crate::certified::ring::{Dual, Ring, point};
 use crate::error::{IntegrationFailure, ModelError, NumericsError, positive};
 use crate::numerics::roots::real_cubic_roots;
+use inari::Interval;
 use nalgebra::{SMatrix, Vector1, Vector2, Vector3};
 use std::f64::consts::PI;
 
@@ -50,13 +53,35 @@ impl Ex41 {
     }
 }
 
+/// The field written once: `−x + A s`, `s = sin(2πt/T)` (issue #12). The f64 path
+/// below evaluates this same expression; `certified` evaluates it on intervals.
+impl CertifiedField<1> for Ex41 {
+    fn period(&self) -> Interval {
+        point(self.period)
+    }
+    fn omega(&self) -> Interval {
+        Interval::TAU / point(self.period)
+    }
+    fn eval<R: Ring>(&self, x: &[R; 1], s: &R, _c: &R) -> [R; 1] {
+        [-x[0].clone() + R::constant(self.amplitude) * s.clone()]
+    }
+}
+
 impl VectorField<1> for Ex41 {
     fn eval(&self, t: f64, x: &V1) -> V1 {
-        V1::new(-x[0] + self.amplitude * (self.omega() * t).sin())
+        let s = (self.omega() * t).sin();
+        V1::new(CertifiedField::eval(self, &[x[0]], &s, &0.0)[0])
     }
-    fn jacobian(&self, _t: f64, _x: &V1) -> SMatrix<f64, 1, 1> {
-        SMatrix::<f64, 1, 1>::new(-1.0)
+    fn jacobian(&self, t: f64, x: &V1) -> SMatrix<f64, 1, 1> {
+        let s = (self.omega() * t).sin();
+        SMatrix::<f64, 1, 1>::new(certified_jacobian(self, x[0], s))
     }
+}
+
+/// `∂f/∂x` of a scalar [`CertifiedField`] at `(x, s)` by a dual number.
+fn certified_jacobian<F: CertifiedField<1>>(f: &F, x: f64, s: f64) -> f64 {
+    let xd = Dual { v: x, d: [1.0] };
+    f.eval(&[xd], &Dual::lift(s), &Dual::lift(0.0))[0].d[0]
 }
 
 impl PeriodicField<1> for Ex41 {
@@ -95,14 +120,30 @@ impl Ex421 {
     }
 }
 
+/// The field written once: `−2x s² + a s + b x² s`, `s = sin(t/T)` (issue #12).
+impl CertifiedField<1> for Ex421 {
+    fn period(&self) -> Interval {
+        Interval::TAU * point(self.t)
+    }
+    fn omega(&self) -> Interval {
+        point(1.0) / point(self.t)
+    }
+    fn eval<R: Ring>(&self, x: &[R; 1], s: &R, _c: &R) -> [R; 1] {
+        let x = x[0].clone();
+        [R::constant(-2.0) * x.clone() * s.clone() * s.clone()
+            + R::constant(self.forcing) * s.clone()
+            + R::constant(self.quadratic) * x.clone() * x * s.clone()]
+    }
+}
+
 impl VectorField<1> for Ex421 {
     fn eval(&self, t: f64, x: &V1) -> V1 {
         let s = (t / self.t).sin();
-        V1::new(-2.0 * x[0] * s * s + self.forcing * s + self.quadratic * x[0] * x[0] * s)
+        V1::new(CertifiedField::eval(self, &[x[0]], &s, &0.0)[0])
     }
     fn jacobian(&self, t: f64, x: &V1) -> SMatrix<f64, 1, 1> {
         let s = (t / self.t).sin();
-        SMatrix::<f64, 1, 1>::new(-2.0 * s * s + 2.0 * self.quadratic * x[0] * s)
+        SMatrix::<f64, 1, 1>::new(certified_jacobian(self, x[0], s))
     }
 }
 

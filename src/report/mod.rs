@@ -32,7 +32,15 @@ pub fn table(records: &[Evidence]) -> String {
             .figures
             .iter()
             .filter(|f| !f.detail)
-            .map(|f| format!("{} = {}", f.name, round_sig(f.value, 4, f.floor)))
+            .map(|f| match f.enclosure {
+                Some((lo, hi)) => format!(
+                    "{} ∈ [{}, {}]",
+                    f.name,
+                    round_sig(lo, 7, f.floor),
+                    round_sig(hi, 7, f.floor)
+                ),
+                None => format!("{} = {}", f.name, round_sig(f.value, 4, f.floor)),
+            })
             .collect();
         let _ = writeln!(s, "      measured: {}", figs.join(", "));
         for r in &e.requirements {

@@ -1,0 +1,18 @@
+//! Computer-assisted proofs for chapter 4's periodic orbits (issue #12): interval
+//! arithmetic over `inari` (IEEE 1788), a validated Taylor integrator, Krawczyk's
+//! operator for existence and uniqueness, enclosures of the orbit's size and of its
+//! monodromy matrix.
+//!
+//! A model is written once as a [`field::CertifiedField`], generic over the number
+//! type ([`ring::Ring`]: `f64`, intervals, Taylor series, duals); the floating-point
+//! path evaluates the same expression on `f64`.
+//!
+//! Nothing here is a tolerance: every number a proof reports is an outward-rounded
+//! enclosure, and a failure is an error, never a weaker claim.
+
+pub mod field;
+pub mod integrate;
+pub mod orbit;
+pub mod ring;
+pub mod series;
+pub mod trig;

@@ -1,0 +1,264 @@
+//! Computer-assisted proofs (issue #12): for worked examples of chapter 4, at every
+//! `T` of a sweep, a validated integration over the period (interval Taylor method,
+//! `certified::integrate`) and Krawczyk's operator prove that a `T`-periodic orbit
+//! exists and is unique in an explicit box, enclose its size `sup_t |x_T(t)|`, and
+//! prove its multiplier inside the unit disk. Every number in these records is an
+//! outward-rounded enclosure, so the requirements are of kind `proved`.
+//!
+//! The sweep is the one the floating-point checks use; above it, `T` doubles while
+//! the proof succeeds (up to a cap), and the largest `T` certified is reported: for
+//! these stable examples it shows the method's reach, a proved lower bound on the
+//! `T*` of each claim.
+
+use super::registry::{Check, Run};
+use crate::certified::field::CertifiedField;
+use crate::certified::orbit::{CertifiedOrbit, certify};
+use crate::error::Error;
+use crate::evidence::{Evidence, Kind};
+use crate::model::catalogue::{Ex41, Ex421};
+use crate::numerics::convergence::Sweep;
+use std::f64::consts::PI;
+
+/// Every certified check.
+pub fn checks() -> Result<Vec<Evidence>, Error> {
+    super::registry::run_checks(CHECKS)
+}
+
+pub const CHECKS: &[Check] = &[
+    Check::new(&["ex-4.1/certified"], Run::One(ex_4_1)),
+    Check::new(&["ex-4.2.1/certified"], Run::One(ex_4_2_1)),
+    Check::new(&["lemma-4.2.1/iv/certified"], Run::One(homogeneous)),
+];
+
+/// Largest `T` tried above a sweep when looking for the method's reach.
+const T_CAP: f64 = 8.0;
+
+/// Steps per period: the forcing turns by at most 1/2 rad per step and the field's
+/// own rate `lipschitz·h` stays below 1/2 (the interval Taylor method of order 16
+/// then has a remainder far below round-off).
+fn steps_for(period: f64, lipschitz: f64) -> usize {
+    (2.0 * (2.0 * PI + period * lipschitz)).ceil() as usize + 2
+}
+
+/// One `T`'s proof, or why it failed.
+struct Point {
+    t: f64,
+    proof: Result<CertifiedOrbit<1>, crate::error::ProofError>,
+}
+
+fn sweep_and_reach<F: CertifiedField<1>>(
+    sweep: &Sweep,
+    field: impl Fn(f64) -> Result<F, Error>,
+    guess: impl Fn(f64) -> f64,
+    lipschitz: f64,
+) -> Result<(Vec<Point>, f64), Error> {
+    let run = |t: f64| -> Result<Point, Error> {
+        let f = field(t)?;
+        let period = f.period().sup();
+        let proof = certify(&f, [guess(t)], [0.0], steps_for(period, lipschitz));
+        Ok(Point { t, proof })
+    };
+    let mut points = Vec::new();
+    for &t in sweep.values() {
+        points.push(run(t)?);
+    }
+    let mut reach = points
+        .iter()
+        .filter(|p| p.proof.is_ok())
+        .map(|p| p.t)
+        .fold(0.0, f64::max);
+    let mut t = sweep.values().iter().copied().fold(0.0, f64::max);
+    if reach == t {
+        while t * 2.0 <= T_CAP {
+            t *= 2.0;
+            if run(t)?.proof.is_err() {
+                break;
+            }
+            reach = t;
+        }
+    }
+    Ok((points, reach))
+}
+
+/// The common figures and requirements of a certified record.
+fn record(mut e: Evidence, points: &[Point], reach: f64, size_floor: f64) -> Evidence {
+    let mut all_exist = true;
+    let mut all_stable = true;
+    let mut widest = 0.0f64;
+    let mut worst_mu = 0.0f64;
+    let mut largest_box = 0.0f64;
+    for p in points {
+        match &p.proof {
+            Ok(o) => {
+                let tag = format!("T = {}", crate::error::num(p.t));
+                largest_box = largest_box.max(o.box_[0].rad());
+                worst_mu = worst_mu.max(o.multiplier_bound);
+                all_stable &= o.stable;
+                let (lo, hi) = (o.size.inf(), o.size.sup());
+                if lo > size_floor {
+                    widest = widest.max((hi - lo) / lo);
+                }
+                e = e
+                    .enclosure(format!("sup|x_T| at {tag}"), lo, hi, true)
+                    .enclosure(
+                        format!("sup|x_T|/T at {tag}"),
+                        (o.size / crate::certified::ring::point(p.t)).inf(),
+                        (o.size / crate::certified::ring::point(p.t)).sup(),
+                        true,
+                    )
+                    // Interval arithmetic is IEEE-exact, so these round-off-sized radii are
+                    // reproducible on every platform: shown, not floored.
+                    .with(|e| {
+                        let mut e =
+                            e.detail(format!("existence box radius at {tag}"), o.box_[0].rad());
+                        if let Some(f) = e.figures.last_mut() {
+                            f.floor = 0.0;
+                        }
+                        e
+                    })
+                    .detail(format!("max|μ| upper bound at {tag}"), o.multiplier_bound);
+            }
+            Err(_) => all_exist = false,
+        }
+    }
+    let span = points.iter().map(|p| p.t).fold(0.0, f64::max)
+        / points.iter().map(|p| p.t).fold(f64::INFINITY, f64::min);
+    e.figure("T values certified", points.iter().filter(|p| p.proof.is_ok()).count() as f64)
+        .figure("span of the T sweep (max/min)", span)
+        .figure("largest T certified (a proved lower bound on T*)", reach)
+        .figure_with_floor("largest existence-box radius", largest_box, 1e-300)
+        .figure("largest max|μ| upper bound", worst_mu)
+        .figure_with_floor("widest relative width of the size enclosure", widest, 1e-15)
+        .require(
+            "a T-periodic orbit exists and is unique in the box x̂ ± r, at every T of the sweep",
+            "Krawczyk's operator of P(x) − x maps the box into its interior (validated Taylor integration of the period map and its derivative)",
+            all_exist,
+        )
+        .kind(Kind::Proved)
+        .require(
+            "max|μ| < 1 at every T of the sweep: the orbit is exponentially stable",
+            "‖M^m‖∞ < 1 for the interval monodromy M enclosing DP on the box",
+            all_stable && all_exist,
+        )
+        .kind(Kind::Proved)
+        .require(
+            "the size enclosures are tight: relative width ≤ 1e-6 wherever sup|x_T| is above its noise floor",
+            "issue #12: a wide enclosure that proves only a loose bound does not count",
+            widest <= 1e-6 && all_exist,
+        )
+        .kind(Kind::Proved)
+}
+
+/// The largest `sup|x_T|/T` upper end over the proofs, and whether every proof has
+/// `sup|x_T| < kT` (`k` enclosed as `k_interval`, compared upper end < lower end).
+fn against_k(points: &[Point], k: inari::Interval) -> (f64, bool) {
+    let mut worst = 0.0f64;
+    let mut holds = true;
+    for p in points {
+        match &p.proof {
+            Ok(o) => {
+                let bound = k * crate::certified::ring::point(p.t);
+                worst = worst.max((o.size / crate::certified::ring::point(p.t)).sup());
+                holds &= o.size.sup() < bound.inf();
+            }
+            Err(_) => holds = false,
+        }
+    }
+    (worst, holds)
+}
+
+/// Where the theorem's explicit constants come from.
+const CONSTANTS: &str = "the chain of Khalil's Theorem 10.4 (the thesis's proof of Theorem 4.2.1 is a sketch) with its constants evaluated for the example: docs/certified_constants.md";
+
+/// Example 4.1 with `A = 1`: the thesis's bound `|x_T(t)| ≤ AT/2π` (below (4.1)),
+/// and the theorem's own `k = 2/π` (`T* = ∞`), proved at each `T` from the upper end
+/// of the size enclosure.
+pub fn ex_4_1() -> Result<Evidence, Error> {
+    let sweep = Sweep::dyadic(2, 8)?;
+    let (points, reach) = sweep_and_reach(
+        &sweep,
+        |t| Ok(Ex41::new(1.0, t)?),
+        |t| {
+            Ex41 {
+                amplitude: 1.0,
+                period: t,
+            }
+            .limit_cycle(0.0)
+        },
+        1.0,
+    )?;
+    use crate::certified::ring::point;
+    let (worst, holds) = against_k(&points, point(1.0) / inari::Interval::TAU);
+    let (_, holds_theorem) = against_k(&points, point(2.0) / inari::Interval::PI);
+    let e = Evidence::new(
+        "ex-4.1/certified",
+        "Example 4.1 (A = 1): at every T of the sweep a unique T-periodic orbit exists, it is exponentially stable, and sup|x_T| ≤ AT/2π",
+    );
+    Ok(record(e, &points, reach, 1e-9)
+        .figure("max over T of sup|x_T|/T (upper end)", worst)
+        .figure("k of the theorem's proof (T* = ∞)", 2.0 / PI)
+        .figure("conservativeness: k of the proof / max sup|x_T|/T", 2.0 / PI / worst)
+        .require(
+            "sup_t |x_T(t)| ≤ AT/2π at every T of the sweep",
+            "the thesis's bound below (4.1); the upper end of the proved size enclosure against an enclosure of T/2π",
+            holds,
+        )
+        .kind(Kind::Proved)
+        .require(
+            "sup_t |x_T(t)| ≤ kT with the theorem's k = 2A/π, at every T of the sweep",
+            CONSTANTS,
+            holds_theorem,
+        )
+        .kind(Kind::Proved))
+}
+
+/// Example 4.2.1: `x' = −2x sin²(t/T) + sin(t/T)`, period `2πT`: proved enclosures of
+/// `sup|x_T|/T` at each `T`, against the theorem's explicit `k = 7.5944` on
+/// `T < T* = 0.131676` (on `|x| ≤ 1`; no `k` is fitted).
+pub fn ex_4_2_1() -> Result<Evidence, Error> {
+    let sweep = Sweep::dyadic(4, 10)?;
+    let (points, reach) = sweep_and_reach(&sweep, |t| Ok(Ex421::new(t)?), |t| t, 2.0)?;
+    let e = Evidence::new(
+        "ex-4.2.1/certified",
+        "Example 4.2.1: at every T of the sweep a unique 2πT-periodic orbit exists and is exponentially stable, and sup|x_T| ≤ kT with the k of the theorem's proof",
+    );
+    // k = 7.5944 rounded up, T* = 0.131676 rounded down (docs/certified_constants.md).
+    let (k, t_star) = (7.5945, 0.13167);
+    let (worst, holds) = against_k(&points, crate::certified::ring::point(k));
+    let below = points.iter().all(|p| p.t < t_star);
+    Ok(record(e, &points, reach, 1e-9)
+        .figure("max over T of sup|x_T|/T (upper end)", worst)
+        .figure("k of the theorem's proof (uniform on T < T*)", k)
+        .figure("T* of the theorem's proof", t_star)
+        .figure("conservativeness: k of the proof / max sup|x_T|/T", k / worst)
+        .require(
+            "sup_t |x_T(t)| ≤ kT with the theorem's k = 7.5945, at every T of the sweep (all below its T* = 0.13167)",
+            CONSTANTS,
+            holds && below,
+        )
+        .kind(Kind::Proved))
+}
+
+/// Lemma 4.2.1(iv)'s homogeneous system `x' = −2x sin²(t/T) + x² sin(t/T)`: the orbit
+/// is the origin; its box and its size enclosure contain 0.
+pub fn homogeneous() -> Result<Evidence, Error> {
+    let sweep = Sweep::dyadic(3, 9)?;
+    let (points, reach) = sweep_and_reach(&sweep, |t| Ok(Ex421::homogeneous(t)?), |_| 0.0, 3.0)?;
+    let origin = points.iter().all(|p| {
+        p.proof
+            .as_ref()
+            .is_ok_and(|o| o.start[0].contains(0.0) && o.size.inf() == 0.0)
+    });
+    let e = Evidence::new(
+        "lemma-4.2.1/iv/certified",
+        "x' = −2x sin²(t/T) + x² sin(t/T): at every T of the sweep the origin is the unique periodic orbit in an explicit box, and it is exponentially stable",
+    )
+    .reading("system constructed for bullet (iv) (not in the thesis); same f̄ = −x as Example 4.2.1");
+    Ok(record(e, &points, reach, 1e-9)
+        .require(
+            "the unique orbit in the box is the origin (its enclosure contains 0)",
+            "f(0, t) = 0: the origin is a periodic orbit, and Krawczyk's uniqueness leaves no other in the box",
+            origin,
+        )
+        .kind(Kind::Proved))
+}

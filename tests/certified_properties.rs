@@ -1,0 +1,230 @@
+//! The certified orbits (issue #12) against closed forms, floating-point shooting,
+//! and negative cases: an unstable orbit is not called stable, a box too small to
+//! hold the orbit fails Krawczyk's test.
+
+use flapping_flight::certified::field::CertifiedField;
+use flapping_flight::certified::orbit::{certify, krawczyk};
+use flapping_flight::certified::ring::{Ring, point};
+use flapping_flight::model::catalogue::{Ex41, Ex421};
+use flapping_flight::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
+use inari::Interval;
+use nalgebra::Vector1;
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngSeed};
+
+/// `x' = (a0 + a1 cos ωt) x + b0 + b1 sin ωt + b2 cos ωt`, period `p`.
+#[derive(Debug, Clone, Copy)]
+struct Linear {
+    a0: f64,
+    a1: f64,
+    b: [f64; 3],
+    p: f64,
+}
+
+impl CertifiedField<1> for Linear {
+    fn period(&self) -> Interval {
+        point(self.p)
+    }
+    fn omega(&self) -> Interval {
+        Interval::TAU / point(self.p)
+    }
+    fn eval<R: Ring>(&self, x: &[R; 1], s: &R, c: &R) -> [R; 1] {
+        let a = R::constant(self.a0) + R::constant(self.a1) * c.clone();
+        [a * x[0].clone()
+            + R::constant(self.b[0])
+            + R::constant(self.b[1]) * s.clone()
+            + R::constant(self.b[2]) * c.clone()]
+    }
+}
+
+impl Linear {
+    fn steps(&self) -> usize {
+        (2.0 * (2.0 * std::f64::consts::PI + self.p * (self.a0.abs() + self.a1.abs()))).ceil()
+            as usize
+            + 2
+    }
+    /// With `a1 = 0`: `x_T = −b0/a + α sin ωt + β cos ωt`, so `x_T(0) = −b0/a + β`.
+    fn fixed_point(&self) -> f64 {
+        let (a, w) = (self.a0, 2.0 * std::f64::consts::PI / self.p);
+        let beta = -(a * self.b[2] + self.b[1] * w) / (a * a + w * w);
+        -self.b[0] / a + beta
+    }
+}
+
+/// `x` is inside `i` widened by `ulps` units of its magnitude: a closed form evaluated
+/// in f64 carries its own rounding of a few ulps.
+fn inside(i: Interval, x: f64, ulps: f64) -> bool {
+    let slack = ulps * f64::EPSILON * x.abs().max(i.mag());
+    i.inf() - slack <= x && x <= i.sup() + slack
+}
+
+proptest! {
+    #![proptest_config(Config { cases: 24, rng_seed: RngSeed::Fixed(1788), failure_persistence: None, ..Config::default() })]
+
+    /// Constant a, sinusoidal b: the closed-form fixed point and multiplier e^{a p}.
+    #[test]
+    fn closed_form_fixed_point_and_multiplier_are_inside(
+        a0 in -3.0f64..-0.1, b in proptest::array::uniform3(-2.0f64..2.0), p in 0.01f64..1.0,
+    ) {
+        let f = Linear { a0, a1: 0.0, b, p };
+        let o = certify(&f, [0.0], [0.0], f.steps()).unwrap();
+        prop_assert!(inside(o.start[0], f.fixed_point(), 8.0), "{:?} vs {}", o.start[0], f.fixed_point());
+        prop_assert!(inside(o.monodromy[0][0], (a0 * p).exp(), 8.0), "{:?} vs {}", o.monodromy[0][0], (a0 * p).exp());
+        prop_assert!(o.stable && o.multiplier_bound < 1.0);
+    }
+
+    /// Time-varying a = a0 + a1 cos ωt, b = 0: the orbit is 0, the multiplier e^{a0 p}
+    /// (the cos term integrates to 0 over a period).
+    #[test]
+    fn time_varying_coefficient_multiplier_is_inside(
+        a0 in -3.0f64..-0.1, a1 in -3.0f64..3.0, p in 0.01f64..1.0,
+    ) {
+        let f = Linear { a0, a1, b: [0.0; 3], p };
+        let o = certify(&f, [0.0], [0.0], f.steps()).unwrap();
+        prop_assert!(o.start[0].contains(0.0));
+        prop_assert!(inside(o.monodromy[0][0], (a0 * p).exp(), 8.0), "{:?} vs {}", o.monodromy[0][0], (a0 * p).exp());
+    }
+}
+
+#[test]
+fn an_unstable_orbit_is_proved_to_exist_but_not_called_stable() {
+    let f = Linear {
+        a0: 0.5,
+        a1: 0.0,
+        b: [1.0, 0.3, 0.0],
+        p: 0.5,
+    };
+    let o = certify(&f, [0.0], [0.0], f.steps()).unwrap();
+    assert!(inside(o.start[0], f.fixed_point(), 8.0));
+    assert!(!o.stable, "{o:?}");
+    assert!(o.multiplier_bound > 1.0);
+    assert!(o.monodromy[0][0].inf() > 1.0);
+}
+
+#[test]
+fn a_box_too_small_to_hold_the_orbit_fails_krawczyk() {
+    let f = Ex41::new(1.0, 0.1).unwrap();
+    let exact = f.limit_cycle(0.0);
+    let steps = 15;
+    // Centred 1e-9 away with radius 1e-12: the orbit is outside, the test must fail.
+    let k = krawczyk(&f, [exact + 1e-9], 1e-12, steps).unwrap();
+    assert!(!k.inside);
+    // The same radius around the orbit itself passes.
+    let k = krawczyk(&f, [exact], 1e-12, steps).unwrap();
+    assert!(k.inside && k.image[0].contains(exact));
+}
+
+#[test]
+fn example_4_1_enclosures_contain_the_closed_forms() {
+    for t in [0.25, 0.1, 0.01, 0.004] {
+        let f = Ex41::new(1.0, t).unwrap();
+        let o = certify(&f, [f.limit_cycle(0.0)], [0.0], 16).unwrap();
+        let w = 2.0 * std::f64::consts::PI / t;
+        assert!(inside(o.start[0], f.limit_cycle(0.0), 8.0), "T = {t}");
+        assert!(
+            inside(o.size, 1.0 / (1.0 + w * w).sqrt(), 8.0),
+            "T = {t}: {:?}",
+            o.size
+        );
+        assert!(inside(o.monodromy[0][0], (-t).exp(), 8.0));
+    }
+}
+
+#[test]
+fn example_4_2_1_enclosures_contain_the_quadrature_values() {
+    // sup|x_T|/T from the closed-form orbit by 25-digit quadrature
+    // (docs/certified_constants.md §4), given to 9 decimals: ±5e-10.
+    for (t, v) in [
+        (2f64.powi(-4), 0.997232826),
+        (2f64.powi(-7), 0.999956600),
+        (2f64.powi(-10), 0.999999322),
+    ] {
+        let f = Ex421::new(t).unwrap();
+        let o = certify(&f, [t], [0.0], 17).unwrap();
+        let r = o.size / point(t);
+        assert!(
+            r.inf() <= v + 5e-10 && v - 5e-10 <= r.sup(),
+            "T = {t}: [{}, {}] vs {v}",
+            r.inf(),
+            r.sup()
+        );
+    }
+}
+
+#[test]
+fn enclosures_contain_the_floating_point_orbit_within_its_error() {
+    let opts = ShootingOptions::default();
+    for t in [0.1, 0.01] {
+        let f = Ex421::new(t).unwrap();
+        let o = certify(&f, [t], [0.0], 17).unwrap();
+        let fl = find_periodic_orbit(&f, &Vector1::new(t), &opts).unwrap();
+        let err = fl.fixed_point_error(opts.integrator.rtol);
+        let x = fl.x0[0];
+        assert!(
+            o.start[0].inf() - err <= x && x <= o.start[0].sup() + err,
+            "T = {t}: {:?} vs {x} ± {err}",
+            o.start[0]
+        );
+        let mu = fl.spectral_radius();
+        let m = o.monodromy[0][0];
+        assert!(
+            m.inf() - 1e-8 <= mu && mu <= m.sup() + 1e-8,
+            "{m:?} vs {mu}"
+        );
+    }
+}
+
+/// `x' = a x²`: no periodic orbit near a large guess; the proof must fail cleanly.
+struct Blowup(f64);
+impl CertifiedField<1> for Blowup {
+    fn period(&self) -> Interval {
+        point(1.0)
+    }
+    fn omega(&self) -> Interval {
+        Interval::TAU
+    }
+    fn eval<R: Ring>(&self, x: &[R; 1], _s: &R, _c: &R) -> [R; 1] {
+        [R::constant(self.0) * x[0].clone() * x[0].clone()]
+    }
+}
+
+#[test]
+fn hostile_input_to_the_certified_entry_points_is_a_typed_error() {
+    use flapping_flight::certified::integrate::{MAX_STEPS, period_run};
+    let f = Ex41::new(1.0, 0.1).unwrap();
+    assert!(period_run(&f, [point(0.0)], 0).is_err());
+    assert!(period_run(&f, [point(0.0)], MAX_STEPS + 1).is_err());
+    assert!(period_run(&f, [Interval::ENTIRE], 10).is_err());
+    assert!(certify(&f, [f64::NAN], [0.0], 10).is_err());
+    assert!(certify(&f, [0.0], [f64::INFINITY], 10).is_err());
+    for r in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(krawczyk(&f, [0.0], r, 10).is_err(), "radius {r}");
+    }
+    // A field that blows up within the period: an error (no enclosure), not a panic.
+    assert!(certify(&Blowup(1e6), [10.0], [0.0], 20).is_err());
+    assert!(certify(&Blowup(1.0), [1e300], [0.0], 20).is_err());
+}
+
+proptest! {
+    #![proptest_config(Config { cases: 64, rng_seed: RngSeed::Fixed(1010), failure_persistence: None, ..Config::default() })]
+
+    /// Hostile coefficients: Ok with bounded enclosures that hold the closed form, or Err.
+    #[test]
+    fn hostile_coefficients_give_an_error_or_a_valid_proof(
+        a0 in prop_oneof![Just(0.0), Just(1e300), Just(-1e300), Just(1e-300), -50.0f64..50.0],
+        b in proptest::array::uniform3(prop_oneof![Just(1e300), Just(0.0), -5.0f64..5.0]),
+        p in prop_oneof![Just(1e-300), Just(1e300), Just(5e-324), 1e-3f64..10.0],
+        steps in prop_oneof![Just(0usize), Just(1), 1usize..200],
+    ) {
+        let f = Linear { a0, a1: 0.0, b, p };
+        let r = std::panic::catch_unwind(|| certify(&f, [0.0], [0.0], steps));
+        prop_assert!(r.is_ok(), "panicked");
+        if let Ok(Ok(o)) = r {
+            prop_assert!(o.start[0].inf().is_finite() && o.start[0].sup().is_finite());
+            prop_assert!(o.size.sup().is_finite() && o.multiplier_bound.is_finite());
+            if a0 != 0.0 && b.iter().all(|v| v.abs() < 1e3) {
+                prop_assert!(inside(o.start[0], f.fixed_point(), 64.0), "{:?} vs {}", o.start[0], f.fixed_point());
+            }
+        }
+    }
+}
