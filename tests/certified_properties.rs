@@ -228,3 +228,22 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn example_4_3_1_certified_field_is_the_closed_loop() {
+    use flapping_flight::model::VectorField;
+    use flapping_flight::model::catalogue::ex_4_3_1;
+    for t in [0.25, 0.01] {
+        let f = ex_4_3_1(t).unwrap();
+        let w = 2.0 * std::f64::consts::PI / t;
+        for k in 0..16 {
+            let (time, x) = (t * k as f64 / 16.0, -0.3 + 0.05 * k as f64);
+            let a = VectorField::eval(&f, time, &Vector1::new(x))[0];
+            let b = CertifiedField::eval(&f, &[x], &(w * time).sin(), &(w * time).cos())[0];
+            assert!(
+                (a - b).abs() <= 1e-14 * (1.0 + a.abs()),
+                "T = {t}, t = {time}: {a} vs {b}"
+            );
+        }
+    }
+}

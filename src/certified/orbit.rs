@@ -103,8 +103,28 @@ pub fn krawczyk<F: CertifiedField<N>, const N: usize>(
             reason: "the box's centre and radius must be finite, the radius > 0",
         });
     }
-    let point_run = period_run_with(f, xh.map(point), steps, false)?;
-    let gx: [Interval; N] = std::array::from_fn(|i| point_run.end().x[i] - point(xh[i]));
+    let gx = residual(f, xh, steps)?;
+    krawczyk_at(f, xh, &gx, radius, steps)
+}
+
+/// An enclosure of `g(x̂) = P(x̂) − x̂` (a point run, no variational equation).
+fn residual<F: CertifiedField<N>, const N: usize>(
+    f: &F,
+    xh: [f64; N],
+    steps: usize,
+) -> Result<[Interval; N], ProofError> {
+    let run = period_run_with(f, xh.map(point), steps, false)?;
+    Ok(std::array::from_fn(|i| run.end().x[i] - point(xh[i])))
+}
+
+/// Krawczyk's test with `g(x̂)` already enclosed.
+fn krawczyk_at<F: CertifiedField<N>, const N: usize>(
+    f: &F,
+    xh: [f64; N],
+    gx: &[Interval; N],
+    radius: f64,
+    steps: usize,
+) -> Result<Krawczyk<N>, ProofError> {
     let r = Interval::try_from((-radius, radius)).unwrap_or(Interval::ENTIRE);
     let b: [Interval; N] = std::array::from_fn(|i| point(xh[i]) + r);
     let run: PeriodRun<N> = period_run(f, b, steps)?;
@@ -146,13 +166,16 @@ pub fn krawczyk<F: CertifiedField<N>, const N: usize>(
     })
 }
 
+/// Chord steps at most after Newton's step.
+const MAX_CHORDS: usize = 8;
+
 /// Box radii tried (each 8× the last) before Krawczyk's test is given up.
 const RADII: usize = 6;
 
-/// Proves a unique periodic orbit near `guess` (one Newton step refines it first),
+/// Proves a unique periodic orbit near `guess` (a Newton step and chord steps refine it),
 /// encloses its size about `center` and bounds its multipliers; `steps` steps per
-/// period. The box radius starts at 64 × the point run's width and grows by 8, up to
-/// [`RADII`] boxes.
+/// period. The box radius starts at the larger of 64 × the point run's width and 8 ×
+/// the last correction, and grows by 8, up to [`RADII`] boxes.
 pub fn certify<F: CertifiedField<N>, const N: usize>(
     f: &F,
     guess: [f64; N],
@@ -164,27 +187,42 @@ pub fn certify<F: CertifiedField<N>, const N: usize>(
             reason: "the guess and the centre must be finite",
         });
     }
-    // One Newton step on a point run refines the guess (a floating-point orbit is
-    // already close; Krawczyk then needs only a box a few residuals wide).
+    // Newton's step from a run with the variational equation, then chord steps
+    // (the same C) on cheaper point runs until the correction stops shrinking: the
+    // box must cover x̂'s remaining error, which the last correction bounds.
     let run = period_run(f, guess.map(point), steps)?;
     let e = run.end();
     let j: [[f64; N]; N] = std::array::from_fn(|i| {
         std::array::from_fn(|k| e.v[i][k].mid() - if i == k { 1.0 } else { 0.0 })
     });
     let c = inverse(j).ok_or(ProofError::Singular)?;
-    let g: [f64; N] = std::array::from_fn(|i| e.x[i].mid() - guess[i]);
-    let xh: [f64; N] =
-        std::array::from_fn(|i| guess[i] - (0..N).map(|k| c[i][k] * g[k]).sum::<f64>());
-    if !xh.iter().all(|v| v.is_finite()) {
-        return Err(ProofError::Singular);
-    }
-    // The residual after the step, estimated from the linearization: |g| ≤ |g(guess)|
-    // quadratically small; its width (round-off and remainders) sets the floor.
-    let width = (0..N).map(|i| e.x[i].wid()).fold(0.0, f64::max);
+    let correct = |x: &[f64; N], g: &[f64; N]| -> [f64; N] {
+        std::array::from_fn(|i| x[i] - (0..N).map(|k| c[i][k] * g[k]).sum::<f64>())
+    };
+    let mut xh = correct(&guess, &std::array::from_fn(|i| e.x[i].mid() - guess[i]));
     let scale = xh.iter().fold(1e-10f64, |m, v| m.max(v.abs()));
-    let mut radius = (64.0 * width).max(1e-13 * scale);
+    let mut gx;
+    let mut last = f64::INFINITY;
+    let mut chords = 0;
+    loop {
+        if !xh.iter().all(|v| v.is_finite()) {
+            return Err(ProofError::Singular);
+        }
+        gx = residual(f, xh, steps)?;
+        let next = correct(&xh, &gx.map(|a| a.mid()));
+        let change = (0..N).map(|i| (next[i] - xh[i]).abs()).fold(0.0, f64::max);
+        chords += 1;
+        if change <= 1e-15 * scale || change >= 0.5 * last || chords >= MAX_CHORDS {
+            last = change;
+            break;
+        }
+        last = change;
+        xh = next;
+    }
+    let width = (0..N).map(|i| gx[i].wid()).fold(0.0, f64::max);
+    let mut radius = (64.0 * width).max(8.0 * last).max(1e-13 * scale);
     for _ in 0..RADII {
-        let k = krawczyk(f, xh, radius, steps)?;
+        let k = krawczyk_at(f, xh, &gx, radius, steps)?;
         if k.inside {
             let dp = k.run.end().v;
             let size = size_enclosure(&k.run, center);

@@ -248,6 +248,25 @@ pub fn ex_4_3_1(period: f64) -> Result<Ex431, ModelError> {
     ))
 }
 
+/// Example 4.3.1's closed loop as a [`CertifiedField`]: `2(g(1 − x) ω cos ωt)² − 1`
+/// with the loop's own gain `g` (the f64 `T/2π`) and `ω = 2π/T` enclosed. The f64
+/// path stays the generic [`super::closed_loop::ClosedLoop`] composition (system,
+/// input, feedback as separate f64 traits); `tests/certified_properties.rs` checks
+/// that the two expressions agree.
+impl CertifiedField<1> for Ex431 {
+    fn period(&self) -> Interval {
+        point(self.input.period)
+    }
+    fn omega(&self) -> Interval {
+        Interval::TAU / point(self.input.period)
+    }
+    fn eval<R: Ring>(&self, x: &[R; 1], _s: &R, c: &R) -> [R; 1] {
+        let v = R::constant(self.feedback.gain) * (R::constant(1.0) - x[0].clone());
+        let w = v * R::enclosure(CertifiedField::omega(self)) * c.clone();
+        [R::constant(2.0) * w.clone() * w - R::constant(1.0)]
+    }
+}
+
 /// Example 4.3.2 at period `T`: closed loop `x' = (1 − x)² − 1` at every `t`.
 pub fn ex_4_3_2(period: f64) -> Result<Ex432, ModelError> {
     Ok(Ex432::new(

@@ -15,7 +15,7 @@ use crate::certified::field::CertifiedField;
 use crate::certified::orbit::{CertifiedOrbit, certify};
 use crate::error::Error;
 use crate::evidence::{Evidence, Kind};
-use crate::model::catalogue::{Ex41, Ex421};
+use crate::model::catalogue::{Ex41, Ex421, ex_4_3_1 as ex431};
 use crate::numerics::convergence::Sweep;
 use std::f64::consts::PI;
 
@@ -28,16 +28,19 @@ pub const CHECKS: &[Check] = &[
     Check::new(&["ex-4.1/certified"], Run::One(ex_4_1)),
     Check::new(&["ex-4.2.1/certified"], Run::One(ex_4_2_1)),
     Check::new(&["lemma-4.2.1/iv/certified"], Run::One(homogeneous)),
+    Check::new(&["ex-4.3.1/certified"], Run::One(ex_4_3_1)),
 ];
 
 /// Largest `T` tried above a sweep when looking for the method's reach.
 const T_CAP: f64 = 8.0;
 
-/// Steps per period: the forcing turns by at most 1/2 rad per step and the field's
-/// own rate `lipschitz·h` stays below 1/2 (the interval Taylor method of order 16
-/// then has a remainder far below round-off).
-fn steps_for(period: f64, lipschitz: f64) -> usize {
-    (2.0 * (2.0 * PI + period * lipschitz)).ceil() as usize + 2
+/// Steps per period: the field's highest harmonic of the forcing turns by at most
+/// 1/2 rad per step and its own rate `lipschitz·h` stays below 1/2 (the order-16
+/// remainder is then far below round-off). `harmonics` is the highest multiple of ω
+/// in the field (measured for Example 4.3.1: 16 steps leave a size enclosure 100×
+/// wider than 32 do; 40 steps are as tight as 96).
+fn steps_for(period: f64, lipschitz: f64, harmonics: f64) -> usize {
+    (2.0 * (2.0 * PI * harmonics + period * lipschitz)).ceil() as usize + 2
 }
 
 /// One `T`'s proof, or why it failed.
@@ -51,11 +54,17 @@ fn sweep_and_reach<F: CertifiedField<1>>(
     field: impl Fn(f64) -> Result<F, Error>,
     guess: impl Fn(f64) -> f64,
     lipschitz: f64,
+    harmonics: f64,
 ) -> Result<(Vec<Point>, f64), Error> {
     let run = |t: f64| -> Result<Point, Error> {
         let f = field(t)?;
         let period = f.period().sup();
-        let proof = certify(&f, [guess(t)], [0.0], steps_for(period, lipschitz));
+        let proof = certify(
+            &f,
+            [guess(t)],
+            [0.0],
+            steps_for(period, lipschitz, harmonics),
+        );
         Ok(Point { t, proof })
     };
     let mut points = Vec::new();
@@ -186,6 +195,7 @@ pub fn ex_4_1() -> Result<Evidence, Error> {
             .limit_cycle(0.0)
         },
         1.0,
+        1.0,
     )?;
     use crate::certified::ring::point;
     let (worst, holds) = against_k(&points, point(1.0) / inari::Interval::TAU);
@@ -217,7 +227,7 @@ pub fn ex_4_1() -> Result<Evidence, Error> {
 /// `T < T* = 0.131676` (on `|x| ≤ 1`; no `k` is fitted).
 pub fn ex_4_2_1() -> Result<Evidence, Error> {
     let sweep = Sweep::dyadic(4, 10)?;
-    let (points, reach) = sweep_and_reach(&sweep, |t| Ok(Ex421::new(t)?), |t| t, 2.0)?;
+    let (points, reach) = sweep_and_reach(&sweep, |t| Ok(Ex421::new(t)?), |t| t, 2.0, 1.0)?;
     let e = Evidence::new(
         "ex-4.2.1/certified",
         "Example 4.2.1: at every T of the sweep a unique 2πT-periodic orbit exists and is exponentially stable, and sup|x_T| ≤ kT with the k of the theorem's proof",
@@ -243,7 +253,8 @@ pub fn ex_4_2_1() -> Result<Evidence, Error> {
 /// is the origin; its box and its size enclosure contain 0.
 pub fn homogeneous() -> Result<Evidence, Error> {
     let sweep = Sweep::dyadic(3, 9)?;
-    let (points, reach) = sweep_and_reach(&sweep, |t| Ok(Ex421::homogeneous(t)?), |_| 0.0, 3.0)?;
+    let (points, reach) =
+        sweep_and_reach(&sweep, |t| Ok(Ex421::homogeneous(t)?), |_| 0.0, 3.0, 1.0)?;
     let origin = points.iter().all(|p| {
         p.proof
             .as_ref()
@@ -261,4 +272,19 @@ pub fn homogeneous() -> Result<Evidence, Error> {
             origin,
         )
         .kind(Kind::Proved))
+}
+
+/// Example 4.3.1's closed loop `x' = 2(1 − x)² cos²(2πt/T) − 1` (4.18), averaged
+/// `x̄' = (1 − x̄)² − 1` with the stable equilibrium 0: Theorem 4.3.1's orbit, proved
+/// at each `T` of the sweep; its size is reported as proved `sup|x_T|/T` (no `k` was
+/// derived for this example).
+pub fn ex_4_3_1() -> Result<Evidence, Error> {
+    let sweep = Sweep::dyadic(2, 8)?;
+    let (points, reach) = sweep_and_reach(&sweep, |t| Ok(ex431(t)?), |_| 0.0, 4.0, 3.0)?;
+    let e = Evidence::new(
+        "ex-4.3.1/certified",
+        "Example 4.3.1's closed loop (4.18): at every T of the sweep a unique T-periodic orbit exists near the averaged equilibrium 0 and is exponentially stable; sup|x_T|/T is enclosed at each T",
+    )
+    .reading("the loop's gain is the f64 value of T/2π and ω = 2π/T is enclosed: the proof is about that model");
+    Ok(record(e, &points, reach, 1e-9))
 }

@@ -12,7 +12,7 @@
 //! | [`thm_4_4_1`] | Theorem 4.4.1 |
 //! | [`thm_4_4_2`] | Theorem 4.4.2, Lemma 4.4.1, Example 4.4.1 |
 //! | [`ex_4_4_2`] | Example 4.4.2 and Table 4.1 |
-//! | [`certified`] | computer-assisted proofs: Examples 4.1, 4.2.1, Lemma 4.2.1(iv)'s orbits |
+//! | [`certified`] | computer-assisted proofs: the orbits of Examples 4.1, 4.2.1, 4.3.1 and Lemma 4.2.1(iv) |
 //! | [`mfi_model`] | chapter 3 and §5.1: the flight model, (5.16)–(5.18), §1.2 |
 //! | [`flight_control`] | §5.2: hover designed on (5.21), flown on the exact model |
 //! | [`sawtooth`] | §5.4.1: the sawtooth wing's mean wrench (5.38)–(5.39) |
