@@ -153,18 +153,19 @@ fn scaled_problems_keep_their_gain() {
 #[test]
 fn large_weights_are_solved_or_called_beyond_precision() {
     // Q = qI: closed-loop poles ≈ −√q and −1, a spread of √q. Measured relative error
-    // of K₁ = √q: 0 at q = 1e10, 7e-7 at 1e20, 1.5e-2 at 1e30 (the sign iteration's
-    // round-off on a spread of 1e15); beyond that, the typed error, never a false
+    // of K₁ = √q: 0 to q = 1e16, 1.3e-7 at 1e18, 7e-7 at 1e20; from 1e24 the typed
+    // error (the normwise residual alone accepted gains 1.5 % off at 1e30 and 80 %
+    // off at 1e32: the componentwise residual refuses them), never a false
     // "imaginary axis".
     let (a, b) = di();
     let r = DMatrix::identity(1, 1);
-    for (q, tol) in [(1e10, 1e-12), (1e20, 1e-5), (1e30, 5e-2)] {
+    for (q, tol) in [(1e10, 1e-12), (1e16, 1e-12), (1e20, 1e-6)] {
         let k = lqr(&a, &b, &(DMatrix::identity(2, 2) * q), &r).unwrap().k;
         let want = double_integrator_gain(q, q, 1.0);
         assert_relative_eq!(k[0], want[0], max_relative = tol);
         assert_relative_eq!(k[1], want[1], max_relative = tol);
     }
-    for q in [1e60, 1e100, 1e200] {
+    for q in [1e30, 1e32, 1e60, 1e100, 1e200] {
         let e = lqr(&a, &b, &(DMatrix::identity(2, 2) * q), &r);
         assert!(
             matches!(e, Err(NumericsError::ZeroToPrecision { .. })),

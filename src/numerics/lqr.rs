@@ -194,9 +194,37 @@ fn riccati_residual(a: &DMatrix<f64>, s: &DMatrix<f64>, q: &DMatrix<f64>, x: &DM
     safe_norm(&res) / (safe_norm(q) + 2.0 * safe_norm(&atx) + safe_norm(&xsx)).max(1e-300)
 }
 
+/// The Riccati residual entry by entry, each against the size of the terms that make
+/// it (`|Aᵀ||X| + |X||A| + |X||S||X| + |Q|`): a solution with a wrong small entry
+/// has a small normwise residual (the large entries dominate the norm) but not a
+/// small componentwise one. Entries whose terms are all 0 are skipped.
+fn componentwise_residual(
+    a: &DMatrix<f64>,
+    s: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    x: &DMatrix<f64>,
+) -> f64 {
+    let atx = a.transpose() * x;
+    let res = &atx + atx.transpose() - x * s * x + q;
+    let (aa, sa, xa, qa) = (a.abs(), s.abs(), x.abs(), q.abs());
+    let atxa = aa.transpose() * &xa;
+    let scale = &atxa + atxa.transpose() + &xa * sa * &xa + qa;
+    res.iter()
+        .zip(scale.iter())
+        .filter(|(_, s)| **s > 0.0)
+        .map(|(r, s)| r.abs() / s)
+        .fold(0.0, f64::max)
+}
+
 /// The largest relative Riccati residual a solution may have: far above the
 /// round-off of a well-posed problem (~1e-15), far below that of a wrong subspace.
 const MAX_RELATIVE_RESIDUAL: f64 = 1e-8;
+
+/// The largest componentwise residual ([`componentwise_residual`]). Measured on the
+/// double integrator with `Q = qI`: with it, gains come out with relative error 0 up
+/// to q = 1e16, 1.3e-7 at 1e18, 7e-7 at 1e20, and from 1e24 the problem is refused;
+/// the normwise test alone accepted gains 1.5 % off at 1e30 and 80 % off at 1e32.
+const MAX_ENTRYWISE_RESIDUAL: f64 = 1e-6;
 
 /// An eigenvalue of the balanced Hamiltonian below this fraction of its norm is 0 at
 /// working precision: the sign iteration loses it (measured: it still solves a double
@@ -427,9 +455,12 @@ pub fn lqr(
     let acl = &ab - &sb * &x;
     let closed_loop: Vec<Complex<f64>> = balanced_eigenvalues(&acl)?;
     let relative_residual = riccati_residual(&ab, &sb, &qb, &x);
+    let entrywise = componentwise_residual(&ab, &sb, &qb, &x);
     if closed_loop.iter().any(unstable)
         || relative_residual.is_nan()
         || relative_residual > MAX_RELATIVE_RESIDUAL
+        || entrywise.is_nan()
+        || entrywise > MAX_ENTRYWISE_RESIDUAL
     {
         return Err(match diagnose(&h) {
             e @ (NumericsError::ImaginaryAxisEigenvalue { .. }
