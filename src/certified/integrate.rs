@@ -67,10 +67,6 @@ impl<const N: usize> StepPolynomial<N> {
     }
 }
 
-fn hull(a: Interval, b: Interval) -> Interval {
-    a.convex_hull(b)
-}
-
 fn inflate(a: Interval, f: f64) -> Interval {
     let r = a.rad() * f + f64::MIN_POSITIVE + 1e-300_f64.max(a.mag() * 1e-15);
     a + Interval::try_from((-r, r)).unwrap_or(Interval::ENTIRE)
@@ -195,8 +191,8 @@ fn step<F: CertifiedField<N>, const N: usize>(
     let mut apriori = None;
     for _ in 0..30 {
         let g = Enclosure {
-            x: guess.x.map(|a| inflate(a, 0.5)),
-            v: guess.v.map(|r| r.map(|a| inflate(a, 0.5))),
+            x: guess.x.map(|a| inflate(a, 0.1)),
+            v: guess.v.map(|r| r.map(|a| inflate(a, 0.1))),
         };
         let z = picard(&g);
         let inside = (0..N).all(|i| {
@@ -208,10 +204,11 @@ fn step<F: CertifiedField<N>, const N: usize>(
             apriori = Some(z);
             break;
         }
-        guess = Enclosure {
-            x: std::array::from_fn(|i| hull(g.x[i], z.x[i])),
-            v: std::array::from_fn(|i| std::array::from_fn(|j| hull(g.v[i][j], z.v[i][j]))),
-        };
+        // Rump's ε-inflation: the next guess is the image itself, inflated. (Growing
+        // the hull of guess and image instead diverges on coupled components of
+        // different scales: inflating a wide component by half its radius can push a
+        // narrow one's image past its own inflation, every round.)
+        guess = z;
     }
     let apriori = apriori.ok_or(ProofError::NoAprioriEnclosure { step: k })?;
     // 2. Point series (its first ORDER coefficients), 3. remainder coefficient.

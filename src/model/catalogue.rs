@@ -548,6 +548,25 @@ impl Ex441 {
     }
 }
 
+/// Example 4.4.1 as a [`CertifiedField`]: `(2z² − 1, (−z + g(1 − x) s)/ε)`,
+/// `s = sin(t/T)`, with the model's f64 gain `g` and `1/ε` enclosed.
+impl CertifiedField<2> for Ex441 {
+    fn period(&self) -> Interval {
+        Interval::TAU * point(self.t)
+    }
+    fn omega(&self) -> Interval {
+        point(1.0) / point(self.t)
+    }
+    fn eval<R: Ring>(&self, y: &[R; 2], s: &R, _c: &R) -> [R; 2] {
+        let (x, z) = (y[0].clone(), y[1].clone());
+        let inv_eps = R::enclosure(point(1.0) / point(self.eps));
+        [
+            R::constant(2.0) * z.clone() * z.clone() - R::constant(1.0),
+            (-z + R::constant(self.gain()) * (R::constant(1.0) - x) * s.clone()) * inv_eps,
+        ]
+    }
+}
+
 impl VectorField<2> for Ex441 {
     fn eval(&self, t: f64, s: &Vector2<f64>) -> Vector2<f64> {
         let (x, z) = (s[0], s[1]);

@@ -15,7 +15,7 @@ use crate::certified::field::CertifiedField;
 use crate::certified::orbit::{CertifiedOrbit, certify};
 use crate::error::Error;
 use crate::evidence::{Evidence, Kind};
-use crate::model::catalogue::{Ex41, Ex421, ex_4_3_1 as ex431};
+use crate::model::catalogue::{Ex41, Ex421, Ex441, ex_4_3_1 as ex431};
 use crate::numerics::convergence::Sweep;
 use std::f64::consts::PI;
 
@@ -29,6 +29,7 @@ pub const CHECKS: &[Check] = &[
     Check::new(&["ex-4.2.1/certified"], Run::One(ex_4_2_1)),
     Check::new(&["lemma-4.2.1/iv/certified"], Run::One(homogeneous)),
     Check::new(&["ex-4.3.1/certified"], Run::One(ex_4_3_1)),
+    Check::new(&["ex-4.4.1/certified"], Run::One(ex_4_4_1)),
 ];
 
 /// Largest `T` tried above a sweep when looking for the method's reach.
@@ -287,4 +288,83 @@ pub fn ex_4_3_1() -> Result<Evidence, Error> {
     )
     .reading("the loop's gain is the f64 value of T/2π and ω = 2π/T is enclosed: the proof is about that model");
     Ok(record(e, &points, reach, 1e-9))
+}
+
+/// The (ε, T) grid of the Example 4.4.1 proofs: ε and T each over 2⁻³…2⁰ × 0.02.
+const GRID: [f64; 4] = [0.0025, 0.005, 0.01, 0.02];
+
+/// Example 4.4.1 (4.42), the two-timescale system `x' = 2z² − 1`,
+/// `εz' = −z + (√(ε²+T²)/T)(1 − x) sin(t/T)`: existence, uniqueness and stability of
+/// its `2πT`-periodic orbit proved at each point of an (ε, T) grid where the
+/// validated integration closes. The direct interval Taylor method's boxes grow like
+/// `e^{2πT/ε}` through the fast variable (no Lohner QR yet), so it closes where `T` is
+/// not much above `ε`: the record is inconclusive on the rest of the grid.
+pub fn ex_4_4_1() -> Result<Evidence, Error> {
+    use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
+    let opts = ShootingOptions::default();
+    let (mut proved, mut open, mut all_stable) = (0usize, Vec::new(), true);
+    let (mut worst_mu, mut largest_box) = (0.0f64, 0.0f64);
+    let mut e = Evidence::new(
+        "ex-4.4.1/certified",
+        "Example 4.4.1 (4.42): at every (ε, T) of the grid a unique 2πT-periodic orbit exists near the floating-point one and is exponentially stable",
+    )
+    .reading("the gain √(ε²+T²)/T is the model's f64 value and 1/ε is enclosed: the proof is about that model");
+    for &eps in &GRID {
+        for &t in &GRID {
+            let f = Ex441::new(eps, t)?;
+            let guess = find_periodic_orbit(&f, &nalgebra::Vector2::new(0.0, 0.0), &opts)?;
+            let period = 2.0 * PI * t;
+            let steps = steps_for(period, 2.0 / eps, 2.0);
+            let tag = format!(
+                "ε = {}, T = {}",
+                crate::error::num(eps),
+                crate::error::num(t)
+            );
+            match certify(&f, [guess.x0[0], guess.x0[1]], [0.0, 0.0], steps) {
+                Ok(o) => {
+                    proved += 1;
+                    all_stable &= o.stable;
+                    worst_mu = worst_mu.max(o.multiplier_bound);
+                    let r = o.box_[0].rad().max(o.box_[1].rad());
+                    largest_box = largest_box.max(r);
+                    e = e
+                        .detail(format!("max|μ| upper bound at {tag}"), o.multiplier_bound)
+                        .with(|e| {
+                            let mut e = e.detail(format!("existence box radius at {tag}"), r);
+                            if let Some(f) = e.figures.last_mut() {
+                                f.floor = 0.0;
+                            }
+                            e
+                        });
+                }
+                Err(_) => open.push(tag),
+            }
+        }
+    }
+    let total = GRID.len() * GRID.len();
+    let mut e = e
+        .figure("grid points proved", proved as f64)
+        .figure("grid points", total as f64)
+        .figure_with_floor("largest existence-box radius", largest_box, 1e-300)
+        .figure("largest max|μ| upper bound", worst_mu)
+        .require(
+            "at each grid point where the validated integration closes: a unique periodic orbit in the box x̂ ± r, with max|μ| < 1",
+            "Krawczyk's operator of P(x) − x maps the box into its interior, and ‖M^m‖∞ < 1 for the interval monodromy",
+            all_stable && proved > 0,
+        )
+        .kind(Kind::Proved)
+        .require(
+            "the validated integration closes at every grid point",
+            "the direct interval Taylor method (no Lohner QR): its boxes grow like e^{2πT/ε} through the fast variable",
+            open.is_empty(),
+        )
+        .kind(Kind::Proved);
+    if !open.is_empty() {
+        e = e.not_established(format!(
+            "the enclosure does not close at {} of {total} grid points ({}): the fast variable's boxes grow like e^{{2πT/ε}} without Lohner's QR method, pending (issue #12)",
+            open.len(),
+            open.join("; ")
+        ));
+    }
+    Ok(e)
 }
