@@ -70,6 +70,13 @@ pub enum NumericsError {
         num(*ratio)
     )]
     ZeroToPrecision { context: &'static str, ratio: f64 },
+    /// A solution was computed but fails its own verification (residual, stability):
+    /// the problem is too ill-conditioned for f64 at this scale. Never returned as Ok.
+    #[error("{context}: the computed solution fails its check (residual {}): the problem is too ill-conditioned for f64 at this scale (rescale or reweight it)", num(*residual))]
+    Inaccurate {
+        context: &'static str,
+        residual: f64,
+    },
     /// The work a call needs exceeds one of its limits; checked before the work starts.
     #[error("the call needs {} against the limit {limit} = {}: raise that limit, or ask for less work (a shorter horizon, a longer period, fewer points)", num(*needed), num(*allowed))]
     WorkLimit {

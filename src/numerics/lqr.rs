@@ -465,10 +465,9 @@ pub fn lqr(
         return Err(match diagnose(&h) {
             e @ (NumericsError::ImaginaryAxisEigenvalue { .. }
             | NumericsError::ZeroToPrecision { .. }) => e,
-            _ => NumericsError::NotConverged {
-                what: "CARE: closed loop not Hurwitz or residual above 1e-8",
-                change: relative_residual,
-                evaluations: 0,
+            _ => NumericsError::Inaccurate {
+                context: "CARE (closed loop not Hurwitz, or the Riccati residual above 1e-8 normwise or 1e-6 entry by entry)",
+                residual: relative_residual.max(entrywise),
             },
         });
     }

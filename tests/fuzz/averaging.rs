@@ -956,7 +956,7 @@ fn a_study_with_no_guesses_or_bad_horizons_is_an_error_not_a_panic() {
     assert!(matches!(run(&s), Ok(Err(_))), "NaN tolerance");
 }
 
-// --- reproducers of the findings (/tmp/fuzz_findings.md), un-ignore with the fix -----------
+// --- reproducers of the findings (docs/fuzz_findings.md), un-ignore with the fix -----------
 
 #[test]
 fn finding_18_simulate_sampled_never_ends_on_a_nan_time() {

@@ -17,7 +17,7 @@
 //! value trees and shown with the minimal input. Seeds are fixed, case counts are
 //! fixed and asserted per module, nothing is persisted. Inputs in the region of a
 //! recorded finding are counted as `known` and not run: each has an `#[ignore]`d
-//! reproducer test named `finding_N_…` (see `/tmp/fuzz_findings.md`), to be un-ignored
+//! reproducer test named `finding_N_…` (see `docs/fuzz_findings.md`), to be un-ignored
 //! with the fix.
 //!
 //! Run: `cargo test --release --test fuzz -- --nocapture` (per-module tables and the

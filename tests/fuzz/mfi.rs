@@ -1511,7 +1511,7 @@ fn hurwitz_design(d: &HoverDesign) -> Res {
     Ok(Out::Accepted)
 }
 
-// --- reproducers of the findings (/tmp/fuzz_findings.md), un-ignore with the fix -----------
+// --- reproducers of the findings (docs/fuzz_findings.md), un-ignore with the fix -----------
 
 #[test]
 fn finding_24_fit_pairs_with_fewer_outputs_panics() {
@@ -1605,7 +1605,7 @@ fn finding_29_settle_zero_beats_returns_a_nan_start() {
 }
 
 #[test]
-#[ignore = "finding 30 in /tmp/fuzz_findings.md"]
+#[ignore = "finding 30 in docs/fuzz_findings.md"]
 fn finding_30_far_heading_gives_a_wrong_monodromy() {
     reproduce((), |()| {
         let s = blowfly_scenario();

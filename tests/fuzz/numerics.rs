@@ -1303,7 +1303,7 @@ fn quadrature_sizes_are_limited_not_allocated() {
     assert!((integral - 1.0 / 400.0).abs() < 1e-12, "{integral}");
 }
 
-// --- reproducers of the findings (/tmp/fuzz_findings.md), un-ignore with the fix -----------
+// --- reproducers of the findings (docs/fuzz_findings.md), un-ignore with the fix -----------
 
 #[test]
 fn finding_1_sweep_geometric_allocates_before_validating() {
