@@ -616,8 +616,14 @@ fn finding_13_lqr_refuses_a_scaled_controllable_system() {
 #[test]
 fn finding_14_eigenvalues_of_non_square_or_empty_panic() {
     reproduce((), |()| {
-        let _ = eigenvalues_dyn(&DMatrix::<f64>::zeros(3, 1));
-        let _ = balanced_eigenvalues(&DMatrix::<f64>::zeros(0, 0));
+        check(
+            eigenvalues_dyn(&DMatrix::<f64>::zeros(3, 1)).is_err(),
+            || "a 3×1 accepted".into(),
+        )?;
+        check(
+            balanced_eigenvalues(&DMatrix::<f64>::zeros(0, 0)).is_err(),
+            || "a 0×0 accepted".into(),
+        )?;
         Ok(Out::Accepted)
     });
 }
@@ -626,9 +632,13 @@ fn finding_14_eigenvalues_of_non_square_or_empty_panic() {
 fn finding_15_svd_of_empty_panics() {
     reproduce((), |()| {
         let e = DMatrix::<f64>::zeros(2, 0);
-        let _ = singular_values(&e);
-        let _ = svd(&e);
-        let _ = pseudo_inverse(&e, 1e-12);
+        check(singular_values(&e).is_err(), || {
+            "singular values of a 2×0 accepted".into()
+        })?;
+        check(svd(&e).is_err(), || "SVD of a 2×0 accepted".into())?;
+        check(pseudo_inverse(&e, 1e-12).is_err(), || {
+            "pseudo-inverse of a 2×0 accepted".into()
+        })?;
         Ok(Out::Accepted)
     });
 }

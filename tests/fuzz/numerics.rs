@@ -1357,7 +1357,9 @@ fn finding_4_gauss_legendre_has_no_node_limit() {
 fn finding_5_ripple_out_of_range_panics() {
     reproduce(1usize, |i| {
         let (_, orbit) = ex41_orbit();
-        let _ = orbit.ripple(i);
+        check(orbit.ripple(i).is_err(), || {
+            format!("ripple({i}) of a 1-D orbit accepted")
+        })?;
         Ok(Out::Accepted)
     });
 }
