@@ -960,7 +960,7 @@ fn a_study_with_no_guesses_or_bad_horizons_is_an_error_not_a_panic() {
 
 #[test]
 fn finding_18_simulate_sampled_never_ends_on_a_nan_time() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let f = Ex433Tracking::new(0.1).map_err(|e| Bad::Post(e.to_string()))?;
         match f.simulate_sampled(&Vector2::new(0.1, -0.1), &[0.5, f64::NAN]) {
             Ok(xs) => {
@@ -974,7 +974,7 @@ fn finding_18_simulate_sampled_never_ends_on_a_nan_time() {
 
 #[test]
 fn finding_19_param_fn_phase_outside_0_1() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let g = ParamFn::new(1e300, |_: &Vector1<f64>, s: f64| Vector1::new(s))
             .map_err(|e| Bad::Post(e.to_string()))?;
         let s = g.eval(&Vector1::new(1.0), -1.0)[0];
@@ -993,7 +993,7 @@ fn finding_19_param_fn_phase_outside_0_1() {
 
 #[test]
 fn finding_20_with_sweep_figures_short_fit_panics() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let fit = PowerLawFit {
             order: 1.0,
             constant: 1.0,
@@ -1018,7 +1018,7 @@ fn finding_20_with_sweep_figures_short_fit_panics() {
 
 #[test]
 fn finding_21_brockett_slices_of_the_wrong_length_panic() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         rejected(&eval_joint(&CubicPair, &[0.1]).expect_err("a 1-point joint vector"))?;
         let mut out = [0.0; 5];
         match FullyActuated.column_bounds(&[0.0; 4], &[0.0; 4], &mut out) {
@@ -1030,7 +1030,7 @@ fn finding_21_brockett_slices_of_the_wrong_length_panic() {
 
 #[test]
 fn finding_22_pwm_degenerate_duty_gives_nan_preimages() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         // Refused now (duty within 1e-6 of 0): a typed error is the fix.
         let pwm = match Pwm::new(0.1, 5e-324) {
             Ok(p) => p,
@@ -1043,7 +1043,7 @@ fn finding_22_pwm_degenerate_duty_gives_nan_preimages() {
 
 #[test]
 fn finding_23_steady_state_of_a_barely_hurwitz_a() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let amp = 0.8628311198935703;
         let w = 2.0 * PI;
         let o = steady_state(

@@ -630,7 +630,7 @@ fn fuzz_cli() {
 
 #[test]
 fn finding_32_round_sig_huge_digits() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let s = round_sig(1.0, usize::MAX, 0.0);
         check(s.len() < 100, || format!("{} characters", s.len()))?;
         Ok(Out::Accepted)

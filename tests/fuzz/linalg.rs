@@ -584,7 +584,7 @@ fn fuzz_linalg() {
 fn finding_13_lqr_refuses_a_scaled_controllable_system() {
     // A = 10^24.6 [[0, −0.09], [0, −0.54]], B = 10^−14.3 [[−0.63, −0.63], [−0.75, 0.10]],
     // Q = 10^3.6 I, R = 10^9.0 I: controllable (σ_min/σ_max of [B AB] > 1e-3).
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let a = DMatrix::from_column_slice(
             2,
             2,
@@ -615,7 +615,7 @@ fn finding_13_lqr_refuses_a_scaled_controllable_system() {
 
 #[test]
 fn finding_14_eigenvalues_of_non_square_or_empty_panic() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         check(
             eigenvalues_dyn(&DMatrix::<f64>::zeros(3, 1)).is_err(),
             || "a 3×1 accepted".into(),
@@ -630,7 +630,7 @@ fn finding_14_eigenvalues_of_non_square_or_empty_panic() {
 
 #[test]
 fn finding_15_svd_of_empty_panics() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let e = DMatrix::<f64>::zeros(2, 0);
         check(singular_values(&e).is_err(), || {
             "singular values of a 2×0 accepted".into()
@@ -645,7 +645,7 @@ fn finding_15_svd_of_empty_panics() {
 
 #[test]
 fn finding_16_solve_with_infinite_entries() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let a = SMatrix::<f64, 3, 3>::from_column_slice(&[
             0.0,
             0.0,
@@ -667,7 +667,7 @@ fn finding_16_solve_with_infinite_entries() {
 
 #[test]
 fn finding_17_fit_affine_r_squared_nan() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let xs = DMatrix::<f64>::zeros(3, 0);
         let ys = DMatrix::from_column_slice(3, 1, &[0.0, 0.0, 1e300]);
         match fit_affine(&xs, &ys) {

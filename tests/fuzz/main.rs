@@ -618,8 +618,9 @@ where
 }
 
 /// Runs one reproducer under the harness (thread, `catch_unwind`, time limit) and
-/// panics with what happened if it fails: the body of an `#[ignore]`d `finding_N` test.
-pub fn reproduce<V: Debug + Clone + Send + 'static>(
+/// asserts it holds (panics with what happened otherwise): the body of a `finding_N` test,
+/// which fails when the body returns an error or panics, hangs or aborts.
+pub fn assert_reproducer_holds<V: Debug + Clone + Send + 'static>(
     v: V,
     body: impl Fn(V) -> Res + Send + Sync + 'static,
 ) {

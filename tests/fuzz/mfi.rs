@@ -1515,7 +1515,7 @@ fn hurwitz_design(d: &HoverDesign) -> Res {
 
 #[test]
 fn finding_24_fit_pairs_with_fewer_outputs_panics() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         match fit_pairs(&[V6::zeros(); 8], &[V6::zeros(); 2]) {
             Ok(_) => Err(Bad::Post("fitted 8 inputs to 2 outputs".into())),
             Err(e) => rejected(&e),
@@ -1525,7 +1525,7 @@ fn finding_24_fit_pairs_with_fewer_outputs_panics() {
 
 #[test]
 fn finding_25_validate_accepts_overflowing_derived_values() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let m = Morphology {
             wing_length: 5e-324,
             ..*blowfly()
@@ -1539,7 +1539,7 @@ fn finding_25_validate_accepts_overflowing_derived_values() {
 
 #[test]
 fn finding_26_balanced_from_a_far_area_loses_digits() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let m = Morphology::from_toml_str(
             "wing_area = 7.334827414054674e5\nbalance_wing_area = true\n",
         )
@@ -1556,7 +1556,7 @@ fn finding_26_balanced_from_a_far_area_loses_digits() {
 
 #[test]
 fn finding_27_mean_wrench_at_a_huge_start_phase() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         match mean_wrench_with(blowfly(), &V6::zeros(), 48, 1e300) {
             Ok(w) => {
                 check(close(w.wrench[2] / blowfly().f0(), 1.0, 1e-6), || {
@@ -1571,7 +1571,7 @@ fn finding_27_mean_wrench_at_a_huge_start_phase() {
 
 #[test]
 fn finding_28_decoupling_nan_lateral_row() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let mut w = blowfly_fit().w;
         for j in 0..6 {
             w[(1, j)] = f64::NAN;
@@ -1585,7 +1585,7 @@ fn finding_28_decoupling_nan_lateral_row() {
 
 #[test]
 fn finding_29_settle_zero_beats_returns_a_nan_start() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let (m, fit) = (blowfly(), blowfly_fit());
         let trim = turn_trim(m, &fit.w0, &fit.w, 0.0, 0.0).map_err(|e| Bad::Post(e.to_string()))?;
         let (a, b) = turn_linearization(m, &fit.w0, &fit.w, &trim);
@@ -1607,7 +1607,7 @@ fn finding_29_settle_zero_beats_returns_a_nan_start() {
 #[test]
 #[ignore = "finding 30 in docs/fuzz_findings.md"]
 fn finding_30_far_heading_gives_a_wrong_monodromy() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let s = blowfly_scenario();
         let heading = 592170.5440202657;
         let lp = HoverLoop {
@@ -1631,7 +1631,7 @@ fn finding_30_far_heading_gives_a_wrong_monodromy() {
 
 #[test]
 fn finding_31_pwm_insect_with_a_tiny_omega() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let act = PwmActuator {
             omega0: 1e-300,
             q: 11.925458894245034,
@@ -1646,7 +1646,7 @@ fn finding_31_pwm_insect_with_a_tiny_omega() {
 
 #[test]
 fn finding_34_balanced_with_a_tilted_stroke_plane() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let base = Morphology {
             stroke_plane_tilt: 7.343210336386243 / 3.0,
             ..*blowfly()
@@ -1663,7 +1663,7 @@ fn finding_34_balanced_with_a_tilted_stroke_plane() {
 
 #[test]
 fn finding_36_fourier_tail_bound_after_no_harmonic() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let ins = pwm_blowfly();
         let p = PwmParams {
             duty: 0.39757227697595593,
@@ -1682,7 +1682,7 @@ fn finding_36_fourier_tail_bound_after_no_harmonic() {
 
 #[test]
 fn finding_4_sawtooth_and_pwm_node_counts_unbounded() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let saw = Sawtooth::balanced(blowfly()).map_err(|e| Bad::Post(e.to_string()))?;
         let p = SawParams {
             rho: 0.5,

@@ -1344,7 +1344,7 @@ fn finding_3_sizes_allocated_whatever_they_are() {
 #[test]
 fn finding_4_gauss_legendre_has_no_node_limit() {
     // 1e5 nodes: O(m²) Newton recurrences, far beyond the 5 s limit (m = 2^32 aborts).
-    reproduce(100_000usize, |m| match GaussLegendre::new(m) {
+    assert_reproducer_holds(100_000usize, |m| match GaussLegendre::new(m) {
         Ok(g) => {
             check(g.nodes.len() == m, || "nodes".into())?;
             Ok(Out::Accepted)
@@ -1355,7 +1355,7 @@ fn finding_4_gauss_legendre_has_no_node_limit() {
 
 #[test]
 fn finding_5_ripple_out_of_range_panics() {
-    reproduce(1usize, |i| {
+    assert_reproducer_holds(1usize, |i| {
         let (_, orbit) = ex41_orbit();
         check(orbit.ripple(i).is_err(), || {
             format!("ripple({i}) of a 1-D orbit accepted")
@@ -1366,7 +1366,7 @@ fn finding_5_ripple_out_of_range_panics() {
 
 #[test]
 fn finding_7_next_after_is_not_after_t() {
-    reproduce((1.0, 1e300), |(period, t): (f64, f64)| {
+    assert_reproducer_holds((1.0, 1e300), |(period, t): (f64, f64)| {
         let s = Schedule::periodic(period, &[]).map_err(|e| Bad::Post(e.to_string()))?;
         let n = s.next_after(t);
         check(n > t, || format!("next_after({t:e}) = {n:e}"))?;
@@ -1382,7 +1382,7 @@ fn finding_7_next_after_is_not_after_t() {
 
 #[test]
 fn finding_9_periodic_mean_at_a_huge_start() {
-    reproduce((1.0, 1e300), |(period, t0): (f64, f64)| {
+    assert_reproducer_holds((1.0, 1e300), |(period, t0): (f64, f64)| {
         let f = |t: f64| SVector::<f64, 1>::new((2.0 * PI * t / period).cos().powi(2));
         match periodic_mean(f, period, t0, &[], 6e-5) {
             Ok((m, _)) => {
@@ -1398,7 +1398,7 @@ fn finding_9_periodic_mean_at_a_huge_start() {
 
 #[test]
 fn finding_10_cubic_roots_underflow() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let r = real_cubic_roots(-1.0, 0.0, 5e-324, 0.0);
         all_finite("roots of −x³ + 5e-324 x", r.iter().copied())?;
         // −x³ + 1e-300 = 0 has the root 1e-100, not 0.
@@ -1412,7 +1412,7 @@ fn finding_10_cubic_roots_underflow() {
 
 #[test]
 fn finding_11_map_spectral_radius_hides_nan() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let map = |x: &Vector1<f64>| -> Result<Vector1<f64>, NumericsError> { Ok(x * 0.5) };
         for steps in [vec![], vec![f64::NAN], vec![0.0], vec![5e-324]] {
             match map_spectral_radius(map, &Vector1::new(1.0), &steps) {
@@ -1435,7 +1435,7 @@ fn finding_11_map_spectral_radius_hides_nan() {
 
 #[test]
 fn finding_12_grid_does_not_end_at_t1() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let g = grid(0.0, -7.806082669850182, 11).map_err(|e| Bad::Post(e.to_string()))?;
         check(g[11] == -7.806082669850182, || {
             format!("grid ends at {:?}", g[11])
@@ -1451,7 +1451,7 @@ fn finding_12_grid_does_not_end_at_t1() {
 
 #[test]
 fn finding_6_minimize_lipschitz_mismatched_box() {
-    reproduce((), |()| {
+    assert_reproducer_holds((), |()| {
         let b = minimize_lipschitz(
             vec![-1.0, -1.0],
             vec![1.0],
