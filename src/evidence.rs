@@ -282,6 +282,16 @@ impl Evidence {
         self
     }
 
+    /// Records a [`Figure::detail`] whose values below `floor` are noise (`0.0`: none
+    /// are, e.g. an interval result, exact on every platform).
+    pub fn detail_with_floor(mut self, name: impl Into<String>, value: f64, floor: f64) -> Self {
+        self = self.detail(name, value);
+        if let Some(f) = self.figures.last_mut() {
+            f.floor = floor;
+        }
+        self
+    }
+
     /// Records a [`Figure::diagnostic`]: an error estimate, not in goldens.
     pub fn diagnostic(mut self, name: impl Into<String>, value: f64) -> Self {
         self.figures.push(Figure {

@@ -118,14 +118,11 @@ fn record(mut e: Evidence, points: &[Point], reach: f64, size_floor: f64) -> Evi
                     )
                     // Interval arithmetic is IEEE-exact, so these round-off-sized radii are
                     // reproducible on every platform: shown, not floored.
-                    .with(|e| {
-                        let mut e =
-                            e.detail(format!("existence box radius at {tag}"), o.box_[0].rad());
-                        if let Some(f) = e.figures.last_mut() {
-                            f.floor = 0.0;
-                        }
-                        e
-                    })
+                    .detail_with_floor(
+                        format!("existence box radius at {tag}"),
+                        o.box_[0].rad(),
+                        0.0,
+                    )
                     .detail(format!("max|μ| upper bound at {tag}"), o.multiplier_bound);
             }
             Err(_) => all_exist = false,
@@ -329,13 +326,7 @@ pub fn ex_4_4_1() -> Result<Evidence, Error> {
                     largest_box = largest_box.max(r);
                     e = e
                         .detail(format!("max|μ| upper bound at {tag}"), o.multiplier_bound)
-                        .with(|e| {
-                            let mut e = e.detail(format!("existence box radius at {tag}"), r);
-                            if let Some(f) = e.figures.last_mut() {
-                                f.floor = 0.0;
-                            }
-                            e
-                        });
+                        .detail_with_floor(format!("existence box radius at {tag}"), r, 0.0);
                 }
                 Err(_) => open.push(tag),
             }
