@@ -107,6 +107,11 @@ pub enum ProofError {
     /// Krawczyk's image was not inside the box for any radius tried, up to `radius`.
     #[error("Krawczyk's operator did not map the box into its interior (radius up to {})", num(*radius))]
     NoInclusion { radius: f64 },
+    /// A point's enclosure left the hull of the box run whose step Jacobians it
+    /// borrows (the box is too small to hold the point's flow).
+    /// `radius` is the point's enclosure's largest radius there.
+    #[error("the point's enclosure (radius {}) left the box run's hull on step {step}", num(*radius))]
+    OutsideBox { step: usize, radius: f64 },
     /// The Jacobian of `P(x) − x` is singular at working precision.
     #[error("the Jacobian of P(x) − x is singular at working precision")]
     Singular,

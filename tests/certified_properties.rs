@@ -2,7 +2,7 @@
 //! and negative cases: an unstable orbit is not called stable, a box too small to
 //! hold the orbit fails Krawczyk's test.
 
-use flapping_flight::certified::field::CertifiedField;
+use flapping_flight::certified::field::{CertifiedField, Phase};
 use flapping_flight::certified::orbit::{certify, krawczyk};
 use flapping_flight::certified::ring::{Ring, point};
 use flapping_flight::model::catalogue::{Ex41, Ex421};
@@ -28,7 +28,8 @@ impl CertifiedField<1> for Linear {
     fn omega(&self) -> Interval {
         Interval::TAU / point(self.p)
     }
-    fn eval<R: Ring>(&self, x: &[R; 1], s: &R, c: &R) -> [R; 1] {
+    fn eval<R: Ring>(&self, x: &[R; 1], p: &Phase<R>) -> [R; 1] {
+        let (s, c) = (&p.s, &p.c);
         let a = R::constant(self.a0) + R::constant(self.a1) * c.clone();
         [a * x[0].clone()
             + R::constant(self.b[0])
@@ -183,7 +184,7 @@ impl CertifiedField<1> for Blowup {
     fn omega(&self) -> Interval {
         Interval::TAU
     }
-    fn eval<R: Ring>(&self, x: &[R; 1], _s: &R, _c: &R) -> [R; 1] {
+    fn eval<R: Ring>(&self, x: &[R; 1], _p: &Phase<R>) -> [R; 1] {
         [R::constant(self.0) * x[0].clone() * x[0].clone()]
     }
 }
@@ -239,11 +240,178 @@ fn example_4_3_1_certified_field_is_the_closed_loop() {
         for k in 0..16 {
             let (time, x) = (t * k as f64 / 16.0, -0.3 + 0.05 * k as f64);
             let a = VectorField::eval(&f, time, &Vector1::new(x))[0];
-            let b = CertifiedField::eval(&f, &[x], &(w * time).sin(), &(w * time).cos())[0];
+            let phase = Phase {
+                s: (w * time).sin(),
+                c: (w * time).cos(),
+                piece: 0,
+            };
+            let b = CertifiedField::eval(&f, &[x], &phase)[0];
             assert!(
                 (a - b).abs() <= 1e-14 * (1.0 + a.abs()),
                 "T = {t}, t = {time}: {a} vs {b}"
             );
         }
+    }
+}
+
+/// `x' = −x/ε + sin ωt`: stiff. The direct interval Taylor method widens a box by
+/// `1 + h/ε` per step (about e^{2p/ε} over the period); Lohner's method carries the
+/// width through `Dφ_h ≈ 1 − h/ε` instead, so the proof closes and is tight.
+struct Stiff {
+    eps: f64,
+    p: f64,
+}
+impl CertifiedField<1> for Stiff {
+    fn period(&self) -> Interval {
+        point(self.p)
+    }
+    fn omega(&self) -> Interval {
+        Interval::TAU / point(self.p)
+    }
+    fn eval<R: Ring>(&self, x: &[R; 1], ph: &Phase<R>) -> [R; 1] {
+        [R::enclosure(point(-1.0) / point(self.eps)) * x[0].clone() + ph.s.clone()]
+    }
+}
+
+#[test]
+fn a_stiff_scalar_orbit_is_proved_tightly_with_lohners_method() {
+    for (eps, p) in [(0.01, 1.0), (0.001, 0.5)] {
+        let f = Stiff { eps, p };
+        let w = 2.0 * std::f64::consts::PI / p;
+        let a = -1.0 / eps;
+        // x_T = α sin ωt + β cos ωt, with α = −a/(a² + ω²), β = −ω/(a² + ω²).
+        let (alpha, beta) = (-a / (a * a + w * w), -w / (a * a + w * w));
+        let steps = (2.0 * (2.0 * std::f64::consts::PI + p / eps)).ceil() as usize + 2;
+        let o = certify(&f, [0.0], [0.0], steps).unwrap();
+        assert!(inside(o.start[0], beta, 64.0), "{:?} vs {beta}", o.start[0]);
+        let amp = (alpha * alpha + beta * beta).sqrt();
+        assert!(inside(o.size, amp, 64.0), "{:?} vs {amp}", o.size);
+        assert!((o.size.sup() - o.size.inf()) / amp < 1e-6);
+        assert!(inside(o.monodromy[0][0], (a * p).exp(), 64.0) || o.monodromy[0][0].sup() < 1e-200);
+        assert!(o.stable);
+    }
+}
+
+/// `x' = −a x − w y + sin ωt`, `y' = w x − a y`: a rotation at rate `w` with decay
+/// `a` — the wrapping effect of a box turned by the flow, which Lohner's QR method
+/// removes. The fixed point and multipliers `e^{(−a ± iw)p}` are known.
+struct Spiral {
+    a: f64,
+    w: f64,
+    p: f64,
+}
+impl CertifiedField<2> for Spiral {
+    fn period(&self) -> Interval {
+        point(self.p)
+    }
+    fn omega(&self) -> Interval {
+        Interval::TAU / point(self.p)
+    }
+    fn eval<R: Ring>(&self, x: &[R; 2], ph: &Phase<R>) -> [R; 2] {
+        let (a, w) = (R::constant(self.a), R::constant(self.w));
+        [
+            -(a.clone() * x[0].clone()) - w.clone() * x[1].clone() + ph.s.clone(),
+            w * x[0].clone() - a * x[1].clone(),
+        ]
+    }
+}
+
+#[test]
+fn a_rotating_two_dimensional_orbit_is_proved_with_its_multipliers() {
+    use nalgebra::{Complex, Matrix2};
+    for (a, w, p) in [(0.5, 3.0, 2.0), (0.1, 10.0, 1.0)] {
+        let f = Spiral { a, w, p };
+        let steps = (2.0 * (2.0 * std::f64::consts::PI + p * (a + w))).ceil() as usize + 2;
+        let o = certify(&f, [0.0, 0.0], [0.0, 0.0], steps).unwrap();
+        // The periodic solution: z = x + iy, z' = (−a + iw) z + sin ωt; x_T(0) from the
+        // phasor of sin ωt = Im e^{iωt}: z = c₊e^{iωt} + c₋e^{−iωt}, c± = ±1/(2i(iω·(±1) − λ)).
+        let om = 2.0 * std::f64::consts::PI / p;
+        let lam = Complex::new(-a, w);
+        let cp = Complex::new(0.0, -0.5) / (Complex::new(0.0, om) - lam);
+        let cm = Complex::new(0.0, 0.5) / (Complex::new(0.0, -om) - lam);
+        let z0 = cp + cm;
+        assert!(
+            inside(o.start[0], z0.re, 64.0),
+            "{:?} vs {}",
+            o.start[0],
+            z0.re
+        );
+        assert!(
+            inside(o.start[1], z0.im, 64.0),
+            "{:?} vs {}",
+            o.start[1],
+            z0.im
+        );
+        // Monodromy e^{Ap} = e^{−ap}·rotation(wp).
+        let (r, th) = ((-a * p).exp(), w * p);
+        let m = Matrix2::new(r * th.cos(), -r * th.sin(), r * th.sin(), r * th.cos());
+        for i in 0..2 {
+            for j in 0..2 {
+                assert!(
+                    inside(o.monodromy[i][j], m[(i, j)], 1e3),
+                    "M[{i}][{j}] {:?} vs {}",
+                    o.monodromy[i][j],
+                    m[(i, j)]
+                );
+            }
+        }
+        assert!(o.stable && o.multiplier_bound < 1.0);
+        assert!(o.box_[0].rad() < 1e-9, "{:?}", o.box_);
+    }
+}
+
+#[test]
+fn example_4_3_2_piecewise_field_is_the_f64_sawtooth_loop_and_its_orbit_is_zero() {
+    use flapping_flight::certified::field::eval_at;
+    use flapping_flight::model::VectorField;
+    use flapping_flight::model::catalogue::{Ex432Exact, ex_4_3_2};
+    for t in [0.25, 0.01] {
+        let exact = Ex432Exact::new(t).unwrap();
+        let loop_ = ex_4_3_2(t).unwrap();
+        for k in 0..32 {
+            let (time, x) = (t * (k as f64 + 0.5) / 32.0, -0.4 + 0.04 * k as f64);
+            let a = VectorField::eval(&loop_, time, &Vector1::new(x))[0];
+            let b = eval_at(&exact, time, &[x])[0];
+            assert!((a - b).abs() <= 1e-14, "T = {t}, t = {time}: {a} vs {b}");
+        }
+        let o = certify(&exact, [0.0], [0.0], 8).unwrap();
+        assert!(o.start[0].contains(0.0) && o.size.inf() == 0.0);
+        assert!(o.size.sup() < 1e-12 && o.stable);
+        // μ = e^{−2T}: f'(0) = −2 on both pieces.
+        assert!(inside(o.monodromy[0][0], (-2.0 * t).exp(), 64.0));
+    }
+}
+
+#[test]
+fn example_4_4_1_enclosures_contain_the_floating_point_orbit() {
+    use flapping_flight::model::catalogue::Ex441;
+    use nalgebra::Vector2;
+    let opts = ShootingOptions::default();
+    for (eps, t) in [(0.01, 0.125), (0.2, 0.002)] {
+        let f = Ex441::new(eps, t).unwrap();
+        let fl =
+            find_periodic_orbit(&f, &Vector2::new(0.0, f.slow_manifold(0.0, 0.0)), &opts).unwrap();
+        let steps = (2.0
+            * (4.0 * std::f64::consts::PI + 2.0 * std::f64::consts::PI * t * 2.0 / eps))
+            .ceil() as usize
+            + 2;
+        let o = certify(&f, [fl.x0[0], fl.x0[1]], [0.0, 0.0], steps).unwrap();
+        let err = fl.fixed_point_error(opts.integrator.rtol);
+        for i in 0..2 {
+            let x = fl.x0[i];
+            assert!(
+                o.start[i].inf() - err <= x && x <= o.start[i].sup() + err,
+                "ε = {eps}, T = {t}: {:?} vs {x} ± {err}",
+                o.start[i]
+            );
+        }
+        // Every sampled |x| of the f64 orbit is at most the proved sup (plus its error).
+        let sampled = fl.samples.iter().map(|s| s[0].abs()).fold(0.0, f64::max);
+        assert!(
+            sampled <= o.component_size[0].sup() + err,
+            "{sampled} vs {:?}",
+            o.component_size[0]
+        );
+        assert!(o.stable);
     }
 }

@@ -1,7 +1,8 @@
-//! Validated integration over one period: Moore's interval Taylor method.
+//! Validated integration over one period: Moore's interval Taylor method, with
+//! Lohner's QR method against the wrapping effect.
 //!
 //! Each step from `t_k` (an enclosure; phase `θ_k = ω t_k`) of length `h` (an
-//! enclosure of `period / K`):
+//! enclosure):
 //! 1. **A priori enclosure** `Y` of the solution over `[t_k, t_k + h]`, by the interval
 //!    Picard operator: `y_k + [0, h]·F([θ_k, θ_k + ωh], Y) ⊆ int Y` proves that every
 //!    solution from `y_k` stays in `Y` over the step (Banach/Schauder on the Picard map).
@@ -12,29 +13,80 @@
 //!    with the forcing expanded at the step's whole phase interval. Then
 //!    `y(t_k + τ) ∈ Σ_{j<P} c_j τʲ + c_P^Y τ^P` for every `τ ∈ [0, h]`.
 //!
-//! The state carries its variational equation `V' = ∂f/∂x V` as duals, so one run
-//! encloses the period map and its Jacobian. This is the direct method (no Lohner
-//! QR): intervals do not contract with the flow, so a box of width `w` grows like
-//! `w·e^{L t}`; over the short periods of averaging that is a factor near 1.
+//! **Wrapping (Lohner 1987).** Evaluating the step's polynomial on a box `y_k` counts
+//! the box's width once per term: a contracting component `z' = −z/ε` comes out of a
+//! step of `h` a factor `1 + h/ε` wider instead of `1 − h/ε` narrower, so the direct
+//! method loses `e^{2t/ε}` over a period. The set is therefore carried as
+//! `{c + A r : r ∈ R}` (a point, a matrix, a box of coefficients) and advanced by the
+//! mean-value theorem, `φ_h(c + A r) ∈ φ_h(c) + J (A r)` with `J ⊇ Dφ_h` over the
+//! box hull: the point `c` goes through the step alone, and the width through `J`.
+//! `A` is re-orthogonalized each step (QR of `mid(J A)`, columns ordered by the
+//! widths they carry), and `A⁻¹` is enclosed rigorously, so rotation does not wrap
+//! either. The hull used for the next step is intersected with the direct method's
+//! enclosure (both contain the flow).
+//!
+//! The step over the hull carries the variational equation `V' = ∂f/∂x V` as duals
+//! (from `V = I`), which gives `J`; the monodromy is the product of the `J`s.
+//!
+//! Piecewise fields ([`CertifiedField::breakpoints`]) are integrated piece by piece:
+//! each piece of the period gets its own equal steps, ending exactly at the switching
+//! time (enclosed from the period's enclosure), so no Taylor step sees a switch.
 
-use super::field::CertifiedField;
+use super::field::{CertifiedField, Phase};
 use super::ring::{Dual, Ring, point};
 use super::series::Series;
 use super::trig;
 use crate::error::ProofError;
 use inari::Interval;
 
+/// The scalars a solution's Taylor series is built over: `f64` (the floating-point
+/// Newton iteration of [`super::orbit`]) and [`Interval`] (the proofs). Division by
+/// an integer and `sin`/`cos` of a phase are all the integrator needs beyond [`Ring`].
+pub trait Scalar: Ring + Copy {
+    /// `self / n` (outward rounded for intervals).
+    fn div_n(self, n: f64) -> Self;
+    /// `(sin θ, cos θ)` (enclosed for intervals).
+    fn sin_cos(theta: Self) -> (Self, Self);
+}
+
+impl Scalar for f64 {
+    fn div_n(self, n: f64) -> Self {
+        self / n
+    }
+    fn sin_cos(theta: Self) -> (Self, Self) {
+        // The midpoints of the enclosures, not the platform's libm: the Newton iterate
+        // (and so the box radius a record prints) is then the same on every platform.
+        let t = point(theta);
+        (trig::sin(t).mid(), trig::cos(t).mid())
+    }
+}
+
+impl Scalar for Interval {
+    fn div_n(self, n: f64) -> Self {
+        self / point(n)
+    }
+    fn sin_cos(theta: Self) -> (Self, Self) {
+        (trig::sin(theta), trig::cos(theta))
+    }
+}
+
 /// Series length: coefficients 0 … P − 1 exact, coefficient P the remainder.
 pub const ORDER: usize = 16;
 const P1: usize = ORDER + 1;
 
-type S = Series<Interval, P1>;
+type S<R> = Series<R, P1>;
 
 /// State and its variational matrix (row `i` of `V` is `∂x_i/∂x_0`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Enclosure<const N: usize> {
     pub x: [Interval; N],
     pub v: [[Interval; N]; N],
+}
+
+fn identity<R: Ring, const N: usize>() -> [[R; N]; N] {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| if i == j { R::constant(1.0) } else { R::zero() })
+    })
 }
 
 /// One step's polynomial: `y(t_k + τ) ∈ Σ_{j≤P} coef[j] τʲ`, `τ ∈ [0, h]`.
@@ -44,6 +96,10 @@ pub struct StepPolynomial<const N: usize> {
     pub coef: [[Interval; P1]; N],
     /// The step's length (an enclosure).
     pub h: Interval,
+    /// The phase `ω t_k` at the step's start (an enclosure) and `ω`: the phase at
+    /// `t_k + τ` is `theta + omega·τ`.
+    pub theta: Interval,
+    pub omega: Interval,
 }
 
 impl<const N: usize> StepPolynomial<N> {
@@ -67,24 +123,35 @@ impl<const N: usize> StepPolynomial<N> {
     }
 }
 
+impl<const N: usize> StepPolynomial<N> {
+    /// The enclosure of component `i`'s derivative in τ over `tau` (Horner).
+    pub fn derivative(&self, i: usize, tau: Interval) -> Interval {
+        self.coef[i]
+            .iter()
+            .enumerate()
+            .skip(1)
+            .rev()
+            .fold(point(0.0), |acc, (j, cj)| acc * tau + *cj * point(j as f64))
+    }
+}
+
 fn inflate(a: Interval, f: f64) -> Interval {
     let r = a.rad() * f + f64::MIN_POSITIVE + 1e-300_f64.max(a.mag() * 1e-15);
     a + Interval::try_from((-r, r)).unwrap_or(Interval::ENTIRE)
 }
 
-/// `F(y)` with the forcing `(s, c)`: the field on the state and `J·V` on the duals
-/// (`V' = 0` when `variational` is off: the state alone costs a third as much).
+/// `F(y)` at phase `p`: the field on the state and `J·V` on the duals (`V' = 0` when
+/// `variational` is off: the state alone costs `1/(N + 1)` as much).
 fn field_on<R: Ring, F: CertifiedField<N>, const N: usize>(
     f: &F,
     x: &[R; N],
     v: &[[R; N]; N],
-    s: &R,
-    c: &R,
+    p: &Phase<R>,
     variational: bool,
 ) -> ([R; N], [[R; N]; N]) {
     if !variational {
         return (
-            f.eval(x, s, c),
+            f.eval(x, p),
             std::array::from_fn(|_| std::array::from_fn(|_| R::zero())),
         );
     }
@@ -92,9 +159,12 @@ fn field_on<R: Ring, F: CertifiedField<N>, const N: usize>(
         v: x[i].clone(),
         d: v[i].clone(),
     });
-    let sd = Dual::lift(s.clone());
-    let cd = Dual::lift(c.clone());
-    let fx = f.eval(&xd, &sd, &cd);
+    let pd = Phase {
+        s: Dual::lift(p.s.clone()),
+        c: Dual::lift(p.c.clone()),
+        piece: p.piece,
+    };
+    let fx = f.eval(&xd, &pd);
     (
         std::array::from_fn(|i| fx[i].v.clone()),
         std::array::from_fn(|i| fx[i].d.clone()),
@@ -103,15 +173,15 @@ fn field_on<R: Ring, F: CertifiedField<N>, const N: usize>(
 
 /// The forcing's series in τ at phase `theta` (an enclosure, possibly wide):
 /// `sin(θ + ωτ) = sin θ cos ωτ + cos θ sin ωτ`, and likewise for `cos`.
-fn forcing_series(theta: Interval, omega: Interval) -> (S, S) {
-    let (st, ct) = (trig::sin(theta), trig::cos(theta));
+fn forcing_series<R: Scalar>(theta: R, omega: R, piece: usize) -> Phase<S<R>> {
+    let (st, ct) = R::sin_cos(theta);
     // a_j = ω^j / j!
-    let mut a = [point(1.0); P1];
+    let mut a = [R::constant(1.0); P1];
     for j in 1..P1 {
-        a[j] = a[j - 1] * omega / point(j as f64);
+        a[j] = (a[j - 1] * omega).div_n(j as f64);
     }
-    let mut s = [point(0.0); P1];
-    let mut c = [point(0.0); P1];
+    let mut s = [R::zero(); P1];
+    let mut c = [R::zero(); P1];
     for j in 0..P1 {
         // d^j/dτ^j sin(θ + ωτ) at 0 = ω^j sin(θ + jπ/2).
         let (sj, cj) = match j % 4 {
@@ -123,20 +193,24 @@ fn forcing_series(theta: Interval, omega: Interval) -> (S, S) {
         s[j] = a[j] * sj;
         c[j] = a[j] * cj;
     }
-    (S::full(s), S::full(c))
+    Phase {
+        s: S::full(s),
+        c: S::full(c),
+        piece,
+    }
 }
 
-/// The solution's series from the constant `y0`, by `P1` Picard iterations.
-fn solution_series<F: CertifiedField<N>, const N: usize>(
+/// The solution's series from the constant `(x0, v0)`, by `P1` Picard iterations.
+fn solution_series<R: Scalar, F: CertifiedField<N>, const N: usize>(
     f: &F,
-    y0: &Enclosure<N>,
-    s: &S,
-    c: &S,
+    x0: &[R; N],
+    v0: &[[R; N]; N],
+    p: &Phase<S<R>>,
     variational: bool,
-) -> ([S; N], [[S; N]; N]) {
-    let mut x: [S; N] = std::array::from_fn(|i| S::constant_series(y0.x[i]));
-    let mut v: [[S; N]; N] =
-        std::array::from_fn(|i| std::array::from_fn(|j| S::constant_series(y0.v[i][j])));
+) -> ([S<R>; N], [[S<R>; N]; N]) {
+    let mut x: [S<R>; N] = std::array::from_fn(|i| S::constant_series(x0[i]));
+    let mut v: [[S<R>; N]; N] =
+        std::array::from_fn(|i| std::array::from_fn(|j| S::constant_series(v0[i][j])));
     // Pass m knows coefficients 0..=m of x; f(x) is then known to degree m, and its
     // integral to degree m + 1.
     for m in 0..P1 {
@@ -146,17 +220,19 @@ fn solution_series<F: CertifiedField<N>, const N: usize>(
         for vi in v.iter_mut().flatten() {
             vi.n = m + 1;
         }
-        let (fx, fv) = field_on(f, &x, &v, s, c, variational);
-        let integrate = |g: &S, start: Interval| -> S {
-            let mut out = [point(0.0); P1];
+        let (fx, fv) = field_on(f, &x, &v, p, variational);
+        let integrate = |g: &S<R>, start: R| -> S<R> {
+            let mut out = [R::zero(); P1];
             out[0] = start;
             for j in 0..g.n.min(P1 - 1) {
-                out[j + 1] = g.c[j] / point((j + 1) as f64);
+                out[j + 1] = g.c[j].div_n((j + 1) as f64);
             }
             S::full(out)
         };
-        x = std::array::from_fn(|i| integrate(&fx[i], y0.x[i]));
-        v = std::array::from_fn(|i| std::array::from_fn(|j| integrate(&fv[i][j], y0.v[i][j])));
+        x = std::array::from_fn(|i| integrate(&fx[i], x0[i]));
+        if variational {
+            v = std::array::from_fn(|i| std::array::from_fn(|j| integrate(&fv[i][j], v0[i][j])));
+        }
     }
     (x, v)
 }
@@ -165,26 +241,107 @@ fn bounded(a: Interval) -> bool {
     !a.is_empty() && a.inf().is_finite() && a.sup().is_finite()
 }
 
-/// One validated step; returns the step's polynomials (state and variational) and the
-/// enclosure at its end.
+/// One step of the schedule: its start (an enclosure), phase, length and piece.
+#[derive(Debug, Clone, Copy)]
+struct Slot {
+    theta: Interval,
+    h: Interval,
+    piece: usize,
+    /// `(θ, h)` as f64 for the floating-point flow.
+    theta_f: f64,
+    h_f: f64,
+}
+
+/// The steps of one period: every piece of a piecewise field gets
+/// `max(1, round(steps · its share))` equal steps that end at its switching time.
+fn schedule<F: CertifiedField<N>, const N: usize>(
+    f: &F,
+    steps: usize,
+) -> Result<Vec<Slot>, ProofError> {
+    if steps == 0 || steps > MAX_STEPS {
+        return Err(ProofError::InvalidSteps {
+            steps,
+            max: MAX_STEPS,
+        });
+    }
+    let (p, w) = (f.period(), f.omega());
+    if !(bounded(p) && bounded(w) && p.inf() > 0.0 && w.inf() > 0.0) {
+        return Err(ProofError::InvalidField {
+            reason: "period and ω must be bounded positive enclosures",
+        });
+    }
+    let b = f.breakpoints();
+    let ordered = b.iter().all(|v| v.is_finite() && *v > 0.0 && *v < 1.0)
+        && b.windows(2).all(|w| w[0] < w[1]);
+    if !ordered || b.len() > 64 {
+        return Err(ProofError::InvalidField {
+            reason: "breakpoints must be at most 64 increasing fractions of the period in (0, 1)",
+        });
+    }
+    let ends: Vec<f64> = std::iter::once(0.0)
+        .chain(b.iter().copied())
+        .chain(std::iter::once(1.0))
+        .collect();
+    let mut out = Vec::with_capacity(steps + b.len());
+    for (piece, e) in ends.windows(2).enumerate() {
+        let share = e[1] - e[0];
+        let n = ((steps as f64 * share).round() as usize).max(1);
+        let h = p * (point(e[1]) - point(e[0])) / point(n as f64);
+        let h_f = p.mid() * share / n as f64;
+        for j in 0..n {
+            let t0 = p * point(e[0]) + h * point(j as f64);
+            out.push(Slot {
+                theta: w * t0,
+                h,
+                piece,
+                theta_f: w.mid() * (p.mid() * e[0] + h_f * j as f64),
+                h_f,
+            });
+        }
+    }
+    if out.len() > MAX_STEPS {
+        return Err(ProofError::InvalidSteps {
+            steps: out.len(),
+            max: MAX_STEPS,
+        });
+    }
+    Ok(out)
+}
+
+/// One validated step from the box `y`; returns the state's polynomial, the
+/// variational polynomials' end value (`Dφ_h` over `y` when `y.v = I`) and the
+/// enclosure at the step's end.
 fn step<F: CertifiedField<N>, const N: usize>(
     f: &F,
     k: usize,
     y: &Enclosure<N>,
-    theta: Interval,
-    h: Interval,
+    slot: &Slot,
     variational: bool,
-) -> Result<(StepPolynomial<N>, [StepPolynomial<N>; N], Enclosure<N>), ProofError> {
+) -> Result<(StepPolynomial<N>, Enclosure<N>), ProofError> {
+    let (theta, h) = (slot.theta, slot.h);
     let omega = f.omega();
     let span = Interval::try_from((0.0, h.sup())).unwrap_or(Interval::ENTIRE);
     let wide = theta + omega * span;
-    let (sw, cw) = (trig::sin(wide), trig::cos(wide));
+    let (sw, cw) = Interval::sin_cos(wide);
+    let pw = Phase {
+        s: sw,
+        c: cw,
+        piece: slot.piece,
+    };
     // 1. A priori enclosure by the Picard operator.
     let picard = |yy: &Enclosure<N>| -> Enclosure<N> {
-        let (fx, fv) = field_on(f, &yy.x, &yy.v, &sw, &cw, variational);
+        let (fx, fv) = field_on(f, &yy.x, &yy.v, &pw, variational);
         Enclosure {
             x: std::array::from_fn(|i| y.x[i] + span * fx[i]),
-            v: std::array::from_fn(|i| std::array::from_fn(|j| y.v[i][j] + span * fv[i][j])),
+            v: std::array::from_fn(|i| {
+                std::array::from_fn(|j| {
+                    if variational {
+                        y.v[i][j] + span * fv[i][j]
+                    } else {
+                        y.v[i][j]
+                    }
+                })
+            }),
         }
     };
     let mut guess = picard(y);
@@ -198,7 +355,8 @@ fn step<F: CertifiedField<N>, const N: usize>(
         let inside = (0..N).all(|i| {
             bounded(z.x[i])
                 && z.x[i].interior(g.x[i])
-                && (0..N).all(|j| bounded(z.v[i][j]) && z.v[i][j].interior(g.v[i][j]))
+                && (!variational
+                    || (0..N).all(|j| bounded(z.v[i][j]) && z.v[i][j].interior(g.v[i][j])))
         });
         if inside {
             apriori = Some(z);
@@ -212,11 +370,11 @@ fn step<F: CertifiedField<N>, const N: usize>(
     }
     let apriori = apriori.ok_or(ProofError::NoAprioriEnclosure { step: k })?;
     // 2. Point series (its first ORDER coefficients), 3. remainder coefficient.
-    let (ps, pc) = forcing_series(theta, omega);
-    let (px, pv) = solution_series(f, y, &ps, &pc, variational);
-    let (ws, wc) = forcing_series(wide, omega);
-    let (wx, wv) = solution_series(f, &apriori, &ws, &wc, variational);
-    let join = |p: &S, w: &S| -> [Interval; P1] {
+    let pp = forcing_series(theta, omega, slot.piece);
+    let (px, pv) = solution_series(f, &y.x, &y.v, &pp, variational);
+    let pwide = forcing_series(wide, omega, slot.piece);
+    let (wx, wv) = solution_series(f, &apriori.x, &apriori.v, &pwide, variational);
+    let join = |p: &S<Interval>, w: &S<Interval>| -> [Interval; P1] {
         let mut c = p.c;
         c[ORDER] = w.c[ORDER];
         c
@@ -224,30 +382,45 @@ fn step<F: CertifiedField<N>, const N: usize>(
     let xpoly = StepPolynomial {
         coef: std::array::from_fn(|i| join(&px[i], &wx[i])),
         h,
+        theta,
+        omega,
     };
-    let vpoly: [StepPolynomial<N>; N] = std::array::from_fn(|i| StepPolynomial {
-        coef: std::array::from_fn(|j| join(&pv[i][j], &wv[i][j])),
-        h,
-    });
+    let v_end: [[Interval; N]; N] = if variational {
+        std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                let poly = StepPolynomial::<1> {
+                    coef: [join(&pv[i][j], &wv[i][j])],
+                    h,
+                    theta,
+                    omega,
+                };
+                poly.eval(0, h).intersection(apriori.v[i][j])
+            })
+        })
+    } else {
+        y.v
+    };
     let end = Enclosure {
         x: std::array::from_fn(|i| xpoly.eval(i, h).intersection(apriori.x[i])),
-        v: std::array::from_fn(|i| {
-            std::array::from_fn(|j| vpoly[i].eval(j, h).intersection(apriori.v[i][j]))
-        }),
+        v: v_end,
     };
     if !(end.x.iter().all(|a| bounded(*a)) && end.v.iter().flatten().all(|a| bounded(*a))) {
         return Err(ProofError::Unbounded { step: k });
     }
-    Ok((xpoly, vpoly, end))
+    Ok((xpoly, end))
 }
 
 /// The validated flow over one period: every step's polynomial and the enclosures at
 /// the step points.
+#[derive(Debug, Clone, PartialEq)]
 pub struct PeriodRun<const N: usize> {
-    /// The state's polynomial on each step.
+    /// The state's polynomial on each step (over the box hull of the set).
     pub steps: Vec<StepPolynomial<N>>,
-    /// Enclosures at the step points `t_k` (the first is the start).
+    /// Enclosures at the step points `t_k` (the first is the start); `v` encloses the
+    /// derivative of the flow from the start over the whole start box.
     pub points: Vec<Enclosure<N>>,
+    /// Per step `k`: an enclosure of `Dφ_h` over the hull `points[k].x`.
+    pub jacobians: Vec<[[Interval; N]; N]>,
 }
 
 impl<const N: usize> PeriodRun<N> {
@@ -260,8 +433,8 @@ impl<const N: usize> PeriodRun<N> {
 /// Most steps one period may take: the run stores every step's polynomial.
 pub const MAX_STEPS: usize = 1 << 16;
 
-/// The validated flow over one period from the box `x0` at phase 0, in `steps` equal
-/// steps (1 ≤ steps ≤ [`MAX_STEPS`]).
+/// The validated flow over one period from the box `x0` at phase 0, in about `steps`
+/// steps (1 ≤ steps ≤ [`MAX_STEPS`]; a piecewise field's pieces round their shares).
 pub fn period_run<F: CertifiedField<N>, const N: usize>(
     f: &F,
     x0: [Interval; N],
@@ -270,47 +443,248 @@ pub fn period_run<F: CertifiedField<N>, const N: usize>(
     period_run_with(f, x0, steps, true)
 }
 
-/// [`period_run`], with the variational equation only when `variational` (else the
-/// ends' `v` stay the identity and mean nothing).
+/// The product of interval matrices.
+pub(crate) fn mat_mul<const N: usize>(
+    a: &[[Interval; N]; N],
+    b: &[[Interval; N]; N],
+) -> [[Interval; N]; N] {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| (0..N).fold(point(0.0), |s, k| s + a[i][k] * b[k][j]))
+    })
+}
+
+/// The set `{c + A r : r ∈ R}` of Lohner's method.
+struct Lohner<const N: usize> {
+    c: [f64; N],
+    a: [[f64; N]; N],
+    r: [Interval; N],
+}
+
+impl<const N: usize> Lohner<N> {
+    fn from_box(b: &[Interval; N]) -> Self {
+        let c = b.map(|v| v.mid());
+        Self {
+            c,
+            a: identity(),
+            r: std::array::from_fn(|i| b[i] - point(c[i])),
+        }
+    }
+
+    fn hull(&self) -> [Interval; N] {
+        std::array::from_fn(|i| {
+            (0..N).fold(point(self.c[i]), |s, k| s + point(self.a[i][k]) * self.r[k])
+        })
+    }
+
+    /// `φ_h(c + A r) ⊆ z + J A r` re-expressed as `c' + A' r'`.
+    fn advance(&self, j: &[[Interval; N]; N], z: &[Interval; N]) -> Option<Self> {
+        let b: [[Interval; N]; N] = std::array::from_fn(|i| {
+            std::array::from_fn(|k| {
+                (0..N).fold(point(0.0), |s, l| s + j[i][l] * point(self.a[l][k]))
+            })
+        });
+        let c = z.map(|v| v.mid());
+        let a = orthonormal_basis(&b.map(|row| row.map(|v| v.mid())), &self.r);
+        let ainv = interval_inverse(&a)?;
+        let m = mat_mul(&ainv, &b);
+        let r = std::array::from_fn(|i| {
+            let mut acc = point(0.0);
+            for k in 0..N {
+                acc += m[i][k] * self.r[k] + ainv[i][k] * (z[k] - point(c[k]));
+            }
+            acc
+        });
+        Some(Self { c, a, r })
+    }
+}
+
+/// Lohner's basis: Gram–Schmidt on the columns of `m`, taken in the order of the
+/// widths they carry (`‖m_k‖·rad r_k`, largest first), so the widest direction is kept
+/// exactly. A degenerate column is replaced by the unit vector that completes the basis.
+fn orthonormal_basis<const N: usize>(m: &[[f64; N]; N], r: &[Interval; N]) -> [[f64; N]; N] {
+    if N == 1 {
+        return identity();
+    }
+    let col = |k: usize| -> [f64; N] { std::array::from_fn(|i| m[i][k]) };
+    let norm = |v: &[f64; N]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let mut order: Vec<usize> = (0..N).collect();
+    order.sort_by(|&p, &q| {
+        let wp = norm(&col(p)) * r[p].rad();
+        let wq = norm(&col(q)) * r[q].rad();
+        wq.total_cmp(&wp)
+    });
+    let mut basis: Vec<[f64; N]> = Vec::with_capacity(N);
+    let mut candidates: Vec<[f64; N]> = order.iter().map(|&k| col(k)).collect();
+    candidates.extend((0..N).map(|e| std::array::from_fn(|i| if i == e { 1.0 } else { 0.0 })));
+    for v in candidates {
+        if basis.len() == N {
+            break;
+        }
+        let scale = norm(&v);
+        let mut w = v;
+        for _ in 0..2 {
+            for q in &basis {
+                let d: f64 = (0..N).map(|i| w[i] * q[i]).sum();
+                for i in 0..N {
+                    w[i] -= d * q[i];
+                }
+            }
+        }
+        let n = norm(&w);
+        if n.is_finite() && n > 1e-8 * scale && n > 0.0 {
+            basis.push(w.map(|x| x / n));
+        }
+    }
+    if basis.len() < N {
+        return identity();
+    }
+    std::array::from_fn(|i| std::array::from_fn(|k| basis[k][i]))
+}
+
+/// An enclosure of `a⁻¹` (interval Gauss–Jordan with partial pivoting on midpoints);
+/// `None` when a pivot contains 0.
+fn interval_inverse<const N: usize>(a: &[[f64; N]; N]) -> Option<[[Interval; N]; N]> {
+    let mut m: [[Interval; N]; N] = a.map(|r| r.map(point));
+    let mut inv: [[Interval; N]; N] = identity();
+    for col in 0..N {
+        let p = (col..N).max_by(|&i, &j| m[i][col].mag().total_cmp(&m[j][col].mag()))?;
+        if m[p][col].contains(0.0) || !bounded(m[p][col]) {
+            return None;
+        }
+        m.swap(col, p);
+        inv.swap(col, p);
+        let d = m[col][col];
+        for j in 0..N {
+            m[col][j] /= d;
+            inv[col][j] /= d;
+        }
+        for i in 0..N {
+            if i != col {
+                let f = m[i][col];
+                for j in 0..N {
+                    m[i][j] -= f * m[col][j];
+                    inv[i][j] -= f * inv[col][j];
+                }
+            }
+        }
+    }
+    inv.iter().flatten().all(|v| bounded(*v)).then_some(inv)
+}
+
+/// [`period_run`], with the monodromy only when `variational` (else the ends' `v`
+/// stay the identity and mean nothing; each step still encloses `Dφ_h` on its box for
+/// Lohner's update).
 pub fn period_run_with<F: CertifiedField<N>, const N: usize>(
     f: &F,
     x0: [Interval; N],
     steps: usize,
     variational: bool,
 ) -> Result<PeriodRun<N>, ProofError> {
-    if steps == 0 || steps > MAX_STEPS {
-        return Err(ProofError::InvalidSteps {
-            steps,
-            max: MAX_STEPS,
-        });
-    }
+    let slots = schedule(f, steps)?;
     if !x0.iter().all(|a| bounded(*a)) {
         return Err(ProofError::Unbounded { step: 0 });
     }
-    let (p, w) = (f.period(), f.omega());
-    if !(bounded(p) && bounded(w) && p.inf() > 0.0 && w.inf() > 0.0) {
-        return Err(ProofError::InvalidField {
-            reason: "period and ω must be bounded positive enclosures",
-        });
-    }
-    let h = f.period() / point(steps as f64);
-    let omega = f.omega();
-    let mut y = Enclosure {
-        x: x0,
-        v: std::array::from_fn(|i| {
-            std::array::from_fn(|j| if i == j { point(1.0) } else { point(0.0) })
-        }),
-    };
+    let id: [[Interval; N]; N] = identity();
+    let mut set = Lohner::from_box(&x0);
+    let mut hull = x0;
+    let mut v = id;
     let mut out = PeriodRun {
-        steps: Vec::with_capacity(steps),
-        points: vec![y],
+        steps: Vec::with_capacity(slots.len()),
+        points: vec![Enclosure { x: x0, v }],
+        jacobians: Vec::with_capacity(slots.len()),
     };
-    for k in 0..steps {
-        let theta = omega * h * point(k as f64);
-        let (p, _, end) = step(f, k, &y, theta, h, variational)?;
-        out.steps.push(p);
-        out.points.push(end);
-        y = end;
+    for (k, slot) in slots.iter().enumerate() {
+        let (poly, over_box) = step(f, k, &Enclosure { x: hull, v: id }, slot, true)?;
+        let (_, at_c) = step(
+            f,
+            k,
+            &Enclosure {
+                x: set.c.map(point),
+                v: id,
+            },
+            slot,
+            false,
+        )?;
+        let jac = over_box.v;
+        set = set
+            .advance(&jac, &at_c.x)
+            .ok_or(ProofError::Unbounded { step: k })?;
+        let lohner = set.hull();
+        hull = std::array::from_fn(|i| lohner[i].intersection(over_box.x[i]));
+        if !hull.iter().all(|a| bounded(*a)) {
+            return Err(ProofError::Unbounded { step: k });
+        }
+        if variational {
+            v = mat_mul(&jac, &v);
+        }
+        out.steps.push(poly);
+        out.points.push(Enclosure { x: hull, v });
+        out.jacobians.push(jac);
     }
     Ok(out)
+}
+
+/// An enclosure of `P(x)` for a point `x` inside the start box of `over`, by Lohner's
+/// method with the step Jacobians `over` already enclosed: the point's set stays
+/// inside `over`'s hulls (checked at every step), over which those Jacobians hold, so
+/// only the point's own Taylor steps are computed (a third of a run's cost for N = 1).
+pub fn image_of_point<F: CertifiedField<N>, const N: usize>(
+    f: &F,
+    x: [f64; N],
+    steps: usize,
+    over: &PeriodRun<N>,
+) -> Result<[Interval; N], ProofError> {
+    let slots = schedule(f, steps)?;
+    if slots.len() != over.jacobians.len() || !x.iter().all(|v| v.is_finite()) {
+        return Err(ProofError::InvalidField {
+            reason: "the point run must use the box run's schedule, from a finite point",
+        });
+    }
+    let id: [[Interval; N]; N] = identity();
+    let mut set = Lohner::from_box(&x.map(point));
+    for (k, slot) in slots.iter().enumerate() {
+        let hull = set.hull();
+        if !(0..N).all(|i| hull[i].subset(over.points[k].x[i])) {
+            let radius = hull.iter().map(|a| a.rad()).fold(0.0, f64::max);
+            return Err(ProofError::OutsideBox { step: k, radius });
+        }
+        let (_, at_c) = step(
+            f,
+            k,
+            &Enclosure {
+                x: set.c.map(point),
+                v: id,
+            },
+            slot,
+            false,
+        )?;
+        set = set
+            .advance(&over.jacobians[k], &at_c.x)
+            .ok_or(ProofError::Unbounded { step: k })?;
+    }
+    let end = set.hull();
+    if !end.iter().all(|a| bounded(*a)) {
+        return Err(ProofError::Unbounded { step: slots.len() });
+    }
+    Ok(end)
+}
+
+/// The floating-point period map and its Jacobian by the same Taylor series (no
+/// enclosure): the Newton iteration that finds the orbit the proof then certifies.
+pub fn period_map_f64<F: CertifiedField<N>, const N: usize>(
+    f: &F,
+    x0: [f64; N],
+    steps: usize,
+) -> Result<([f64; N], [[f64; N]; N]), ProofError> {
+    let slots = schedule(f, steps)?;
+    let omega = f.omega().mid();
+    let (mut x, mut v): ([f64; N], [[f64; N]; N]) = (x0, identity());
+    for slot in &slots {
+        let p = forcing_series(slot.theta_f, omega, slot.piece);
+        let (sx, sv) = solution_series(f, &x, &v, &p, true);
+        let horner = |s: &S<f64>| s.c.iter().rev().fold(0.0, |acc, c| acc * slot.h_f + c);
+        x = sx.each_ref().map(horner);
+        v = sv.each_ref().map(|row| row.each_ref().map(horner));
+    }
+    Ok((x, v))
 }

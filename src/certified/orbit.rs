@@ -3,9 +3,9 @@
 //! sup distance from a given point over the period, enclosed), and stability (its
 //! Floquet multipliers in the unit disk).
 
-use super::field::CertifiedField;
-use super::integrate::{Enclosure, PeriodRun, period_run, period_run_with};
-use super::ring::point;
+use super::field::{CertifiedField, Phase};
+use super::integrate::{PeriodRun, image_of_point, mat_mul, period_map_f64, period_run};
+use super::ring::{Dual, point};
 use crate::error::ProofError;
 use inari::Interval;
 
@@ -18,6 +18,9 @@ pub struct CertifiedOrbit<const N: usize> {
     pub start: [Interval; N],
     /// Enclosure of `sup_t ‖x_T(t) − x*‖∞` over the period.
     pub size: Interval,
+    /// Per component `i`: an enclosure of `sup_t |x_{T,i}(t) − x*_i|` (for `N = 1`,
+    /// the same as `size`).
+    pub component_size: [Interval; N],
     /// Enclosure of the monodromy matrix at the orbit (row-major).
     pub monodromy: [[Interval; N]; N],
     /// An upper bound on `max |μ|`: `‖M^power‖∞^{1/power}` (rounded up).
@@ -29,6 +32,26 @@ pub struct CertifiedOrbit<const N: usize> {
     pub power: u32,
     /// Steps per period.
     pub steps: usize,
+    /// The validated flow over the period from the whole box (its step polynomials
+    /// enclose every orbit point, for [`CertifiedOrbit::sup_distance`]).
+    pub run: PeriodRun<N>,
+}
+
+/// A first-order dual in time: `(value, d/dτ)` over an interval of τ.
+pub type TimeDual = Dual<Interval, 1>;
+
+impl<const N: usize> CertifiedOrbit<N> {
+    /// An enclosure of `sup_t |d(t)|` over the period, where `d` is a signed distance
+    /// written in the [`Ring`] of time duals, from the phase's `sin ωt`, `cos ωt` and
+    /// the state (e.g. `x_i − c_i`, or the distance from a time-dependent reference):
+    /// the closure gets each argument with its τ-derivative, which gives the
+    /// mean-value form that keeps the enclosure tight at a maximum.
+    pub fn sup_distance(
+        &self,
+        d: impl Fn(&Phase<TimeDual>, &[TimeDual; N]) -> TimeDual,
+    ) -> Interval {
+        size_enclosure(&self.run, true, d)
+    }
 }
 
 /// Inverse of a small real matrix by Gauss–Jordan with partial pivoting (any
@@ -63,12 +86,6 @@ fn inverse<const N: usize>(a: [[f64; N]; N]) -> Option<[[f64; N]; N]> {
     inv.iter().flatten().all(|v| v.is_finite()).then_some(inv)
 }
 
-fn mat_mul<const N: usize>(a: &[[Interval; N]; N], b: &[[Interval; N]; N]) -> [[Interval; N]; N] {
-    std::array::from_fn(|i| {
-        std::array::from_fn(|j| (0..N).fold(point(0.0), |s, k| s + a[i][k] * b[k][j]))
-    })
-}
-
 /// Upper bound of the induced ∞-norm of an interval matrix.
 fn norm_inf<const N: usize>(m: &[[Interval; N]; N]) -> f64 {
     // Rounding of the sum: mag values are summed upward by an interval sum.
@@ -91,7 +108,9 @@ pub struct Krawczyk<const N: usize> {
     pub run: PeriodRun<N>,
 }
 
-/// Runs Krawczyk's test (see [`Krawczyk`]) with `steps` steps per period.
+/// Runs Krawczyk's test (see [`Krawczyk`]) with `steps` steps per period: the
+/// validated run from the box, then `g(x̂)` from the point `x̂` with that run's step
+/// Jacobians ([`image_of_point`]).
 pub fn krawczyk<F: CertifiedField<N>, const N: usize>(
     f: &F,
     xh: [f64; N],
@@ -103,31 +122,21 @@ pub fn krawczyk<F: CertifiedField<N>, const N: usize>(
             reason: "the box's centre and radius must be finite, the radius > 0",
         });
     }
-    let gx = residual(f, xh, steps)?;
-    krawczyk_at(f, xh, &gx, radius, steps)
-}
-
-/// An enclosure of `g(x̂) = P(x̂) − x̂` (a point run, no variational equation).
-fn residual<F: CertifiedField<N>, const N: usize>(
-    f: &F,
-    xh: [f64; N],
-    steps: usize,
-) -> Result<[Interval; N], ProofError> {
-    let run = period_run_with(f, xh.map(point), steps, false)?;
-    Ok(std::array::from_fn(|i| run.end().x[i] - point(xh[i])))
-}
-
-/// Krawczyk's test with `g(x̂)` already enclosed.
-fn krawczyk_at<F: CertifiedField<N>, const N: usize>(
-    f: &F,
-    xh: [f64; N],
-    gx: &[Interval; N],
-    radius: f64,
-    steps: usize,
-) -> Result<Krawczyk<N>, ProofError> {
     let r = Interval::try_from((-radius, radius)).unwrap_or(Interval::ENTIRE);
     let b: [Interval; N] = std::array::from_fn(|i| point(xh[i]) + r);
     let run: PeriodRun<N> = period_run(f, b, steps)?;
+    let px = image_of_point(f, xh, steps, &run)?;
+    let gx: [Interval; N] = std::array::from_fn(|i| px[i] - point(xh[i]));
+    krawczyk_with_run(xh, &gx, b, run)
+}
+
+/// Krawczyk's test with the box run and `g(x̂)` already enclosed.
+fn krawczyk_with_run<const N: usize>(
+    xh: [f64; N],
+    gx: &[Interval; N],
+    b: [Interval; N],
+    run: PeriodRun<N>,
+) -> Result<Krawczyk<N>, ProofError> {
     let dp = run.end().v;
     let jm: [[f64; N]; N] = std::array::from_fn(|i| {
         std::array::from_fn(|k| dp[i][k].mid() - if i == k { 1.0 } else { 0.0 })
@@ -166,16 +175,17 @@ fn krawczyk_at<F: CertifiedField<N>, const N: usize>(
     })
 }
 
-/// Chord steps at most after Newton's step.
-const MAX_CHORDS: usize = 8;
+/// Newton steps at most (on the floating-point period map).
+const MAX_NEWTON: usize = 8;
 
 /// Box radii tried (each 8× the last) before Krawczyk's test is given up.
 const RADII: usize = 6;
 
-/// Proves a unique periodic orbit near `guess` (a Newton step and chord steps refine it),
-/// encloses its size about `center` and bounds its multipliers; `steps` steps per
-/// period. The box radius starts at the larger of 64 × the point run's width and 8 ×
-/// the last correction, and grows by 8, up to [`RADII`] boxes.
+/// Proves a unique periodic orbit near `guess` (Newton's iteration on the
+/// floating-point period map refines it), encloses its size about `center` and bounds
+/// its multipliers; `steps` steps per period. The box radius starts at 8 × the
+/// larger of the last Newton correction and `‖C‖·wid g(x̂) + |C mid g(x̂)|` (what the
+/// interval residual leaves of x̂'s error), and grows by 8, up to [`RADII`] boxes.
 pub fn certify<F: CertifiedField<N>, const N: usize>(
     f: &F,
     guess: [f64; N],
@@ -187,45 +197,64 @@ pub fn certify<F: CertifiedField<N>, const N: usize>(
             reason: "the guess and the centre must be finite",
         });
     }
-    // Newton's step from a run with the variational equation, then chord steps
-    // (the same C) on cheaper point runs until the correction stops shrinking: the
-    // box must cover x̂'s remaining error, which the last correction bounds.
-    let run = period_run(f, guess.map(point), steps)?;
-    let e = run.end();
-    let j: [[f64; N]; N] = std::array::from_fn(|i| {
-        std::array::from_fn(|k| e.v[i][k].mid() - if i == k { 1.0 } else { 0.0 })
-    });
-    let c = inverse(j).ok_or(ProofError::Singular)?;
-    let correct = |x: &[f64; N], g: &[f64; N]| -> [f64; N] {
-        std::array::from_fn(|i| x[i] - (0..N).map(|k| c[i][k] * g[k]).sum::<f64>())
-    };
-    let mut xh = correct(&guess, &std::array::from_fn(|i| e.x[i].mid() - guess[i]));
-    let scale = xh.iter().fold(1e-10f64, |m, v| m.max(v.abs()));
-    let mut gx;
+    // Newton's iteration on the floating-point period map (the same Taylor series
+    // without enclosures: cheap), until the correction stops shrinking; the box must
+    // then cover x̂'s remaining error, which the last correction and the interval
+    // residual's own correction bound.
+    let mut xh = guess;
     let mut last = f64::INFINITY;
-    let mut chords = 0;
-    loop {
-        if !xh.iter().all(|v| v.is_finite()) {
+    let mut c = None;
+    for _ in 0..MAX_NEWTON {
+        let (px, dp) = period_map_f64(f, xh, steps)?;
+        let j: [[f64; N]; N] = std::array::from_fn(|i| {
+            std::array::from_fn(|k| dp[i][k] - if i == k { 1.0 } else { 0.0 })
+        });
+        let ci = inverse(j).ok_or(ProofError::Singular)?;
+        let next: [f64; N] = std::array::from_fn(|i| {
+            xh[i] - (0..N).map(|k| ci[i][k] * (px[k] - xh[k])).sum::<f64>()
+        });
+        if !next.iter().all(|v| v.is_finite()) {
             return Err(ProofError::Singular);
         }
-        gx = residual(f, xh, steps)?;
-        let next = correct(&xh, &gx.map(|a| a.mid()));
         let change = (0..N).map(|i| (next[i] - xh[i]).abs()).fold(0.0, f64::max);
-        chords += 1;
-        if change <= 1e-15 * scale || change >= 0.5 * last || chords >= MAX_CHORDS {
-            last = change;
+        c = Some(ci);
+        let stalled = change >= 0.5 * last;
+        last = change;
+        if !stalled {
+            xh = next;
+        }
+        if stalled || change <= 1e-15 * xh.iter().fold(1e-10f64, |m, v| m.max(v.abs())) {
             break;
         }
-        last = change;
-        xh = next;
     }
-    let width = (0..N).map(|i| gx[i].wid()).fold(0.0, f64::max);
-    let mut radius = (64.0 * width).max(8.0 * last).max(1e-13 * scale);
+    let c = c.ok_or(ProofError::Singular)?;
+    let scale = xh.iter().fold(1e-10f64, |m, v| m.max(v.abs()));
+    let cnorm = c
+        .iter()
+        .map(|r| r.iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    // The box must cover x̂'s remaining error: the last Newton correction, and what the
+    // interval residual's width leaves, ‖C‖·wid g(x̂) (about 10³–10⁴ ulps of |x̂| per
+    // period, mostly the Taylor remainders); a box that fails is followed by one of
+    // 4 × the image's radius (what the residual turned out to need), at least 8 × larger.
+    let mut radius = (8.0 * last)
+        .max(1e-13 * scale)
+        .max(4096.0 * f64::EPSILON * scale * cnorm);
     for _ in 0..RADII {
-        let k = krawczyk_at(f, xh, &gx, radius, steps)?;
+        let k = match krawczyk(f, xh, radius, steps) {
+            Err(ProofError::OutsideBox { radius: r, .. }) => {
+                radius = (8.0 * radius).max(4.0 * r);
+                continue;
+            }
+            other => other?,
+        };
         if k.inside {
             let dp = k.run.end().v;
-            let size = size_enclosure(&k.run, center);
+            let component_size: [Interval; N] = std::array::from_fn(|i| {
+                size_enclosure(&k.run, false, |_, x| x[i] - Dual::lift(point(center[i])))
+            });
+            // sup_t max_i = max_i sup_t.
+            let size = component_size.iter().fold(point(0.0), |m, c| m.max(*c));
             // ρ(M)^m = ρ(M^m) ≤ ‖M^m‖∞: squaring until that is below 1 (or m = 64). The
             // verdict uses ‖M^m‖∞ < 1 itself (no root is taken in it).
             let mut p = dp;
@@ -246,36 +275,76 @@ pub fn certify<F: CertifiedField<N>, const N: usize>(
                 box_: k.box_,
                 start: k.image,
                 size,
+                component_size,
                 monodromy: dp,
                 multiplier_bound: bound,
                 stable: norm < 1.0,
                 power,
-                steps,
+                steps: k.run.steps.len(),
+                run: k.run,
             });
         }
         // A larger box cannot help when the operator does not contract on this one.
         if !k.contracts {
             break;
         }
-        radius *= 8.0;
+        let image = (0..N).map(|i| k.image[i].rad()).fold(0.0, f64::max);
+        radius = (8.0 * radius).max(4.0 * image);
     }
     Err(ProofError::NoInclusion { radius })
 }
 
-/// `sup_t max_i |x_i(t) − c_i|` over the period, enclosed: the lower end from the
-/// enclosures at step points (attained values), the upper end by best-first
-/// subdivision of each step's polynomial until it is within 1e-7 of the lower end
-/// (10× inside the 1e-6 the records require), or 4000 subdivisions.
-fn size_enclosure<const N: usize>(run: &PeriodRun<N>, center: [f64; N]) -> Interval {
-    let dist = |e: &[Interval; N]| -> Interval {
-        e.iter()
-            .zip(center)
-            .fold(point(0.0), |m, (a, c)| m.max((*a - point(c)).abs()))
+/// `sup_t |d(t)|` over the period, enclosed: the lower end from values at points
+/// (attained), the upper end by best-first subdivision of each step's τ range, with
+/// the mean-value form `d(m) + d'(τ)(τ − m)` on each piece, until it is within 1e-7
+/// of the lower end (10× inside the 1e-6 the records require), or 4000 subdivisions.
+///
+/// `with_phase`: the distance uses the phase (else `sin`/`cos` are not enclosed and
+/// the closure sees zeros: a distance of the state alone costs a fifth as much).
+fn size_enclosure<const N: usize>(
+    run: &PeriodRun<N>,
+    with_phase: bool,
+    dist: impl Fn(&Phase<TimeDual>, &[TimeDual; N]) -> TimeDual,
+) -> Interval {
+    // d over τ ∈ tau of step k: (naive ∩ mean-value) enclosure.
+    let eval = |k: usize, tau: Interval| -> Interval {
+        let st = &run.steps[k];
+        let at = |t: Interval, with_slope: bool| -> TimeDual {
+            let theta = st.theta + st.omega * t;
+            let (s, c) = if with_phase {
+                (super::trig::sin(theta), super::trig::cos(theta))
+            } else {
+                (point(0.0), point(0.0))
+            };
+            let w = if with_slope { st.omega } else { point(0.0) };
+            let phase = Phase {
+                s: Dual { v: s, d: [w * c] },
+                c: Dual {
+                    v: c,
+                    d: [-(w * s)],
+                },
+                piece: 0,
+            };
+            let x: [TimeDual; N] = std::array::from_fn(|i| Dual {
+                v: st.eval(i, t),
+                d: [if with_slope {
+                    st.derivative(i, t)
+                } else {
+                    point(0.0)
+                }],
+            });
+            dist(&phase, &x)
+        };
+        let whole = at(tau, true);
+        if tau.wid() == 0.0 {
+            return whole.v.abs();
+        }
+        let m = point(tau.mid());
+        let mv = at(m, false).v + whole.d[0] * (tau - m);
+        mv.intersection(whole.v).abs()
     };
-    let mut lower = run
-        .points
-        .iter()
-        .map(|p: &Enclosure<N>| dist(&p.x).inf())
+    let mut lower = (0..run.steps.len())
+        .map(|k| eval(k, point(0.0)).inf())
         .fold(0.0, f64::max);
     // Best-first on the pieces' upper ends: (upper end, step, τ range).
     struct Piece(f64, usize, f64, f64);
@@ -297,8 +366,7 @@ fn size_enclosure<const N: usize>(run: &PeriodRun<N>, center: [f64; N]) -> Inter
     }
     let piece = |k: usize, a: f64, b: f64| -> Piece {
         let tau = Interval::try_from((a, b)).unwrap_or(Interval::ENTIRE);
-        let e: [Interval; N] = std::array::from_fn(|i| run.steps[k].eval(i, tau));
-        Piece(dist(&e).sup(), k, a, b)
+        Piece(eval(k, tau).sup(), k, a, b)
     };
     let mut heap = std::collections::BinaryHeap::new();
     for (k, s) in run.steps.iter().enumerate() {
@@ -312,8 +380,11 @@ fn size_enclosure<const N: usize>(run: &PeriodRun<N>, center: [f64; N]) -> Inter
         }
         heap.pop();
         let m = 0.5 * (a + b);
-        let at: [Interval; N] = std::array::from_fn(|i| run.steps[k].eval(i, point(m)));
-        lower = lower.max(dist(&at).inf());
+        // An attained value only where τ is surely inside the step (the polynomial
+        // runs to h.sup(), past a switch of a piecewise field by a rounding).
+        if m <= run.steps[k].h.inf() {
+            lower = lower.max(eval(k, point(m)).inf());
+        }
         heap.push(piece(k, a, m));
         heap.push(piece(k, m, b));
     }

@@ -8,8 +8,8 @@
 //!   reading that gives the printed closed loop `2(1 − x)² cos²(2πt/T) − 1`.
 
 use super::{ControlSystem, Feedback, Parametrization, PeriodicField, VectorField};
-use crate::certified::field::CertifiedField;
-use crate::certified::ring::{Dual, Ring, point};
+use crate::certified::field::{CertifiedField, Phase, eval_at, jacobian_at};
+use crate::certified::ring::{Ring, point};
 use crate::error::{IntegrationFailure, ModelError, NumericsError, positive};
 use crate::numerics::roots::real_cubic_roots;
 use inari::Interval;
@@ -62,26 +62,18 @@ impl CertifiedField<1> for Ex41 {
     fn omega(&self) -> Interval {
         Interval::TAU / point(self.period)
     }
-    fn eval<R: Ring>(&self, x: &[R; 1], s: &R, _c: &R) -> [R; 1] {
-        [-x[0].clone() + R::constant(self.amplitude) * s.clone()]
+    fn eval<R: Ring>(&self, x: &[R; 1], p: &Phase<R>) -> [R; 1] {
+        [-x[0].clone() + R::constant(self.amplitude) * p.s.clone()]
     }
 }
 
 impl VectorField<1> for Ex41 {
     fn eval(&self, t: f64, x: &V1) -> V1 {
-        let s = (self.omega() * t).sin();
-        V1::new(CertifiedField::eval(self, &[x[0]], &s, &0.0)[0])
+        V1::new(eval_at(self, t, &[x[0]])[0])
     }
     fn jacobian(&self, t: f64, x: &V1) -> SMatrix<f64, 1, 1> {
-        let s = (self.omega() * t).sin();
-        SMatrix::<f64, 1, 1>::new(certified_jacobian(self, x[0], s))
+        SMatrix::<f64, 1, 1>::new(jacobian_at(self, t, &[x[0]])[0][0])
     }
-}
-
-/// `∂f/∂x` of a scalar [`CertifiedField`] at `(x, s)` by a dual number.
-fn certified_jacobian<F: CertifiedField<1>>(f: &F, x: f64, s: f64) -> f64 {
-    let xd = Dual { v: x, d: [1.0] };
-    f.eval(&[xd], &Dual::lift(s), &Dual::lift(0.0))[0].d[0]
 }
 
 impl PeriodicField<1> for Ex41 {
@@ -128,22 +120,27 @@ impl CertifiedField<1> for Ex421 {
     fn omega(&self) -> Interval {
         point(1.0) / point(self.t)
     }
-    fn eval<R: Ring>(&self, x: &[R; 1], s: &R, _c: &R) -> [R; 1] {
-        let x = x[0].clone();
-        [R::constant(-2.0) * x.clone() * s.clone() * s.clone()
-            + R::constant(self.forcing) * s.clone()
-            + R::constant(self.quadratic) * x.clone() * x * s.clone()]
+    fn eval<R: Ring>(&self, x: &[R; 1], p: &Phase<R>) -> [R; 1] {
+        let (x, s) = (x[0].clone(), &p.s);
+        let mut f = R::constant(-2.0) * x.clone() * s.clone() * s.clone();
+        // Terms with a zero coefficient are left out, not multiplied by 0: a Taylor
+        // product of series costs O(P²).
+        if self.forcing != 0.0 {
+            f = f + R::constant(self.forcing) * s.clone();
+        }
+        if self.quadratic != 0.0 {
+            f = f + R::constant(self.quadratic) * x.clone() * x * s.clone();
+        }
+        [f]
     }
 }
 
 impl VectorField<1> for Ex421 {
     fn eval(&self, t: f64, x: &V1) -> V1 {
-        let s = (t / self.t).sin();
-        V1::new(CertifiedField::eval(self, &[x[0]], &s, &0.0)[0])
+        V1::new(eval_at(self, t, &[x[0]])[0])
     }
     fn jacobian(&self, t: f64, x: &V1) -> SMatrix<f64, 1, 1> {
-        let s = (t / self.t).sin();
-        SMatrix::<f64, 1, 1>::new(certified_jacobian(self, x[0], s))
+        SMatrix::<f64, 1, 1>::new(jacobian_at(self, t, &[x[0]])[0][0])
     }
 }
 
@@ -260,9 +257,9 @@ impl CertifiedField<1> for Ex431 {
     fn omega(&self) -> Interval {
         Interval::TAU / point(self.input.period)
     }
-    fn eval<R: Ring>(&self, x: &[R; 1], _s: &R, c: &R) -> [R; 1] {
+    fn eval<R: Ring>(&self, x: &[R; 1], p: &Phase<R>) -> [R; 1] {
         let v = R::constant(self.feedback.gain) * (R::constant(1.0) - x[0].clone());
-        let w = v * R::enclosure(CertifiedField::omega(self)) * c.clone();
+        let w = v * R::enclosure(CertifiedField::omega(self)) * p.c.clone();
         [R::constant(2.0) * w.clone() * w - R::constant(1.0)]
     }
 }
@@ -276,6 +273,46 @@ pub fn ex_4_3_2(period: f64) -> Result<Ex432, ModelError> {
             gain: period / (4.0 * 2f64.sqrt()),
         },
     ))
+}
+
+/// Example 4.3.2's closed loop as a [`CertifiedField`] with the thesis's exact gain:
+/// `x' = 2(±4v/T)² − 1`, `v = (T/(4√2))(1 − x)`, the sign `+` on the first half period
+/// and `−` on the second (two pieces, switching at `T/2`). The gain `T/(4√2)` and `4/T`
+/// are enclosed, so the real field is exactly `(1 − x)² − 1` on both pieces and the
+/// origin is exactly an equilibrium (the f64 loop [`ex_4_3_2`], with its rounded
+/// gain, moves it by about 1e-16).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ex432Exact {
+    /// `T` in s.
+    pub period: f64,
+}
+
+impl Ex432Exact {
+    pub fn new(period: f64) -> Result<Self, ModelError> {
+        Ok(Self {
+            period: positive("period", period)?,
+        })
+    }
+}
+
+impl CertifiedField<1> for Ex432Exact {
+    fn period(&self) -> Interval {
+        point(self.period)
+    }
+    fn omega(&self) -> Interval {
+        Interval::TAU / point(self.period)
+    }
+    fn breakpoints(&self) -> &[f64] {
+        &[0.5]
+    }
+    fn eval<R: Ring>(&self, x: &[R; 1], p: &Phase<R>) -> [R; 1] {
+        let t = point(self.period);
+        let gain = t / (point(4.0) * point(2.0).sqrt());
+        let sign = if p.piece == 0 { 1.0 } else { -1.0 };
+        // u̇ = ±4v/T (the sawtooth's slope at frozen v).
+        let rate = R::enclosure(point(sign * 4.0) / t * gain) * (R::constant(1.0) - x[0].clone());
+        [R::constant(2.0) * rate.clone() * rate - R::constant(1.0)]
+    }
 }
 
 /// The averaged closed loop of Examples 4.3.1 and 4.3.2 (and (4.45)): `x' = (1 − x)² − 1`.
@@ -557,7 +594,8 @@ impl CertifiedField<2> for Ex441 {
     fn omega(&self) -> Interval {
         point(1.0) / point(self.t)
     }
-    fn eval<R: Ring>(&self, y: &[R; 2], s: &R, _c: &R) -> [R; 2] {
+    fn eval<R: Ring>(&self, y: &[R; 2], p: &Phase<R>) -> [R; 2] {
+        let s = &p.s;
         let (x, z) = (y[0].clone(), y[1].clone());
         let inv_eps = R::enclosure(point(1.0) / point(self.eps));
         [
@@ -569,19 +607,11 @@ impl CertifiedField<2> for Ex441 {
 
 impl VectorField<2> for Ex441 {
     fn eval(&self, t: f64, s: &Vector2<f64>) -> Vector2<f64> {
-        let (x, z) = (s[0], s[1]);
-        Vector2::new(
-            2.0 * z * z - 1.0,
-            (-z + self.gain() * (1.0 - x) * (t / self.t).sin()) / self.eps,
-        )
+        Vector2::from(eval_at(self, t, &[s[0], s[1]]))
     }
     fn jacobian(&self, t: f64, s: &Vector2<f64>) -> SMatrix<f64, 2, 2> {
-        SMatrix::<f64, 2, 2>::new(
-            0.0,
-            4.0 * s[1],
-            -self.gain() * (t / self.t).sin() / self.eps,
-            -1.0 / self.eps,
-        )
+        let j = jacobian_at(self, t, &[s[0], s[1]]);
+        SMatrix::<f64, 2, 2>::new(j[0][0], j[0][1], j[1][0], j[1][1])
     }
 }
 

@@ -15,7 +15,7 @@ use crate::certified::field::CertifiedField;
 use crate::certified::orbit::{CertifiedOrbit, certify};
 use crate::error::Error;
 use crate::evidence::{Evidence, Kind};
-use crate::model::catalogue::{Ex41, Ex421, Ex441, ex_4_3_1 as ex431};
+use crate::model::catalogue::{Ex41, Ex421, Ex432Exact, Ex441, ex_4_3_1 as ex431};
 use crate::numerics::convergence::Sweep;
 use std::f64::consts::PI;
 
@@ -29,6 +29,7 @@ pub const CHECKS: &[Check] = &[
     Check::new(&["ex-4.2.1/certified"], Run::One(ex_4_2_1)),
     Check::new(&["lemma-4.2.1/iv/certified"], Run::One(homogeneous)),
     Check::new(&["ex-4.3.1/certified"], Run::One(ex_4_3_1)),
+    Check::new(&["ex-4.3.2/certified"], Run::One(ex_4_3_2)),
     Check::new(&["ex-4.4.1/certified"], Run::One(ex_4_4_1)),
 ];
 
@@ -287,29 +288,62 @@ pub fn ex_4_3_1() -> Result<Evidence, Error> {
     Ok(record(e, &points, reach, 1e-9))
 }
 
-/// The (ε, T) grid of the Example 4.4.1 proofs: ε and T each over 2⁻³…2⁰ × 0.02.
-const GRID: [f64; 4] = [0.0025, 0.005, 0.01, 0.02];
+/// Example 4.3.2's closed loop with the sawtooth stroke, integrated piece by piece
+/// (`u̇ = +4v/T`, then `−4v/T`, switching at `T/2`), with the thesis's exact gain
+/// `T/(4√2)` enclosed: the real field is `(1 − x)² − 1` on both pieces, the origin is
+/// an equilibrium, and Krawczyk's uniqueness makes it the orbit: `x_T ≡ 0`, enclosed.
+pub fn ex_4_3_2() -> Result<Evidence, Error> {
+    let sweep = Sweep::dyadic(2, 8)?;
+    let (points, reach) = sweep_and_reach(&sweep, |t| Ok(Ex432Exact::new(t)?), |_| 0.0, 2.0, 0.0)?;
+    let zero = points.iter().all(|p| {
+        p.proof
+            .as_ref()
+            .is_ok_and(|o| o.start[0].contains(0.0) && o.size.inf() == 0.0)
+    });
+    let e = Evidence::new(
+        "ex-4.3.2/certified",
+        "Example 4.3.2 (sawtooth stroke): at every T of the sweep the exact closed loop's unique periodic orbit in an explicit box is x_T ≡ 0, and it is exponentially stable",
+    )
+    .reading("the gain T/(4√2) and 4/T are enclosed (the thesis's exact loop; the f64 loop's rounded gain moves the equilibrium by ~1e-16); the two halves of the period are integrated as separate pieces");
+    Ok(record(e, &points, reach, 1e-9)
+        .require(
+            "the unique orbit in the box is x_T ≡ 0 (its enclosure contains 0, and sup|x_T| has lower end 0)",
+            "32(T/(4√2))²/T² = 1 exactly, so f(0, t) = 0 on both pieces: 0 is an orbit, and Krawczyk's uniqueness leaves no other in the box",
+            zero,
+        )
+        .kind(Kind::Proved))
+}
+
+/// The ε values of the Example 4.4.1 proofs: those of `lemma-4.4.1/orbit/ex-4.4.1`,
+/// whose `T` sweep (2⁻³ … 2⁻⁹) they share.
+const EPS: [f64; 3] = [0.01, 0.05, 0.2];
 
 /// Example 4.4.1 (4.42), the two-timescale system `x' = 2z² − 1`,
-/// `εz' = −z + (√(ε²+T²)/T)(1 − x) sin(t/T)`: existence, uniqueness and stability of
-/// its `2πT`-periodic orbit proved at each point of an (ε, T) grid where the
-/// validated integration closes. The direct interval Taylor method's boxes grow like
-/// `e^{2πT/ε}` through the fast variable (no Lohner QR yet), so it closes where `T` is
-/// not much above `ε`: the record is inconclusive on the rest of the grid.
+/// `εz' = −z + (√(ε²+T²)/T)(1 − x) sin(t/T)`: at each point of the (ε, T) grid of
+/// Lemma 4.4.1's floating-point check, existence, uniqueness and stability of its
+/// `2πT`-periodic orbit, and enclosures of `sup|x_T|` and of
+/// `sup|z_T − h_T(l(0), t)|`, `h_T(l(0), t) = sin(t/T − φ)`, `φ = atan(ε/T)`
+/// (Lemma 4.4.1: both `≤ kT` with `k` uniform in ε; no `k` was derived, so
+/// `sup/T` is reported as a proved figure at each point).
 pub fn ex_4_4_1() -> Result<Evidence, Error> {
+    use crate::certified::ring::Dual;
+    use crate::certified::ring::point;
     use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
     let opts = ShootingOptions::default();
-    let (mut proved, mut open, mut all_stable) = (0usize, Vec::new(), true);
+    let sweep = Sweep::dyadic(3, 9)?;
+    let (mut proved, mut open, mut all_stable, mut tight) = (0usize, Vec::new(), true, true);
     let (mut worst_mu, mut largest_box) = (0.0f64, 0.0f64);
+    let (mut kx, mut kz) = (0.0f64, 0.0f64);
     let mut e = Evidence::new(
         "ex-4.4.1/certified",
-        "Example 4.4.1 (4.42): at every (ε, T) of the grid a unique 2πT-periodic orbit exists near the floating-point one and is exponentially stable",
+        "Example 4.4.1 (4.42): at every (ε, T) of the grid a unique 2πT-periodic orbit exists near the floating-point one and is exponentially stable; sup|x_T|/T and sup|z_T − h_T(l(0),t)|/T are enclosed",
     )
-    .reading("the gain √(ε²+T²)/T is the model's f64 value and 1/ε is enclosed: the proof is about that model");
-    for &eps in &GRID {
-        for &t in &GRID {
+    .reading("the gain √(ε²+T²)/T is the model's f64 value and 1/ε is enclosed: the proof is about that model; h_T(l(0), t) = sin(t/T − φ) with cos φ = T/√(T²+ε²), sin φ = ε/√(T²+ε²) enclosed");
+    for &eps in &EPS {
+        for &t in sweep.values() {
             let f = Ex441::new(eps, t)?;
-            let guess = find_periodic_orbit(&f, &nalgebra::Vector2::new(0.0, 0.0), &opts)?;
+            let z0 = f.slow_manifold(0.0, 0.0);
+            let guess = find_periodic_orbit(&f, &nalgebra::Vector2::new(0.0, z0), &opts)?;
             let period = 2.0 * PI * t;
             let steps = steps_for(period, 2.0 / eps, 2.0);
             let tag = format!(
@@ -324,7 +358,29 @@ pub fn ex_4_4_1() -> Result<Evidence, Error> {
                     worst_mu = worst_mu.max(o.multiplier_bound);
                     let r = o.box_[0].rad().max(o.box_[1].rad());
                     largest_box = largest_box.max(r);
+                    let (ti, ei) = (point(t), point(eps));
+                    let norm = (ti * ti + ei * ei).sqrt();
+                    let (cphi, sphi) = (ti / norm, ei / norm);
+                    let (cphi, sphi) = (Dual::lift(cphi), Dual::lift(sphi));
+                    // z − sin(t/T − φ), sin(θ − φ) = sin θ cos φ − cos θ sin φ.
+                    let zdist = o.sup_distance(|p, y| y[1] - (p.s * cphi - p.c * sphi));
+                    let xs = o.component_size[0];
+                    for (lo, hi) in [(xs.inf(), xs.sup()), (zdist.inf(), zdist.sup())] {
+                        if lo > 1e-9 {
+                            tight &= (hi - lo) / lo <= 1e-6;
+                        }
+                    }
+                    let (xk, zk) = (xs / ti, zdist / ti);
+                    kx = kx.max(xk.sup());
+                    kz = kz.max(zk.sup());
                     e = e
+                        .enclosure(format!("sup|x_T|/T at {tag}"), xk.inf(), xk.sup(), true)
+                        .enclosure(
+                            format!("sup|z_T − h_T(l(0),t)|/T at {tag}"),
+                            zk.inf(),
+                            zk.sup(),
+                            true,
+                        )
                         .detail(format!("max|μ| upper bound at {tag}"), o.multiplier_bound)
                         .detail_with_floor(format!("existence box radius at {tag}"), r, 0.0);
                 }
@@ -332,27 +388,29 @@ pub fn ex_4_4_1() -> Result<Evidence, Error> {
             }
         }
     }
-    let total = GRID.len() * GRID.len();
+    let total = EPS.len() * sweep.values().len();
     let mut e = e
         .figure("grid points proved", proved as f64)
         .figure("grid points", total as f64)
         .figure_with_floor("largest existence-box radius", largest_box, 1e-300)
         .figure("largest max|μ| upper bound", worst_mu)
+        .figure("max over the grid of sup|x_T|/T (upper end)", kx)
+        .figure("max over the grid of sup|z_T − h_T(l(0),t)|/T (upper end)", kz)
         .require(
-            "at each grid point where the validated integration closes: a unique periodic orbit in the box x̂ ± r, with max|μ| < 1",
-            "Krawczyk's operator of P(x) − x maps the box into its interior, and ‖M^m‖∞ < 1 for the interval monodromy",
-            all_stable && proved > 0,
+            "at each grid point: a unique periodic orbit in the box x̂ ± r, with max|μ| < 1",
+            "Krawczyk's operator of P(x) − x maps the box into its interior, and ‖M^m‖∞ < 1 for the interval monodromy (validated Taylor integration with Lohner's QR method)",
+            all_stable && proved == total,
         )
         .kind(Kind::Proved)
         .require(
-            "the validated integration closes at every grid point",
-            "the direct interval Taylor method (no Lohner QR): its boxes grow like e^{2πT/ε} through the fast variable",
-            open.is_empty(),
+            "the size enclosures are tight: relative width ≤ 1e-6 wherever a sup is above its noise floor",
+            "issue #12: a wide enclosure that proves only a loose bound does not count",
+            tight && proved == total,
         )
         .kind(Kind::Proved);
     if !open.is_empty() {
         e = e.not_established(format!(
-            "the enclosure does not close at {} of {total} grid points ({}): the fast variable's boxes grow like e^{{2πT/ε}} without Lohner's QR method, pending (issue #12)",
+            "the enclosure does not close at {} of {total} grid points ({})",
             open.len(),
             open.join("; ")
         ));
