@@ -7,6 +7,7 @@
 //! | [`linalg`] | eigenvalues, a small linear solve |
 //! | [`roots`] | real roots of a cubic; bracketed, safeguarded Newton |
 //! | [`branch_bound`] | best-first branch and bound: a proven lower bound of a Lipschitz function over a box |
+//! | [`filippov`] | a field switched on a surface `ψ(t, x) = 0`: crossings located, sliding modes followed (Filippov) |
 //! | [`integrate`] | `x' = f(t, x)` over `ode_solvers`, split at switching times, sampled on grids, with variational equations |
 //! | [`quadrature`] | the mean over one period (trapezoid / piecewise Gauss–Legendre) |
 //! | [`periodic_orbit`] | Newton shooting, monodromy, Floquet multipliers, amplitude |
@@ -21,6 +22,7 @@ pub mod compare;
 pub mod convergence;
 pub mod differences;
 pub mod field;
+pub mod filippov;
 pub mod integrate;
 pub mod linalg;
 pub mod lqr;
