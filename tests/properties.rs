@@ -5,11 +5,12 @@
 
 use flapping_flight::averaging::Averaged;
 use flapping_flight::model::catalogue::{
-    Ex41, Ex421, Ex441, Ex442, Pwm, SawtoothStroke, SineStroke,
+    Ex41, Ex421, Ex433Law, Ex433Switched, Ex441, Ex442, Pwm, SawtoothStroke, SineStroke,
 };
 use flapping_flight::model::from_fn::{FnField, PeriodicFn};
 use flapping_flight::model::{PeriodicField, VectorField};
 use flapping_flight::numerics::convergence::{Sweep, fit_power_law};
+use flapping_flight::numerics::filippov::{Side, SwitchedField};
 use flapping_flight::numerics::integrate::{IntegratorOptions, Schedule, flow};
 use flapping_flight::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
 use flapping_flight::numerics::quadrature::{GaussLegendre, periodic_mean};
@@ -104,6 +105,21 @@ proptest! {
             prop_assert!((pwm.phi(&p) - big).amax() <= 1e-10 * (1.0 + big.amax()));
         }
         prop_assert!((pwm.phi(&pwm.inverse(&big)) - big).amax() <= 1e-10 * (1.0 + big.amax()));
+    }
+
+    /// The switched view of Example 4.3.3's loop ([`Ex433Switched`]) is `Pwm::inverse`:
+    /// off the folds, the side of ψ = (V₂ − V₁³)(V₂ − 4V₁³) picks the same preimage
+    /// (the middle root where ψ < 0, the only root where ψ > 0).
+    #[test]
+    fn the_switched_view_is_pwm_inverse_off_the_folds(x in -2.0f64..2.0, y in -4.0f64..4.0, t in 0.0f64..1.0) {
+        let law = Ex433Law::Track;
+        let f = Ex433Switched::new(0.1, law).unwrap();
+        let psi = f.switching(t, &Vector2::new(x, y));
+        prop_assume!(psi.abs() > 1e-9);
+        let side = if psi > 0.0 { Side::Positive } else { Side::Negative };
+        let want = f.plain().eval(t, &Vector2::new(x, y));
+        let got = f.side_field(t, &Vector2::new(x, y), side);
+        prop_assert!((got - want).amax() <= 1e-9 * (1.0 + want.amax()), "{got:?} vs {want:?}");
     }
 
     /// Real roots of a cubic with known roots are all found.

@@ -11,6 +11,7 @@ use super::{ControlSystem, Feedback, Parametrization, PeriodicField, VectorField
 use crate::certified::field::CertifiedField;
 use crate::certified::ring::{Dual, Ring, point};
 use crate::error::{IntegrationFailure, ModelError, NumericsError, positive};
+use crate::numerics::filippov::{Side, SwitchedField};
 use crate::numerics::roots::real_cubic_roots;
 use inari::Interval;
 use nalgebra::{SMatrix, Vector1, Vector2, Vector3};
@@ -344,6 +345,34 @@ impl Pwm {
             .collect()
     }
 
+    /// The preimage on one branch of the cubic in `v₁` of [`Pwm::preimages`], continued
+    /// past the folds where two real roots meet and turn complex: `Smallest` and
+    /// `Largest` are the extreme real roots (one root: that root); `Middle` is the middle
+    /// real root, a double root at a fold, and the common real part of the complex pair
+    /// beyond it (continuous across the fold, as an integrator's stage needs).
+    pub fn branch(&self, big_v: &Vector2<f64>, branch: PreimageBranch) -> Vector2<f64> {
+        let (a, b) = (self.duty, 1.0 - self.duty);
+        let roots: Vec<f64> = self.preimages(big_v).iter().map(|p| p[0]).collect();
+        // The sum of the three roots, −c₂/c₃, in the coefficients of `preimages`.
+        let sum = -(3.0 * a * a * big_v[0] / (b * b)) / (a - a.powi(3) / (b * b));
+        let v1 = match (branch, roots.as_slice()) {
+            (_, []) => f64::NAN,
+            (PreimageBranch::Smallest, r) => r[0],
+            (PreimageBranch::Largest, r) => r[r.len() - 1],
+            (PreimageBranch::Middle, [r]) => 0.5 * (sum - r),
+            // Two roots: one is double (2d + s = sum); the middle is the double one.
+            (PreimageBranch::Middle, [p, q]) => {
+                if (2.0 * p + q - sum).abs() <= (2.0 * q + p - sum).abs() {
+                    *p
+                } else {
+                    *q
+                }
+            }
+            (PreimageBranch::Middle, r) => r[1],
+        };
+        Vector2::new(v1, (a * v1 - big_v[0]) / b)
+    }
+
     /// φ⁻¹ with the tie-break rule: of the real preimages, the one with the smallest
     /// input amplitude `max(|v₁|, |v₂|)`; equal amplitudes go to the larger `v₁`.
     /// (Minimal actuator effort; deterministic.)
@@ -364,6 +393,14 @@ impl Pwm {
         }
         best.map(|b| b.1).unwrap_or_else(Vector2::zeros)
     }
+}
+
+/// A branch of φ⁻¹ by the rank of its `v₁` among the roots of the cubic ([`Pwm::branch`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PreimageBranch {
+    Smallest,
+    Middle,
+    Largest,
 }
 
 impl Parametrization<2, 1> for Pwm {
@@ -404,22 +441,83 @@ pub fn ex_4_3_3(period: f64) -> Result<Ex433, ModelError> {
 /// each, about 0.1 µs: 2^22 periods is under a second).
 pub const MAX_SAMPLED_PERIODS: usize = 1 << 22;
 
-/// Figure-eight tracking, (4.26) with (4.27): `V = −(x − sin 2πt, y − sin 4πt)`.
-/// Not periodic in `T` (the reference has period 1 s); integrate with `Schedule::of_pwm`.
+/// The averaged feedback `V(t, x)` that the PWM loop (4.26) realizes through
+/// `(v₁, v₂) = φ⁻¹(V)`; the averaged loop is `x̄' = V(t, x̄)` (4.24). `∂V/∂x = −I` for
+/// every law. `r(t) = (sin 2πt, sin 4πt)` ([`Ex433Tracking::reference`]), t in s.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Ex433Law {
+    /// (4.25): `V = −x`.
+    Stabilize,
+    /// (4.27) as printed: `V = −(x − r(t))`. Its averaged loop lags the reference: `x̄ − r`
+    /// tends to a sinusoid of amplitude `ω/√(1 + ω²)` per coordinate (erratum E16).
+    Track,
+    /// (4.27) with the reference's rate fed forward: `V = ṙ(t) − (x − r(t))`, whose
+    /// averaged loop has `x̄ − r = e^{−t}(x̄(0) − r(0))` (E16's corrected law).
+    TrackFeedforward,
+}
+
+impl Ex433Law {
+    /// `V(t, x)`.
+    pub fn eval(self, t: f64, x: &Vector2<f64>) -> Vector2<f64> {
+        match self {
+            Ex433Law::Stabilize => -x,
+            Ex433Law::Track => Ex433Tracking::reference(t) - x,
+            Ex433Law::TrackFeedforward => {
+                Ex433Tracking::reference_rate(t) + Ex433Tracking::reference(t) - x
+            }
+        }
+    }
+
+    /// `∂V/∂t (t)` (independent of `x`).
+    pub fn time_rate(self, t: f64) -> Vector2<f64> {
+        match self {
+            Ex433Law::Stabilize => Vector2::zeros(),
+            Ex433Law::Track => Ex433Tracking::reference_rate(t),
+            Ex433Law::TrackFeedforward => {
+                Ex433Tracking::reference_acceleration(t) + Ex433Tracking::reference_rate(t)
+            }
+        }
+    }
+}
+
+/// Figure-eight tracking, (4.26) with (4.27): `V = −(x − sin 2πt, y − sin 4πt)` (or
+/// another [`Ex433Law`]). Not periodic in `T` (the reference has period 1 s); integrate
+/// with `Schedule::periodic(T, &[0.75])`, or event-located with [`Ex433Switched`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ex433Tracking {
     pub pwm: Pwm,
+    pub law: Ex433Law,
 }
 
 impl Ex433Tracking {
+    /// The printed law (4.27) at PWM period `T` (s), duty 0.75.
     pub fn new(period: f64) -> Result<Self, ModelError> {
+        Self::with_law(period, Ex433Law::Track)
+    }
+    /// `law` at PWM period `T` (s), duty 0.75.
+    pub fn with_law(period: f64, law: Ex433Law) -> Result<Self, ModelError> {
         Ok(Self {
             pwm: Pwm::new(period, 0.75)?,
+            law,
         })
     }
     /// The reference `(sin 2πt, sin 4πt)`.
     pub fn reference(t: f64) -> Vector2<f64> {
         Vector2::new((2.0 * PI * t).sin(), (4.0 * PI * t).sin())
+    }
+    /// `ṙ(t) = (2π cos 2πt, 4π cos 4πt)`, per s.
+    pub fn reference_rate(t: f64) -> Vector2<f64> {
+        Vector2::new(
+            2.0 * PI * (2.0 * PI * t).cos(),
+            4.0 * PI * (4.0 * PI * t).cos(),
+        )
+    }
+    /// `r̈(t) = (−4π² sin 2πt, −16π² sin 4πt)`, per s².
+    pub fn reference_acceleration(t: f64) -> Vector2<f64> {
+        Vector2::new(
+            -4.0 * PI * PI * (2.0 * PI * t).sin(),
+            -16.0 * PI * PI * (4.0 * PI * t).sin(),
+        )
     }
 }
 
@@ -428,9 +526,14 @@ impl Ex433Tracking {
     /// period (zero-order hold, a wingbeat-by-wingbeat update). Within a period `u`
     /// is piecewise constant, so the state is piecewise linear and is computed exactly.
     ///
-    /// Why not continuous-time: φ⁻¹ has no continuous selection where the cubic has
-    /// three real roots, so the continuous loop can slide along the switching curve
-    /// (Filippov chattering) while following the figure eight, and the integrator stalls.
+    /// Over a period with `v` held, `x` moves by exactly `T·φ(v) = T·V(kT, x(kT))`,
+    /// whichever preimage φ⁻¹ picks: at the period starts this loop is forward Euler with
+    /// step `T` on the averaged loop `x̄' = V(t, x̄)`.
+    ///
+    /// The continuous-time loop (`v = φ⁻¹(V(t, x(t)))`) is [`Ex433Switched`]: φ⁻¹ has no
+    /// continuous selection (erratum E15) and the loop slides along the folds of φ
+    /// (Filippov), which [`crate::numerics::filippov`] follows and a plain integrator
+    /// does not (it stalls on its step limit).
     ///
     /// `x0` finite; `times` (s) finite, ≥ 0 and non-decreasing, the last at most
     /// [`MAX_SAMPLED_PERIODS`] periods: checked before the loop (a NaN time never ended
@@ -473,7 +576,7 @@ impl Ex433Tracking {
         let mut idx = 0;
         while idx < times.len() {
             let tk = k as f64 * t_per;
-            let v = self.pwm.inverse(&-(x - Self::reference(tk)));
+            let v = self.pwm.inverse(&self.law.eval(tk, &x));
             let (u1, u2) = (v[0], -v[1]);
             let t_switch = tk + self.pwm.duty * t_per;
             let t_end = tk + t_per;
@@ -500,18 +603,106 @@ impl Ex433Tracking {
     }
 }
 
+/// The loop with `v = φ⁻¹(V(t, x(t)))` evaluated continuously (the reading of Theorem
+/// 4.3.1's `v = h(x)`), through [`Pwm::inverse`]: discontinuous in `x` where `V` crosses
+/// a fold of φ (erratum E15), so a plain integrator must not be trusted with it.
 impl VectorField<2> for Ex433Tracking {
     fn eval(&self, t: f64, x: &Vector2<f64>) -> Vector2<f64> {
-        let big_v = -(x - Self::reference(t));
-        let v = self.pwm.inverse(&big_v);
+        let v = self.pwm.inverse(&self.law.eval(t, x));
         let u = self.pwm.eval(&v, t)[0];
         Vector2::new(u, u.powi(3))
+    }
+}
+
+/// The continuous loop of [`Ex433Tracking`] (duty 3/4) as a field switched on the folds
+/// of φ, for [`crate::numerics::filippov::sample_switched`].
+///
+/// With `κ = V₂/V₁³`, φ has three real preimages for `1 < κ < 4` and one otherwise
+/// (E15); `ψ = (V₂ − V₁³)(V₂ − 4V₁³)` is negative exactly where there are three.
+/// [`Pwm::inverse`]'s smallest-amplitude rule takes the middle root there (the
+/// negative side's field, `PreimageBranch::Middle`) and the only root elsewhere (the
+/// positive side's: the smallest root of the cubic where `V₂ > 2.5V₁³`, which continues
+/// the κ > 4 branch (V₁ > 0) across `κ = 4`, and the largest below, which continues the
+/// κ < 1 branch across `κ = 1`). On `ψ = 0` it takes the fold's double root: the
+/// negative side, the tie-break.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ex433Switched {
+    tracking: Ex433Tracking,
+}
+
+impl Ex433Switched {
+    /// `law` at PWM period `T` (s), duty 0.75 (the only duty the folds above are for).
+    pub fn new(period: f64, law: Ex433Law) -> Result<Self, ModelError> {
+        Ok(Self {
+            tracking: Ex433Tracking::with_law(period, law)?,
+        })
+    }
+    /// The PWM period `T` (s).
+    pub fn period(&self) -> f64 {
+        self.tracking.pwm.period
+    }
+    /// The switching times' phases within a period (the PWM edge at 0.75).
+    pub fn breakpoints(&self) -> Vec<f64> {
+        self.tracking.pwm.breakpoints()
+    }
+    /// The plain loop ([`Ex433Tracking`]'s `VectorField`, through `Pwm::inverse`).
+    pub fn plain(&self) -> Ex433Tracking {
+        self.tracking
+    }
+    fn field_of(&self, t: f64, big_v: &Vector2<f64>, branch: PreimageBranch) -> Vector2<f64> {
+        let pwm = &self.tracking.pwm;
+        let v = pwm.branch(big_v, branch);
+        let u = pwm.eval(&v, t)[0];
+        Vector2::new(u, u.powi(3))
+    }
+}
+
+impl SwitchedField<2> for Ex433Switched {
+    fn switching(&self, t: f64, x: &Vector2<f64>) -> f64 {
+        let w = self.tracking.law.eval(t, x);
+        let c = w[0].powi(3);
+        (w[1] - c) * (w[1] - 4.0 * c)
+    }
+    fn switching_rate(&self, t: f64, x: &Vector2<f64>, dx: &Vector2<f64>) -> f64 {
+        let law = self.tracking.law;
+        let w = law.eval(t, x);
+        let dw = law.time_rate(t) - dx;
+        let c = w[0].powi(3);
+        let dc = 3.0 * w[0] * w[0] * dw[0];
+        (dw[1] - dc) * (w[1] - 4.0 * c) + (w[1] - c) * (dw[1] - 4.0 * dc)
+    }
+    fn side_field(&self, t: f64, x: &Vector2<f64>, side: Side) -> Vector2<f64> {
+        let w = self.tracking.law.eval(t, x);
+        let branch = match side {
+            Side::Negative => PreimageBranch::Middle,
+            Side::Positive if w[1] > 2.5 * w[0].powi(3) => PreimageBranch::Smallest,
+            Side::Positive => PreimageBranch::Largest,
+        };
+        self.field_of(t, &w, branch)
+    }
+    fn tie_side(&self) -> Side {
+        Side::Negative
     }
 }
 
 /// The averaged tracking loop `x̄' = −(x̄ − sin 2πt)`, `ȳ' = −(ȳ − sin 4πt)` (4.24), (4.27).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Ex433TrackingAveraged;
+
+impl Ex433TrackingAveraged {
+    /// The closed-form solution from `x̄(0) = x0`: with `ω = (2π, 4π)`, per coordinate
+    /// `x̄ = x̄_ss(t) + e^{−t}(x̄(0) − x̄_ss(0))`, `x̄_ss = sin(ωt − atan ω)/√(1 + ω²)`:
+    /// the steady state lags the reference by `atan ω` (81.0°, 85.5°) and is
+    /// `1/√(1 + ω²)` (0.157, 0.0793) of its size.
+    pub fn solution(t: f64, x0: &Vector2<f64>) -> Vector2<f64> {
+        let ss = |w: f64, t: f64| (w * t - w.atan()).sin() / (1.0 + w * w).sqrt();
+        let decay = (-t).exp();
+        Vector2::new(
+            ss(2.0 * PI, t) + decay * (x0[0] - ss(2.0 * PI, 0.0)),
+            ss(4.0 * PI, t) + decay * (x0[1] - ss(4.0 * PI, 0.0)),
+        )
+    }
+}
 
 impl VectorField<2> for Ex433TrackingAveraged {
     fn eval(&self, t: f64, x: &Vector2<f64>) -> Vector2<f64> {
