@@ -148,26 +148,40 @@ impl<const N: usize, F: SwitchedField<N>> VectorField<N> for Sliding<'_, F> {
     }
 }
 
+/// What happens at a point on the surface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Event {
+    Crossing,
+    Slide,
+    Repelled,
+}
+
 /// How the solution leaves a point on the surface (the module docs' three cases).
 fn classify<const N: usize, F: SwitchedField<N>>(
     f: &F,
     t: f64,
     x: &SVector<f64, N>,
-    stats: &mut FilippovStats,
-) -> Mode {
+) -> (Mode, Event) {
     let (a, b, _, _) = rates(f, t, x);
     if a < 0.0 && b > 0.0 {
-        stats.slides += 1;
-        Mode::Sliding
+        (Mode::Sliding, Event::Slide)
     } else if a > 0.0 && b < 0.0 || (a == 0.0 && b == 0.0) {
-        stats.repelled += 1;
-        Mode::On(f.tie_side())
+        (Mode::On(f.tie_side()), Event::Repelled)
     } else if a <= 0.0 && b <= 0.0 {
-        stats.crossings += 1;
-        Mode::On(Side::Negative)
+        (Mode::On(Side::Negative), Event::Crossing)
     } else {
-        stats.crossings += 1;
-        Mode::On(Side::Positive)
+        (Mode::On(Side::Positive), Event::Crossing)
+    }
+}
+
+impl FilippovStats {
+    fn count(&mut self, (mode, event): (Mode, Event)) -> Mode {
+        match event {
+            Event::Crossing => self.crossings += 1,
+            Event::Slide => self.slides += 1,
+            Event::Repelled => self.repelled += 1,
+        }
+        mode
     }
 }
 
@@ -301,10 +315,15 @@ pub fn sample_switched<const N: usize, F: SwitchedField<N>>(
                     Some(Mode::On(s)) if psi * s.sign() >= 0.0 => Mode::On(s),
                     None if psi > 0.0 => Mode::On(Side::Positive),
                     None if psi < 0.0 => Mode::On(Side::Negative),
+                    // A start on the surface: not an event met on the way, unless it slides.
+                    None => match classify(f, te, &x) {
+                        (m, Event::Slide) => stats.count((m, Event::Slide)),
+                        (m, _) => m,
+                    },
                     Some(Mode::Sliding) if slide_margin(f, te, &x) > 0.0 => Mode::Sliding,
                     _ => {
                         events += 1;
-                        classify(f, te, &x, &mut stats)
+                        stats.count(classify(f, te, &x))
                     }
                 };
                 mode = Some(m);
@@ -339,7 +358,7 @@ pub fn sample_switched<const N: usize, F: SwitchedField<N>>(
                         )?;
                         (t, x) = (tc, xc);
                         // Just past the crossing: decide how to leave it.
-                        mode = Some(classify(f, (t + eta).min(t1e), &x, &mut stats));
+                        mode = Some(stats.count(classify(f, (t + eta).min(t1e), &x)));
                         events += 1;
                     }
                     Mode::Sliding => {
