@@ -9,25 +9,30 @@
 //!
 //! Examples: 4.3.1 (sine stroke, `O(T)` orbit), 4.3.2 (sawtooth stroke, orbit
 //! identically zero), 4.3.3 (PWM on `x' = u, y' = u³`, stabilization and tracking).
+//! The Example 4.3.3 records are in [`ex_4_3_3`] (averaging, stabilization,
+//! zero-order-hold tracking), [`phi_inverse`] (φ of (4.22)–(4.23) is not invertible,
+//! E15) and [`continuous`] (the continuous loop, event-located; tracking, E16).
 
-use super::generic::{
-    AveragingStudy, order_evidence, require_order, run_study, with_sweep_figures,
-};
+mod continuous;
+mod ex_4_3_3;
+mod phi_inverse;
+
+pub use continuous::ex_4_3_3_continuous_checks;
+pub use ex_4_3_3::{ex_4_3_3_averaging_checks, ex_4_3_3_checks};
+pub use phi_inverse::ex_4_3_3_phi_inverse;
+
+use super::generic::{AveragingStudy, order_evidence, run_study};
 use super::registry::{Check, Run};
-use crate::averaging::{Averaged, Trajectory};
+use crate::averaging::Averaged;
 use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::model::VectorField;
-use crate::model::catalogue::{
-    Ex433Tracking, Ex433TrackingAveraged, averaged_stroke_loop, ex_4_3_1, ex_4_3_2, ex_4_3_3,
-};
+use crate::model::catalogue::{averaged_stroke_loop, ex_4_3_1, ex_4_3_2};
 use crate::model::from_fn::FnField;
-use crate::numerics::compare::{sample_times, sup_distance};
-use crate::numerics::convergence::{Sweep, fit_power_law};
-use crate::numerics::integrate::{IntegratorOptions, Schedule, sample};
+use crate::numerics::convergence::Sweep;
 use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
 use crate::numerics::periodic_orbit::{SpectralRadius, spectral_radius_with_error};
-use nalgebra::{Vector1, Vector2};
+use nalgebra::Vector1;
 
 type V1 = Vector1<f64>;
 
@@ -143,98 +148,6 @@ pub fn ex_4_3_2_checks() -> Result<Vec<Evidence>, Error> {
     ])
 }
 
-/// Example 4.3.3: PWM stabilization of `x' = u`, `y' = u³` and figure-eight tracking.
-pub fn ex_4_3_3_checks() -> Result<Vec<Evidence>, Error> {
-    let mut out = Vec::new();
-    // The averaged field of the PWM closed loop is (−x, −y) (4.24)–(4.25).
-    let avg = Averaged::new(ex_4_3_3(0.05)?)?;
-    let mut worst = 0.0f64;
-    for p in [(0.3, -0.2), (-1.0, 0.5), (0.01, 0.02), (0.5, 0.1)] {
-        let x = Vector2::new(p.0, p.1);
-        worst = worst.max((avg.eval(0.0, &x) + x).amax());
-    }
-    out.push(
-        Evidence::new(
-            "ex-4.3.3/averaged-field",
-            "with (v₁, v₂) = φ⁻¹(−x, −y) the averaged PWM loop is x̄' = −x̄, ȳ' = −ȳ (4.24)–(4.25)",
-        )
-        .figure_with_floor("max |f̄_quadrature + x|", worst, 1e-12)
-        .at_most(
-            "agreement to 1e-10",
-            "Gauss–Legendre exact on the constant pieces; Newton-polished cubic roots",
-            worst,
-            1e-10,
-        )
-        .demonstration()
-        .reading("φ⁻¹ picks, of up to three real roots, the one with the smallest max(|v₁|, |v₂|)"),
-    );
-    // Stabilization: exact vs averaged from (0.5, 0.5) over [0, 8].
-    let sweep = Sweep::dyadic(3, 9)?;
-    let o = IntegratorOptions::default();
-    let x0 = Vector2::new(0.5, 0.5);
-    let (mut errs, mut finals) = (Vec::new(), Vec::new());
-    for &t in sweep.values() {
-        let f = ex_4_3_3(t)?;
-        let times = sample_times(8.0, t, 32, 2000)?;
-        let xs = sample(&f, &Schedule::of(&f)?, 0.0, &x0, &times, &o)?;
-        let (sup, _) = sup_distance(&times, &xs, &times, |a, s| (a - x0 * (-s).exp()).norm());
-        errs.push(sup);
-        finals.push(xs.last().map(|x| x.norm()).unwrap_or(f64::NAN));
-    }
-    let params = sweep.values().to_vec();
-    let fit = fit_power_law(&params, &errs)?;
-    let last_norm = finals.iter().copied().fold(0.0, f64::max);
-    let e = with_sweep_figures(
-        Evidence::new("ex-4.3.3/stabilization", "the PWM feedback (4.26) stabilizes x' = u, y' = u³; exact and averaged solutions differ by O(T)"),
-        "T",
-        "sup|x−x̄| on [0,8]",
-        &params,
-        &errs,
-        &fit,
-    )?
-    .figure("max ‖x(8)‖", last_norm);
-    // At every T: ‖x(8)‖ ≤ ‖x̄(8)‖ + (the sup distance measured at that T), i.e. the
-    // exact loop has decayed as far as averaging says, not just stayed close.
-    let xbar8 = x0.norm() * (-8.0f64).exp();
-    let decayed = finals.iter().zip(&errs).all(|(xf, err)| *xf <= xbar8 + err);
-    let e = e.require(
-        "‖x(8)‖ ≤ ‖x̄(8)‖ + sup|x − x̄| at every T (x̄(8) = 0.5√2 e⁻⁸)",
-        "the averaged loop's decay plus the measured averaging error: a triangle inequality, true whenever the sup is measured over [0, 8]",
-        decayed,
-    )
-    .demonstration();
-    out.push(require_order(
-        e,
-        &fit,
-        1.0,
-        sweep.span(),
-        "Theorem 4.3.1, long-horizon bullet",
-    ));
-    // Tracking the figure eight (4.27).
-    let mut terrs = Vec::new();
-    for &t in sweep.values() {
-        let f = Ex433Tracking::new(t)?;
-        let times = sample_times(3.0, t, 32, 2000)?;
-        let z0 = Vector2::zeros();
-        let xs = f.simulate_sampled(&z0, &times)?;
-        let avg = Trajectory::smooth(&Ex433TrackingAveraged, 0.0, &z0, 3.0, 6000, &o)?;
-        let ys: Vec<_> = times.iter().map(|&s| avg.at(s)).collect();
-        let (sup, _) = sup_distance(&times, &xs, &ys, |a, b| (a - b).norm());
-        terrs.push(sup);
-    }
-    out.push(order_evidence(
-        Evidence::new("ex-4.3.3/figure-eight", "tracking (sin 2πt, sin 4πt) with (4.27): the exact loop follows the averaged one within O(T)")
-            .reading("v = φ⁻¹(V) updated at each period start and held (zero-order hold); see Ex433Tracking::simulate_sampled"),
-        "T",
-        "sup|x−x̄| on [0,3]",
-        &params,
-        &terrs,
-        1.0,
-        "Theorem 4.3.1 with a slowly varying reference",
-    )?);
-    Ok(out)
-}
-
 /// The group's checks, in the order `verify` prints them.
 pub const CHECKS: &[Check] = &[
     Check::new(
@@ -253,7 +166,17 @@ pub const CHECKS: &[Check] = &[
             "ex-4.3.3/stabilization",
             "ex-4.3.3/figure-eight",
         ],
-        Run::Many(ex_4_3_3_checks),
+        Run::Many(ex_4_3_3_averaging_checks),
+    ),
+    Check::new(&["ex-4.3.3/phi-inverse"], Run::One(ex_4_3_3_phi_inverse)),
+    Check::new(
+        &[
+            "ex-4.3.3/figure-eight-continuous",
+            "ex-4.3.3/tracking-error",
+            "ex-4.3.3/tracking-feedforward",
+            "ex-4.3.3/stabilization-across-folds",
+        ],
+        Run::Many(ex_4_3_3_continuous_checks),
     ),
 ];
 
