@@ -73,6 +73,12 @@ impl Scalar for Interval {
 /// Series length: coefficients 0 … P − 1 exact, coefficient P the remainder.
 pub const ORDER: usize = 16;
 const P1: usize = ORDER + 1;
+/// Order of the variational equation's series. `Dφ_h` enters Lohner's update only
+/// multiplied by the set's width (and the monodromy through a product of 10⁻⁸-wide
+/// factors), so order 10 suffices; its duals cost 3× a plain series, and a series
+/// costs ~P³/6, so this takes the box step from 6 plain-series costs to about 3.6.
+pub const VARIATIONAL_ORDER: usize = 10;
+const Q1: usize = VARIATIONAL_ORDER + 1;
 
 type S<R> = Series<R, P1>;
 
@@ -173,16 +179,20 @@ fn field_on<R: Ring, F: CertifiedField<N>, const N: usize>(
 
 /// The forcing's series in τ at phase `theta` (an enclosure, possibly wide):
 /// `sin(θ + ωτ) = sin θ cos ωτ + cos θ sin ωτ`, and likewise for `cos`.
-fn forcing_series<R: Scalar>(theta: R, omega: R, piece: usize) -> Phase<S<R>> {
+fn forcing_series<R: Scalar, const L: usize>(
+    theta: R,
+    omega: R,
+    piece: usize,
+) -> Phase<Series<R, L>> {
     let (st, ct) = R::sin_cos(theta);
     // a_j = ω^j / j!
-    let mut a = [R::constant(1.0); P1];
-    for j in 1..P1 {
+    let mut a = [R::constant(1.0); L];
+    for j in 1..L {
         a[j] = (a[j - 1] * omega).div_n(j as f64);
     }
-    let mut s = [R::zero(); P1];
-    let mut c = [R::zero(); P1];
-    for j in 0..P1 {
+    let mut s = [R::zero(); L];
+    let mut c = [R::zero(); L];
+    for j in 0..L {
         // d^j/dτ^j sin(θ + ωτ) at 0 = ω^j sin(θ + jπ/2).
         let (sj, cj) = match j % 4 {
             0 => (st, ct),
@@ -194,26 +204,28 @@ fn forcing_series<R: Scalar>(theta: R, omega: R, piece: usize) -> Phase<S<R>> {
         c[j] = a[j] * cj;
     }
     Phase {
-        s: S::full(s),
-        c: S::full(c),
+        s: Series::full(s),
+        c: Series::full(c),
         piece,
     }
 }
 
-/// The solution's series from the constant `(x0, v0)`, by `P1` Picard iterations.
-fn solution_series<R: Scalar, F: CertifiedField<N>, const N: usize>(
+/// The solution's series (length `L`) from the constant `(x0, v0)`, by `L` Picard
+/// iterations.
+#[allow(clippy::type_complexity)]
+fn solution_series<R: Scalar, F: CertifiedField<N>, const N: usize, const L: usize>(
     f: &F,
     x0: &[R; N],
     v0: &[[R; N]; N],
-    p: &Phase<S<R>>,
+    p: &Phase<Series<R, L>>,
     variational: bool,
-) -> ([S<R>; N], [[S<R>; N]; N]) {
-    let mut x: [S<R>; N] = std::array::from_fn(|i| S::constant_series(x0[i]));
-    let mut v: [[S<R>; N]; N] =
-        std::array::from_fn(|i| std::array::from_fn(|j| S::constant_series(v0[i][j])));
+) -> ([Series<R, L>; N], [[Series<R, L>; N]; N]) {
+    let mut x: [Series<R, L>; N] = std::array::from_fn(|i| Series::constant_series(x0[i]));
+    let mut v: [[Series<R, L>; N]; N] =
+        std::array::from_fn(|i| std::array::from_fn(|j| Series::constant_series(v0[i][j])));
     // Pass m knows coefficients 0..=m of x; f(x) is then known to degree m, and its
     // integral to degree m + 1.
-    for m in 0..P1 {
+    for m in 0..L {
         for xi in x.iter_mut() {
             xi.n = m + 1;
         }
@@ -221,13 +233,13 @@ fn solution_series<R: Scalar, F: CertifiedField<N>, const N: usize>(
             vi.n = m + 1;
         }
         let (fx, fv) = field_on(f, &x, &v, p, variational);
-        let integrate = |g: &S<R>, start: R| -> S<R> {
-            let mut out = [R::zero(); P1];
+        let integrate = |g: &Series<R, L>, start: R| -> Series<R, L> {
+            let mut out = [R::zero(); L];
             out[0] = start;
-            for j in 0..g.n.min(P1 - 1) {
+            for j in 0..g.n.min(L - 1) {
                 out[j + 1] = g.c[j].div_n((j + 1) as f64);
             }
-            S::full(out)
+            Series::full(out)
         };
         x = std::array::from_fn(|i| integrate(&fx[i], x0[i]));
         if variational {
@@ -369,11 +381,12 @@ fn step<F: CertifiedField<N>, const N: usize>(
         guess = z;
     }
     let apriori = apriori.ok_or(ProofError::NoAprioriEnclosure { step: k })?;
-    // 2. Point series (its first ORDER coefficients), 3. remainder coefficient.
-    let pp = forcing_series(theta, omega, slot.piece);
-    let (px, pv) = solution_series(f, &y.x, &y.v, &pp, variational);
-    let pwide = forcing_series(wide, omega, slot.piece);
-    let (wx, wv) = solution_series(f, &apriori.x, &apriori.v, &pwide, variational);
+    // 2. Point series (its first ORDER coefficients), 3. remainder coefficient; the
+    // state at ORDER, its variational equation at VARIATIONAL_ORDER.
+    let pp = forcing_series::<Interval, P1>(theta, omega, slot.piece);
+    let (px, _) = solution_series(f, &y.x, &y.v, &pp, false);
+    let pwide = forcing_series::<Interval, P1>(wide, omega, slot.piece);
+    let (wx, _) = solution_series(f, &apriori.x, &apriori.v, &pwide, false);
     let join = |p: &S<Interval>, w: &S<Interval>| -> [Interval; P1] {
         let mut c = p.c;
         c[ORDER] = w.c[ORDER];
@@ -386,15 +399,16 @@ fn step<F: CertifiedField<N>, const N: usize>(
         omega,
     };
     let v_end: [[Interval; N]; N] = if variational {
+        let qp = forcing_series::<Interval, Q1>(theta, omega, slot.piece);
+        let (_, pv) = solution_series(f, &y.x, &y.v, &qp, true);
+        let qw = forcing_series::<Interval, Q1>(wide, omega, slot.piece);
+        let (_, wv) = solution_series(f, &apriori.x, &apriori.v, &qw, true);
         std::array::from_fn(|i| {
             std::array::from_fn(|j| {
-                let poly = StepPolynomial::<1> {
-                    coef: [join(&pv[i][j], &wv[i][j])],
-                    h,
-                    theta,
-                    omega,
-                };
-                poly.eval(0, h).intersection(apriori.v[i][j])
+                let mut c = pv[i][j].c;
+                c[VARIATIONAL_ORDER] = wv[i][j].c[VARIATIONAL_ORDER];
+                let at_h = c.iter().rev().fold(point(0.0), |acc, cj| acc * h + *cj);
+                at_h.intersection(apriori.v[i][j])
             })
         })
     } else {
@@ -624,6 +638,29 @@ pub fn period_run_with<F: CertifiedField<N>, const N: usize>(
     Ok(out)
 }
 
+/// An enclosure of `P(x)` for a point `x` by the direct method (each step from the
+/// last step's end box, no Lohner set): a third of [`image_of_point`]'s cost plus no
+/// box run, and as tight wherever the flow does not contract strongly (the direct
+/// method widens a width `w` by `1 + h|∂f/∂x|` per step instead of `|1 + h ∂f/∂x|`).
+pub fn image_of_point_direct<F: CertifiedField<N>, const N: usize>(
+    f: &F,
+    x: [f64; N],
+    steps: usize,
+) -> Result<[Interval; N], ProofError> {
+    let slots = schedule(f, steps)?;
+    if !x.iter().all(|v| v.is_finite()) {
+        return Err(ProofError::Unbounded { step: 0 });
+    }
+    let mut y = Enclosure {
+        x: x.map(point),
+        v: identity(),
+    };
+    for (k, slot) in slots.iter().enumerate() {
+        y = step(f, k, &y, slot, false)?.1;
+    }
+    Ok(y.x)
+}
+
 /// An enclosure of `P(x)` for a point `x` inside the start box of `over`, by Lohner's
 /// method with the step Jacobians `over` already enclosed: the point's set stays
 /// inside `over`'s hulls (checked at every step), over which those Jacobians hold, so
@@ -680,7 +717,7 @@ pub fn period_map_f64<F: CertifiedField<N>, const N: usize>(
     let omega = f.omega().mid();
     let (mut x, mut v): ([f64; N], [[f64; N]; N]) = (x0, identity());
     for slot in &slots {
-        let p = forcing_series(slot.theta_f, omega, slot.piece);
+        let p = forcing_series::<f64, P1>(slot.theta_f, omega, slot.piece);
         let (sx, sv) = solution_series(f, &x, &v, &p, true);
         let horner = |s: &S<f64>| s.c.iter().rev().fold(0.0, |acc, c| acc * slot.h_f + c);
         x = sx.each_ref().map(horner);

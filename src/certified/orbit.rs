@@ -4,7 +4,9 @@
 //! Floquet multipliers in the unit disk).
 
 use super::field::{CertifiedField, Phase};
-use super::integrate::{PeriodRun, image_of_point, mat_mul, period_map_f64, period_run};
+use super::integrate::{
+    PeriodRun, image_of_point, image_of_point_direct, mat_mul, period_map_f64, period_run,
+};
 use super::ring::{Dual, point};
 use crate::error::ProofError;
 use inari::Interval;
@@ -117,6 +119,18 @@ pub fn krawczyk<F: CertifiedField<N>, const N: usize>(
     radius: f64,
     steps: usize,
 ) -> Result<Krawczyk<N>, ProofError> {
+    krawczyk_with(f, xh, radius, steps, None)
+}
+
+/// [`krawczyk`], trying first a `g(x̂)` already enclosed (by the direct method), and
+/// Lohner's point image only if that one does not give the inclusion.
+fn krawczyk_with<F: CertifiedField<N>, const N: usize>(
+    f: &F,
+    xh: [f64; N],
+    radius: f64,
+    steps: usize,
+    first: Option<&[Interval; N]>,
+) -> Result<Krawczyk<N>, ProofError> {
     if !(xh.iter().all(|v| v.is_finite()) && radius.is_finite() && radius > 0.0) {
         return Err(ProofError::InvalidField {
             reason: "the box's centre and radius must be finite, the radius > 0",
@@ -125,6 +139,16 @@ pub fn krawczyk<F: CertifiedField<N>, const N: usize>(
     let r = Interval::try_from((-radius, radius)).unwrap_or(Interval::ENTIRE);
     let b: [Interval; N] = std::array::from_fn(|i| point(xh[i]) + r);
     let run: PeriodRun<N> = period_run(f, b, steps)?;
+    let run = match first {
+        Some(gx) => {
+            let k = krawczyk_with_run(xh, gx, b, run)?;
+            if k.inside {
+                return Ok(k);
+            }
+            k.run
+        }
+        None => run,
+    };
     let px = image_of_point(f, xh, steps, &run)?;
     let gx: [Interval; N] = std::array::from_fn(|i| px[i] - point(xh[i]));
     krawczyk_with_run(xh, &gx, b, run)
@@ -234,14 +258,27 @@ pub fn certify<F: CertifiedField<N>, const N: usize>(
         .map(|r| r.iter().map(|v| v.abs()).sum::<f64>())
         .fold(0.0, f64::max);
     // The box must cover x̂'s remaining error: the last Newton correction, and what the
-    // interval residual's width leaves, ‖C‖·wid g(x̂) (about 10³–10⁴ ulps of |x̂| per
-    // period, mostly the Taylor remainders); a box that fails is followed by one of
-    // 4 × the image's radius (what the residual turned out to need), at least 8 × larger.
+    // interval residual leaves, ‖C‖·wid g(x̂) + |C mid g(x̂)|, estimated from the
+    // direct method's g(x̂) (cheap; ignored where it is far wider than round-off, as
+    // on a stiff field). A box that fails is followed by one of 4 × the Krawczyk
+    // image's radius (what the residual turned out to need), at least 8 × larger.
+    let direct = image_of_point_direct(f, xh, steps)
+        .ok()
+        .map(|p| -> [Interval; N] { std::array::from_fn(|i| p[i] - point(xh[i])) });
+    let need = |g: &[Interval; N]| -> f64 {
+        let width = (0..N).map(|i| g[i].wid()).fold(0.0, f64::max);
+        let corr = (0..N)
+            .map(|i| (0..N).map(|k| c[i][k] * g[k].mid()).sum::<f64>().abs())
+            .fold(0.0, f64::max);
+        2.0 * (cnorm * width + corr)
+    };
+    let direct = direct.filter(|g| need(g) <= 1e-11 * scale.max(1.0));
     let mut radius = (8.0 * last)
         .max(1e-13 * scale)
-        .max(4096.0 * f64::EPSILON * scale * cnorm);
+        .max(4096.0 * f64::EPSILON * scale * cnorm)
+        .max(direct.as_ref().map_or(0.0, need));
     for _ in 0..RADII {
-        let k = match krawczyk(f, xh, radius, steps) {
+        let k = match krawczyk_with(f, xh, radius, steps, direct.as_ref()) {
             Err(ProofError::OutsideBox { radius: r, .. }) => {
                 radius = (8.0 * radius).max(4.0 * r);
                 continue;

@@ -20,11 +20,19 @@ pub trait Ring:
     fn zero() -> Self {
         Self::constant(0.0)
     }
+    /// Exactly zero (not merely containing 0): products with it are skipped, which is
+    /// what makes the duals of lifted constants free. `false` when unknown.
+    fn is_zero(&self) -> bool {
+        false
+    }
 }
 
 impl Ring for f64 {
     fn constant(c: f64) -> Self {
         c
+    }
+    fn is_zero(&self) -> bool {
+        *self == 0.0
     }
     fn enclosure(c: Interval) -> Self {
         c.mid()
@@ -39,6 +47,9 @@ pub fn point(x: f64) -> Interval {
 impl Ring for Interval {
     fn constant(c: f64) -> Self {
         point(c)
+    }
+    fn is_zero(&self) -> bool {
+        self.inf() == 0.0 && self.sup() == 0.0
     }
     fn enclosure(c: Interval) -> Self {
         c
@@ -109,6 +120,9 @@ impl<R: Ring, const N: usize> Neg for Dual<R, N> {
 impl<R: Ring, const N: usize> Ring for Dual<R, N> {
     fn constant(c: f64) -> Self {
         Self::lift(R::constant(c))
+    }
+    fn is_zero(&self) -> bool {
+        self.v.is_zero() && self.d.iter().all(|d| d.is_zero())
     }
     fn enclosure(c: Interval) -> Self {
         Self::lift(R::enclosure(c))

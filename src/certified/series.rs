@@ -40,8 +40,15 @@ impl<R: Ring, const P: usize> Series<R, P> {
             constant: false,
         }
     }
-    /// `c·self` for a constant `c` (`O(n)`).
+    /// Exactly the zero series.
+    fn is_zero_series(&self) -> bool {
+        self.constant && self.c[0].is_zero()
+    }
+    /// `c·self` for a constant `c` (`O(n)`; the zero series when `c` is exactly 0).
     fn scaled(&self, c: &R) -> Self {
+        if c.is_zero() {
+            return Self::constant_series(R::zero());
+        }
         let mut out = self.c.clone();
         for a in out.iter_mut().take(self.n) {
             *a = c.clone() * a.clone();
@@ -57,6 +64,12 @@ impl<R: Ring, const P: usize> Series<R, P> {
 impl<R: Ring, const P: usize> Add for Series<R, P> {
     type Output = Self;
     fn add(self, o: Self) -> Self {
+        if o.is_zero_series() {
+            return self;
+        }
+        if self.is_zero_series() {
+            return o;
+        }
         let n = self.n.min(o.n);
         let mut c = self.c;
         for (a, b) in c.iter_mut().zip(o.c).take(n) {
@@ -73,6 +86,9 @@ impl<R: Ring, const P: usize> Add for Series<R, P> {
 impl<R: Ring, const P: usize> Sub for Series<R, P> {
     type Output = Self;
     fn sub(self, o: Self) -> Self {
+        if o.is_zero_series() {
+            return self;
+        }
         let n = self.n.min(o.n);
         let mut c = self.c;
         for (a, b) in c.iter_mut().zip(o.c).take(n) {
@@ -128,6 +144,9 @@ impl<R: Ring, const P: usize> Neg for Series<R, P> {
 impl<R: Ring, const P: usize> Ring for Series<R, P> {
     fn constant(v: f64) -> Self {
         Self::constant_series(R::constant(v))
+    }
+    fn is_zero(&self) -> bool {
+        self.is_zero_series()
     }
     fn enclosure(v: Interval) -> Self {
         Self::constant_series(R::enclosure(v))

@@ -123,7 +123,9 @@ impl CertifiedField<1> for Ex421 {
     }
     fn eval<R: Ring>(&self, x: &[R; 1], p: &Phase<R>) -> [R; 1] {
         let (x, s) = (x[0].clone(), &p.s);
-        let mut f = R::constant(-2.0) * x.clone() * s.clone() * s.clone();
+        // −2x·(s·s): the forcing's square first (a series without derivatives), so the
+        // state's duals meet one product, not two.
+        let mut f = R::constant(-2.0) * x.clone() * (s.clone() * s.clone());
         // Terms with a zero coefficient are left out, not multiplied by 0: a Taylor
         // product of series costs O(P²).
         if self.forcing != 0.0 {
