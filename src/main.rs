@@ -38,6 +38,10 @@ enum Command {
         /// No progress (a bar on a terminal, one line per group on a pipe).
         #[arg(long)]
         quiet: bool,
+        /// Threads to run the checks on (default: `RAYON_NUM_THREADS` if set, else all
+        /// cores). The output is the same, byte for byte, for every count.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_JOBS as i64))]
+        jobs: Option<u32>,
     },
     /// List the check groups.
     List,
@@ -55,6 +59,28 @@ enum Command {
 /// Exit status of `verify` when nothing fails but something is inconclusive
 /// (0: all pass; 1: something fails; 2: bad usage or an unwritable file).
 const INCONCLUSIVE: u8 = 3;
+
+/// Most threads `--jobs` accepts: far above any core count this runs on, and low
+/// enough that a typo (`--jobs 100000`) cannot ask the system for that many threads.
+const MAX_JOBS: u32 = 1024;
+
+/// Stack of each worker thread: the main thread's 8 MiB, on which `verify` ran its
+/// checks before it ran them in parallel (rayon's default would be 2 MiB).
+const WORKER_STACK: usize = 8 << 20;
+
+/// The thread pool of `--jobs N`; without it, rayon's own rule: `RAYON_NUM_THREADS`
+/// when set to a positive number, else one thread per core.
+fn pool(jobs: Option<u32>) -> Result<rayon::ThreadPool, ExitCode> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.map_or(0, |j| j as usize))
+        .stack_size(WORKER_STACK)
+        .thread_name(|i| format!("worker-{i}"))
+        .build()
+        .map_err(|e| {
+            warn(format!("error: cannot start the worker threads: {e}"));
+            ExitCode::from(2)
+        })
+}
 
 /// A message on standard error; a closed stderr is ignored (nothing else could report it).
 fn warn(msg: impl std::fmt::Display) {
@@ -120,7 +146,13 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             deliver(&target, &csv)?;
             Ok(ExitCode::SUCCESS)
         }
-        Command::Verify { json, only, quiet } => {
+        Command::Verify {
+            json,
+            only,
+            quiet,
+            jobs,
+        } => {
+            let pool = pool(jobs)?;
             let json = match &json {
                 Some(p) => Some(prepare(p)?),
                 None => None,
@@ -149,17 +181,25 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                 ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}")
                     .unwrap_or_else(|_| ProgressStyle::default_bar()),
             );
+            let n = selection.checks.len();
+            let checks: Vec<theorems::Check> = selection.checks.iter().map(|(_, c)| *c).collect();
+            // Checks start in registry order (one line per group on a pipe, as a serial
+            // run prints them) and their outcomes come back at their index, so the table
+            // and the JSON below do not depend on the thread count.
+            let started = |k: usize| {
+                let name = selection.checks[k].0.name;
+                bar.set_message(name);
+                if !quiet && !tty && (k == 0 || selection.checks[k - 1].0.name != name) {
+                    warn(format!("verify: [{}/{n}] {name}", k + 1));
+                }
+            };
+            let finished = |_: usize| bar.inc(1);
+            let outcomes = pool.install(|| theorems::run_each(&checks, &started, &finished));
+            bar.finish_and_clear();
             let mut records: Vec<Evidence> = Vec::new();
             let mut errors = Vec::new();
-            let mut last_group = "";
-            let n = selection.checks.len();
-            for (k, (g, c)) in selection.checks.iter().enumerate() {
-                bar.set_message(g.name);
-                if !quiet && !tty && g.name != last_group {
-                    warn(format!("verify: [{}/{n}] {}", k + 1, g.name));
-                    last_group = g.name;
-                }
-                match c.run() {
+            for ((g, c), outcome) in selection.checks.iter().zip(outcomes) {
+                match outcome {
                     Ok(r) => records.extend(r.into_iter().filter(|e| {
                         selection
                             .id_filter
@@ -168,9 +208,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                     })),
                     Err(e) => errors.push(format!("{} ({}): {e}", g.name, c.ids.join(", "))),
                 }
-                bar.inc(1);
             }
-            bar.finish_and_clear();
             let table = report::table(&records);
             // With the JSON on standard output, the table goes to standard error.
             if json == Some(Output::Stdout) {

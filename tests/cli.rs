@@ -259,3 +259,63 @@ fn a_piped_run_shows_life_on_stderr() {
         .expect("runs");
     assert!(String::from_utf8_lossy(&out.stderr).contains("verify: [1/4] Example 4.1"));
 }
+
+/// `verify --jobs N` on a selection of two groups (7 checks, over a second): the JSON
+/// (to standard output) and the table (then on standard error) for `jobs`, and the
+/// exit status. `RAYON_NUM_THREADS` is `rayon_env` (or unset).
+fn verify_4_4_2(jobs: Option<&str>, rayon_env: Option<&str>) -> (Vec<u8>, Vec<u8>, Option<i32>) {
+    let mut cmd = bin();
+    cmd.args(["verify", "--quiet", "--only", "4.4.2", "--json", "-"]);
+    if let Some(j) = jobs {
+        cmd.args(["--jobs", j]);
+    }
+    match rayon_env {
+        Some(v) => cmd.env("RAYON_NUM_THREADS", v),
+        None => cmd.env_remove("RAYON_NUM_THREADS"),
+    };
+    let out = cmd.output().expect("runs");
+    (out.stdout, out.stderr, out.status.code())
+}
+
+#[test]
+fn verify_in_parallel_is_byte_identical_to_one_thread() {
+    let serial = verify_4_4_2(Some("1"), None);
+    assert!(
+        String::from_utf8_lossy(&serial.1).contains("passed, 0 failed"),
+        "{}",
+        String::from_utf8_lossy(&serial.1)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&serial.0).expect("stdout is the JSON");
+    assert!(v.as_array().is_some_and(|a| a.len() >= 7), "{v}");
+    for (jobs, env) in [(Some("2"), None), (Some("3"), Some("1")), (None, Some("2"))] {
+        let par = verify_4_4_2(jobs, env);
+        assert_eq!(
+            par.2, serial.2,
+            "--jobs {jobs:?}, RAYON_NUM_THREADS {env:?}: status"
+        );
+        assert!(
+            par.0 == serial.0,
+            "--jobs {jobs:?}, RAYON_NUM_THREADS {env:?}: the JSON differs"
+        );
+        assert!(
+            par.1 == serial.1,
+            "--jobs {jobs:?}, RAYON_NUM_THREADS {env:?}: the table differs"
+        );
+    }
+}
+
+#[test]
+fn verify_refuses_a_bad_thread_count() {
+    for bad in ["0", "-1", "1025", "many", ""] {
+        let out = bin()
+            .args(["verify", "--quiet", "--only", "Example 4.1", "--jobs", bad])
+            .output()
+            .expect("runs");
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "--jobs {bad:?} should be refused"
+        );
+        assert!(out.stdout.is_empty(), "nothing runs for --jobs {bad:?}");
+    }
+}

@@ -15,6 +15,7 @@
 //! | [`compare`] | sup-norm distances between trajectories |
 //! | [`differences`] | central-difference Jacobians |
 //! | [`newton`] | equilibria and fixed points by Newton |
+//! | [`parallel`] | deterministic parallel maps over a sweep's points (rayon; results in index order) |
 //! | [`lstsq`], [`lqr`] | affine least squares; CARE and LQR |
 
 pub mod branch_bound;
@@ -28,6 +29,7 @@ pub mod linalg;
 pub mod lqr;
 pub mod lstsq;
 pub mod newton;
+pub mod parallel;
 pub mod periodic_orbit;
 pub mod quadrature;
 pub mod roots;

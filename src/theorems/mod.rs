@@ -35,7 +35,7 @@ pub mod thm_4_3_1;
 pub mod thm_4_4_1;
 pub mod thm_4_4_2;
 
-pub use registry::{Check, Group, Run, id_matches, run_checks};
+pub use registry::{Check, Group, Run, id_matches, run_checks, run_each};
 
 /// Every chapter-4 group, in thesis order.
 pub fn chapter4() -> Vec<Group> {
