@@ -228,6 +228,15 @@ impl HoverLoop {
         )?)
     }
 
+    /// `max ‖v‖∞` of the unclipped command over the states `xs` (an orbit's samples):
+    /// above 1 the loop saturates there, outside the box where the affine map (5.17)
+    /// is fitted. A sampled maximum (for a bound between samples, [`Self::command_sup`]).
+    pub fn peak_unclipped(&self, xs: &[SVector<f64, 12>]) -> f64 {
+        xs.iter()
+            .map(|x| self.unclipped_command(x).amax())
+            .fold(0.0, f64::max)
+    }
+
     /// `−K x̃` before saturation.
     pub fn unclipped_command(&self, x: &SVector<f64, 12>) -> SVector<f64, 6> {
         -(self.k * self.error(x))

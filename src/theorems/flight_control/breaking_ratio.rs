@@ -42,46 +42,19 @@ fn holds_hover(f: f64) -> Result<(bool, f64, f64), Error> {
 /// weights (wing area re-balanced, map refitted, K_h redesigned: the bandwidth stays
 /// ≈ 34 rad/s) until the exact loop no longer holds hover; bisection on the frequency.
 pub fn breaking_point() -> Result<Evidence, Error> {
-    let (mut lo, mut hi) = (20.0f64, 150.0f64);
-    let (ok_hi, _, _) = holds_hover(hi)?;
-    let (ok_lo, _, _) = holds_hover(lo)?;
-    for _ in 0..7 {
-        let mid = 0.5 * (lo + hi);
-        if holds_hover(mid)?.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    let (_, ratio_hold, peak_hold) = holds_hover(hi)?;
-    let (_, ratio_break, _) = holds_hover(lo)?;
-    // The orbit's own stability: scan down to the first frequency whose orbit is unstable
-    // or gone, then bisect on |μ| = 1.
-    let scan = [150.0, 100.0, 70.0, 55.0, 50.0, 45.0, 42.0, 40.0, 35.0, 30.0];
-    let mut stable = (scan[0], orbit_at(scan[0])?);
-    let mut unstable = None;
-    for &f in &scan[1..] {
-        let r = orbit_at(f)?;
-        if r.1 < 1.0 {
-            stable = (f, r);
-        } else {
-            unstable = Some((f, r));
-            break;
-        }
-    }
-    let (mut f_s, mut r_s) = stable;
-    let (mut f_u, _) = unstable.unwrap_or((f64::NAN, (f64::NAN, f64::INFINITY, f64::NAN)));
-    if f_u.is_finite() {
-        for _ in 0..5 {
-            let mid = 0.5 * (f_s + f_u);
-            let r = orbit_at(mid)?;
-            if r.1 < 1.0 {
-                (f_s, r_s) = (mid, r);
-            } else {
-                f_u = mid;
-            }
-        }
-    }
+    // The holding bisection and the Floquet scan are independent: run side by side
+    // (each is serial inside; errors are taken in the serial run's order, holding first).
+    let (holding, floquet) = rayon::join(holding_bisection, floquet_bisection);
+    let Holding {
+        ok_hi,
+        ok_lo,
+        hi,
+        lo,
+        ratio_hold,
+        peak_hold,
+        ratio_break,
+    } = holding?;
+    let (f_s, r_s, f_u) = floquet?;
     let ratio_floquet = r_s.0;
     Ok(Evidence::new(
         "sec-4.5/breaking-ratio",
@@ -144,22 +117,89 @@ pub fn breaking_point() -> Result<Evidence, Error> {
     .reading("holding = within 1 cm and 0.5 rad for 1 s after a 3° pitch perturbation, v clipped to the unit box; bisection to 1 Hz; the Floquet crossing by shooting from hover, bisection to 0.1 Hz; below ≈ 52 Hz the orbit itself saturates (unclipped ‖v‖∞ > 1)"))
 }
 
+/// The holding bisection's bracket `[lo, hi]` (Hz) and what was measured at its ends.
+struct Holding {
+    /// 150 Hz holds; 20 Hz holds (it must not: the bracket is real only if it fails).
+    ok_hi: bool,
+    ok_lo: bool,
+    hi: f64,
+    lo: f64,
+    ratio_hold: f64,
+    peak_hold: f64,
+    ratio_break: f64,
+}
+
+/// Bisection on the wingbeat frequency in [20, 150] Hz for where the loop stops holding
+/// hover ([`holds_hover`]), to 1 Hz.
+fn holding_bisection() -> Result<Holding, Error> {
+    let (mut lo, mut hi) = (20.0f64, 150.0f64);
+    let (ok_hi, _, _) = holds_hover(hi)?;
+    let (ok_lo, _, _) = holds_hover(lo)?;
+    for _ in 0..7 {
+        let mid = 0.5 * (lo + hi);
+        if holds_hover(mid)?.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let (_, ratio_hold, peak_hold) = holds_hover(hi)?;
+    let (_, ratio_break, _) = holds_hover(lo)?;
+    Ok(Holding {
+        ok_hi,
+        ok_lo,
+        hi,
+        lo,
+        ratio_hold,
+        peak_hold,
+        ratio_break,
+    })
+}
+
+/// The orbit's own stability: scan down to the first frequency whose orbit is unstable
+/// or gone, then bisect on |μ| = 1. Returns the last stable frequency (Hz) and its
+/// [`orbit_at`], and the first unstable one (NaN if the scan found none).
+fn floquet_bisection() -> Result<(f64, OrbitAt, f64), Error> {
+    let scan = [150.0, 100.0, 70.0, 55.0, 50.0, 45.0, 42.0, 40.0, 35.0, 30.0];
+    let mut stable = (scan[0], orbit_at(scan[0])?);
+    let mut unstable = None;
+    for &f in &scan[1..] {
+        let r = orbit_at(f)?;
+        if r.1 < 1.0 {
+            stable = (f, r);
+        } else {
+            unstable = Some((f, r));
+            break;
+        }
+    }
+    let (mut f_s, mut r_s) = stable;
+    let (mut f_u, _) = unstable.unwrap_or((f64::NAN, (f64::NAN, f64::INFINITY, f64::NAN)));
+    if f_u.is_finite() {
+        for _ in 0..5 {
+            let mid = 0.5 * (f_s + f_u);
+            let r = orbit_at(mid)?;
+            if r.1 < 1.0 {
+                (f_s, r_s) = (mid, r);
+            } else {
+                f_u = mid;
+            }
+        }
+    }
+    Ok((f_s, r_s, f_u))
+}
+
+/// `(wingbeat/bandwidth, max |μ|, peak unclipped ‖v‖∞)`, what [`orbit_at`] measures.
+type OrbitAt = (f64, f64, f64);
+
 /// `(wingbeat/bandwidth, max |μ|, peak unclipped ‖v‖∞)` of the hover orbit at wingbeat `f`,
 /// with `|μ| = ∞` when shooting finds no orbit.
-fn orbit_at(f: f64) -> Result<(f64, f64, f64), Error> {
+fn orbit_at(f: f64) -> Result<OrbitAt, Error> {
     let s = HoverScenario::blowfly_at(f)?;
     let ratio = s.wingbeat_over_bandwidth();
     let lp = s.hover_loop();
     Ok(
         match find_periodic_orbit(&lp, &SVector::zeros(), &flapping_shooting()) {
-            Ok(o) => (
-                ratio,
-                o.spectral_radius(),
-                o.samples
-                    .iter()
-                    .map(|x| lp.unclipped_command(x).amax())
-                    .fold(0.0, f64::max),
-            ),
+            Ok(o) => (ratio, o.spectral_radius(), lp.peak_unclipped(&o.samples)),
             Err(_) => (ratio, f64::INFINITY, f64::NAN),
         },
     )

@@ -188,29 +188,29 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
 pub fn hover_order_in_period() -> Result<Evidence, Error> {
     use crate::numerics::convergence::fit_power_law;
     let freqs = [60.0, 75.0, 100.0, 150.0, 225.0, 300.0, 450.0, 600.0];
-    let (mut periods, mut sup, mut att, mut rate_rip) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let mut radii = Vec::new();
-    for f in freqs {
+    // The frequencies are independent points: computed concurrently, in the sweep's order.
+    let points = crate::numerics::parallel::par_map_ordered(&freqs, |&f| -> Result<_, Error> {
         let lp = HoverScenario::blowfly_at(f)?.hover_loop();
         let o = find_periodic_orbit(&lp, &SVector::zeros(), &flapping_shooting())?;
-        radii.push(spectral_radius_with_error(
-            &lp,
-            &o,
-            &flapping_shooting(),
-            100.0,
-        )?);
+        let radius = spectral_radius_with_error(&lp, &o, &flapping_shooting(), 100.0)?;
         let mean = o.mean();
-        periods.push(1.0 / f);
-        sup.push(o.amplitude());
-        att.push(Vector3::new(mean[6], mean[7], mean[8]).norm());
-        rate_rip.push(
-            o.samples
-                .iter()
-                .map(|x| (x.fixed_rows::<3>(9) - mean.fixed_rows::<3>(9)).norm())
-                .fold(0.0, f64::max),
-        );
-    }
+        let rate_ripple = o
+            .samples
+            .iter()
+            .map(|x| (x.fixed_rows::<3>(9) - mean.fixed_rows::<3>(9)).norm())
+            .fold(0.0, f64::max);
+        Ok((
+            radius,
+            o.amplitude(),
+            Vector3::new(mean[6], mean[7], mean[8]).norm(),
+            rate_ripple,
+        ))
+    })?;
+    let periods: Vec<f64> = freqs.iter().map(|f| 1.0 / f).collect();
+    let radii: Vec<_> = points.iter().map(|p| p.0).collect();
+    let sup: Vec<f64> = points.iter().map(|p| p.1).collect();
+    let att: Vec<f64> = points.iter().map(|p| p.2).collect();
+    let rate_rip: Vec<f64> = points.iter().map(|p| p.3).collect();
     let (rho, rho_err) =
         SpectralRadius::worst(&radii).map_or((f64::NAN, f64::NAN), |r| (r.value, r.error));
     let f_sup = fit_power_law(&periods, &sup)?;
@@ -220,11 +220,7 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
     let lp50 = HoverScenario::blowfly_at(50.0)?.hover_loop();
     let o50 = find_periodic_orbit(&lp50, &SVector::zeros(), &flapping_shooting())?;
     let line50 = f_sup.constant * (1.0f64 / 50.0).powf(f_sup.order);
-    let sat50 = o50
-        .samples
-        .iter()
-        .map(|x| lp50.unclipped_command(x).amax())
-        .fold(0.0, f64::max);
+    let sat50 = lp50.peak_unclipped(&o50.samples);
     let e = crate::theorems::generic::with_sweep_figures(
         Evidence::new(
             "fig-5.5/hover-order-in-T",

@@ -15,6 +15,7 @@ use crate::numerics::compare::{sample_times, sup_distance};
 use crate::numerics::convergence::{Sweep, fit_power_law};
 use crate::numerics::filippov::{FilippovOptions, FilippovStats, sample_switched};
 use crate::numerics::integrate::{IntegratorOptions, Method, Schedule, sample};
+use crate::numerics::parallel::par_map_ordered;
 use nalgebra::Vector2;
 use std::f64::consts::PI;
 
@@ -44,6 +45,22 @@ const TIGHTEN: f64 = 1e-2;
 /// Where the tracking error is read: the last of the reference's three periods, s.
 const TRACK_FROM: f64 = 2.0;
 
+/// What one period `T` of the tracking sweep measures.
+struct TrackPoint {
+    /// `sup|x − x̄|` on [0, 3], the continuous loop.
+    sup_cont: f64,
+    /// Relative change of that sup in the rerun at T/64 chunks, rtol 1e-12.
+    rerun_change: f64,
+    /// `sup|x − x̄|` on [0, 3], the zero-order hold.
+    sup_zoh: f64,
+    /// `sup‖x − r‖` on [2, 3], continuous and zero-order hold.
+    track_cont: f64,
+    track_zoh: f64,
+    stats: FilippovStats,
+    /// Plain Dop853's relative change of the sup; `None` if it stopped on the step limit.
+    plain_change: Option<f64>,
+}
+
 /// Largest `‖x(t) − r(t)‖` over the samples with `t ≥ from`.
 fn sup_from_reference(times: &[f64], xs: &[Vector2<f64>], from: f64) -> f64 {
     times
@@ -67,12 +84,9 @@ pub fn ex_4_3_3_continuous_checks() -> Result<Vec<Evidence>, Error> {
     let z0 = Vector2::zeros();
     let o = IntegratorOptions::default();
     let xbar = |t: f64| Ex433TrackingAveraged::solution(t, &z0);
-    let (mut sup_cont, mut sup_zoh, mut track_cont, mut track_zoh) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let (mut rerun_change, mut slides, mut crossings, mut sliding_time) =
-        (0.0f64, Vec::new(), 0u64, 0.0f64);
-    let (mut plain_stopped, mut plain_change) = (0usize, 0.0f64);
-    for &t in &params {
+    // The points of the sweep are independent: computed concurrently, combined below
+    // in the sweep's order (so the sums' bits are the serial run's).
+    let points = par_map_ordered(&params, |&t| -> Result<_, Error> {
         let times = sample_times(3.0, t, 32, 2000)?;
         let sup =
             |xs: &[Vector2<f64>]| sup_distance(&times, xs, &times, |a, s| (a - xbar(*s)).norm()).0;
@@ -80,22 +94,42 @@ pub fn ex_4_3_3_continuous_checks() -> Result<Vec<Evidence>, Error> {
         let (xt, _) = switched_run(t, Ex433Law::Track, &z0, &times, CHUNKS_FINE, TIGHTEN)?;
         let zoh = Ex433Tracking::new(t)?.simulate_sampled(&z0, &times)?;
         let s_c = sup(&xs);
-        rerun_change = rerun_change.max((sup(&xt) - s_c).abs() / s_c);
-        sup_cont.push(s_c);
-        sup_zoh.push(sup(&zoh));
-        track_cont.push(sup_from_reference(&times, &xs, TRACK_FROM));
-        track_zoh.push(sup_from_reference(&times, &zoh, TRACK_FROM));
-        slides.push(st.slides as f64);
-        crossings += st.crossings;
-        sliding_time += st.sliding_time;
         // The same loop through Pwm::inverse with the plain integrator (no event
-        // location): where the loop slides it stops on the step limit.
+        // location): where the loop slides it stops on the step limit (`None`).
         let plain = Ex433Switched::new(t, Ex433Law::Track)?.plain();
         let schedule = Schedule::periodic(t, &plain.pwm.breakpoints())?;
-        match sample(&plain, &schedule, 0.0, &z0, &times, &o) {
-            Ok(xp) => plain_change = plain_change.max((sup(&xp) - s_c).abs() / s_c),
-            Err(NumericsError::Integration { .. }) => plain_stopped += 1,
+        let plain_change = match sample(&plain, &schedule, 0.0, &z0, &times, &o) {
+            Ok(xp) => Some((sup(&xp) - s_c).abs() / s_c),
+            Err(NumericsError::Integration { .. }) => None,
             Err(e) => return Err(e.into()),
+        };
+        Ok(TrackPoint {
+            sup_cont: s_c,
+            rerun_change: (sup(&xt) - s_c).abs() / s_c,
+            sup_zoh: sup(&zoh),
+            track_cont: sup_from_reference(&times, &xs, TRACK_FROM),
+            track_zoh: sup_from_reference(&times, &zoh, TRACK_FROM),
+            stats: st,
+            plain_change,
+        })
+    })?;
+    let (mut sup_cont, mut sup_zoh, mut track_cont, mut track_zoh) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut rerun_change, mut slides, mut crossings, mut sliding_time) =
+        (0.0f64, Vec::new(), 0u64, 0.0f64);
+    let (mut plain_stopped, mut plain_change) = (0usize, 0.0f64);
+    for p in points {
+        rerun_change = rerun_change.max(p.rerun_change);
+        sup_cont.push(p.sup_cont);
+        sup_zoh.push(p.sup_zoh);
+        track_cont.push(p.track_cont);
+        track_zoh.push(p.track_zoh);
+        slides.push(p.stats.slides as f64);
+        crossings += p.stats.crossings;
+        sliding_time += p.stats.sliding_time;
+        match p.plain_change {
+            Some(c) => plain_change = plain_change.max(c),
+            None => plain_stopped += 1,
         }
     }
     let zoh_fit = fit_power_law(&params, &sup_zoh)?;
@@ -215,15 +249,19 @@ pub fn ex_4_3_3_continuous_checks() -> Result<Vec<Evidence>, Error> {
     // E16's corrected law, V = ṙ − (x − r): x̄ ≡ r, so x − r = x − x̄.
     let ff_sweep = Sweep::dyadic(5, 11)?;
     let ff_params = ff_sweep.values().to_vec();
-    let (mut ff_cont, mut ff_zoh) = (Vec::new(), Vec::new());
-    for &t in &ff_params {
-        let times = sample_times(3.0, t, 32, 2000)?;
-        let (xs, _) = switched_run(t, Ex433Law::TrackFeedforward, &z0, &times, CHUNKS, 1.0)?;
-        let zoh = Ex433Tracking::with_law(t, Ex433Law::TrackFeedforward)?
-            .simulate_sampled(&z0, &times)?;
-        ff_cont.push(sup_from_reference(&times, &xs, 0.0));
-        ff_zoh.push(sup_from_reference(&times, &zoh, 0.0));
-    }
+    let (ff_cont, ff_zoh): (Vec<f64>, Vec<f64>) =
+        par_map_ordered(&ff_params, |&t| -> Result<_, Error> {
+            let times = sample_times(3.0, t, 32, 2000)?;
+            let (xs, _) = switched_run(t, Ex433Law::TrackFeedforward, &z0, &times, CHUNKS, 1.0)?;
+            let zoh = Ex433Tracking::with_law(t, Ex433Law::TrackFeedforward)?
+                .simulate_sampled(&z0, &times)?;
+            Ok((
+                sup_from_reference(&times, &xs, 0.0),
+                sup_from_reference(&times, &zoh, 0.0),
+            ))
+        })?
+        .into_iter()
+        .unzip();
     let ff_zoh_fit = fit_power_law(&ff_params, &ff_zoh)?;
     let last = ff_params.len() - 1;
     let e_ff = order_evidence(
@@ -248,8 +286,7 @@ pub fn ex_4_3_3_continuous_checks() -> Result<Vec<Evidence>, Error> {
     // Stabilization from below both folds: κ = y/x³ = 0.4 at t = 0, and the averaged
     // loop's κ = 0.4e^{2t} crosses 1 at t = 0.46 and 4 at t = 1.15.
     let x0 = Vector2::new(0.5, 0.05);
-    let (mut st_sup, mut st_cross, mut st_plain) = (Vec::new(), Vec::new(), 0.0f64);
-    for &t in &params {
+    let st_points = par_map_ordered(&params, |&t| -> Result<_, Error> {
         let times = sample_times(8.0, t, 32, 2000)?;
         let xbar = |s: &f64| x0 * (-s).exp();
         let (xs, st) = switched_run(t, Ex433Law::Stabilize, &x0, &times, CHUNKS, 1.0)?;
@@ -257,9 +294,17 @@ pub fn ex_4_3_3_continuous_checks() -> Result<Vec<Evidence>, Error> {
         let f = ex_4_3_3(t)?;
         let xp = sample(&f, &Schedule::of(&f)?, 0.0, &x0, &times, &o)?;
         let (sup_p, _) = sup_distance(&times, &xp, &times, |a, s| (a - xbar(s)).norm());
-        st_plain = st_plain.max((sup_p - sup).abs() / sup);
+        Ok((
+            sup,
+            (sup_p - sup).abs() / sup,
+            st.crossings as f64 + st.slides as f64,
+        ))
+    })?;
+    let (mut st_sup, mut st_cross, mut st_plain) = (Vec::new(), Vec::new(), 0.0f64);
+    for (sup, plain, cross) in st_points {
+        st_plain = st_plain.max(plain);
         st_sup.push(sup);
-        st_cross.push(st.crossings as f64 + st.slides as f64);
+        st_cross.push(cross);
     }
     let e_st = order_evidence(
         Evidence::new(
