@@ -168,8 +168,10 @@ mod linalg;
 mod mfi;
 mod numerics;
 
-/// Wall-clock limit of one case; a case still running then is a hang.
-pub const CASE_TIME_LIMIT: Duration = Duration::from_secs(5);
+/// Wall-clock limit of one case; a case still running then is a hang. The slowest case
+/// takes 1.4 s alone; at 5 s, a run beside other builds on 2 cores (load average 5)
+/// reported a false hang, so the limit leaves 10× (a true hang never ends).
+pub const CASE_TIME_LIMIT: Duration = Duration::from_secs(15);
 /// Base seed of every target (mixed with the target's name).
 pub const SEED: u64 = 1010;
 /// Most simplification steps when shrinking a failing input.
