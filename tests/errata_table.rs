@@ -1,7 +1,10 @@
 //! The erratum table: every erratum a check cites has an entry in docs/errata.md, and
 //! every entry is cited by some check (so none is left without its evidence). The
 //! table of ids and titles is a golden: a new, renamed or dropped erratum is reviewed.
+//! Every record an entry names as its evidence exists (from the registry, no check run).
+//! docs/coverage.md cites every erratum in the rows it concerns (tests/coverage_table.rs).
 
+use flapping_flight::theorems;
 use std::collections::BTreeSet;
 
 fn root() -> std::path::PathBuf {
@@ -85,4 +88,39 @@ fn every_cited_erratum_has_an_entry_and_every_entry_is_cited() {
     }, {
         insta::assert_yaml_snapshot!("errata_table", t);
     });
+}
+
+/// A backticked token shaped like a record id (`ex-4.1/solution`, `table-4.1/*`).
+fn id_like(tok: &str) -> bool {
+    tok.contains('/')
+        && tok.starts_with(|c: char| c.is_ascii_lowercase())
+        && tok
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '.' | '/' | '*'))
+}
+
+#[test]
+fn every_record_an_erratum_names_exists() {
+    let ids: BTreeSet<&str> = theorems::all().iter().flat_map(|g| g.ids()).collect();
+    let text = std::fs::read_to_string(root().join("docs/errata.md")).expect("docs/errata.md");
+    let mut named = 0;
+    let mut missing = Vec::new();
+    for tok in text.split('`').skip(1).step_by(2).filter(|t| id_like(t)) {
+        named += 1;
+        let found = match tok.strip_suffix("/*") {
+            Some(prefix) => ids.iter().any(|id| {
+                id.strip_prefix(prefix)
+                    .is_some_and(|rest| rest.starts_with('/'))
+            }),
+            None => ids.contains(tok),
+        };
+        if !found {
+            missing.push(tok);
+        }
+    }
+    assert!(named >= 30, "only {named} record ids found in docs/errata.md");
+    assert!(
+        missing.is_empty(),
+        "docs/errata.md names records that do not exist: {missing:?}"
+    );
 }
