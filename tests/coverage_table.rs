@@ -140,7 +140,10 @@ fn labels(s: &str, letter: char) -> BTreeSet<String> {
         if !starts {
             continue;
         }
-        let digits: String = b[i + 1..].iter().take_while(|c| c.is_ascii_digit()).collect();
+        let digits: String = b[i + 1..]
+            .iter()
+            .take_while(|c| c.is_ascii_digit())
+            .collect();
         let end = i + 1 + digits.len();
         if !digits.is_empty() && (end == b.len() || !b[end].is_alphanumeric()) {
             out.insert(format!("{letter}{digits}"));
@@ -265,8 +268,8 @@ fn every_numbered_equation_of_chapters_3_to_5_has_a_row() {
 
 #[test]
 fn the_equation_list_is_the_thesis_own() {
-    let path = std::env::var("FLAPPING_THESIS")
-        .unwrap_or_else(|_| "/work/shared/thesis.md".to_string());
+    let path =
+        std::env::var("FLAPPING_THESIS").unwrap_or_else(|_| "/work/shared/thesis.md".to_string());
     let Ok(text) = std::fs::read_to_string(&path) else {
         eprintln!("{path} not found: the equation list is not compared with the thesis's tags");
         return;
@@ -290,7 +293,11 @@ fn the_equation_list_is_the_thesis_own() {
 #[test]
 fn every_theorem_example_table_and_section_has_a_row() {
     let (rows, _, text) = coverage();
-    let places: String = rows.iter().map(|r| r.place.as_str()).collect::<Vec<_>>().join("\n");
+    let places: String = rows
+        .iter()
+        .map(|r| r.place.as_str())
+        .collect::<Vec<_>>()
+        .join("\n");
     let headings: String = text
         .lines()
         .filter(|l| l.starts_with("## "))
@@ -338,22 +345,46 @@ fn errata_are_cited_both_ways() {
         .filter_map(|l| l.split_once(" — "))
         .map(|(id, _)| id.to_string())
         .collect();
-    assert!(recorded.len() >= 16, "errata.md lists {} errata", recorded.len());
+    assert!(
+        recorded.len() >= 16,
+        "errata.md lists {} errata",
+        recorded.len()
+    );
     let (rows, errata, _) = coverage();
-    let column: String = rows.iter().map(|r| r.errata.as_str()).collect::<Vec<_>>().join(" ");
+    let column: String = rows
+        .iter()
+        .map(|r| r.errata.as_str())
+        .collect::<Vec<_>>()
+        .join(" ");
     let cited_e = labels(&column, 'E');
     let missing: Vec<_> = recorded.difference(&cited_e).collect();
     let unknown: Vec<_> = cited_e.difference(&recorded).collect();
-    assert!(missing.is_empty(), "errata with no row in docs/coverage.md: {missing:?}");
-    assert!(unknown.is_empty(), "coverage.md cites errata that errata.md lacks: {unknown:?}");
+    assert!(
+        missing.is_empty(),
+        "errata with no row in docs/coverage.md: {missing:?}"
+    );
+    assert!(
+        unknown.is_empty(),
+        "coverage.md cites errata that errata.md lacks: {unknown:?}"
+    );
 
     let listed: BTreeSet<String> = errata.iter().map(|e| e[0].clone()).collect();
-    assert_eq!(listed.len(), errata.len(), "a possible erratum is listed twice");
+    assert_eq!(
+        listed.len(),
+        errata.len(),
+        "a possible erratum is listed twice"
+    );
     let cited_p = labels(&column, 'P');
     let unlisted: Vec<_> = cited_p.difference(&listed).collect();
     let uncited: Vec<_> = listed.difference(&cited_p).collect();
-    assert!(unlisted.is_empty(), "rows cite possible errata that are not listed: {unlisted:?}");
-    assert!(uncited.is_empty(), "possible errata no row cites: {uncited:?}");
+    assert!(
+        unlisted.is_empty(),
+        "rows cite possible errata that are not listed: {unlisted:?}"
+    );
+    assert!(
+        uncited.is_empty(),
+        "possible errata no row cites: {uncited:?}"
+    );
     for e in &errata {
         let kind = e[1].split_whitespace().next().unwrap_or("");
         assert!(

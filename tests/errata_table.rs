@@ -118,7 +118,10 @@ fn every_record_an_erratum_names_exists() {
             missing.push(tok);
         }
     }
-    assert!(named >= 30, "only {named} record ids found in docs/errata.md");
+    assert!(
+        named >= 30,
+        "only {named} record ids found in docs/errata.md"
+    );
     assert!(
         missing.is_empty(),
         "docs/errata.md names records that do not exist: {missing:?}"
