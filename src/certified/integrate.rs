@@ -512,6 +512,24 @@ impl<const N: usize> Lohner<N> {
     }
 }
 
+/// One Lohner step of `set`: the centre's own validated step (no variational
+/// equation), then the width through `jac ⊇ Dφ_h` over the set's hull.
+fn advance_point<F: CertifiedField<N>, const N: usize>(
+    f: &F,
+    k: usize,
+    slot: &Slot,
+    set: &Lohner<N>,
+    jac: &[[Interval; N]; N],
+) -> Result<Lohner<N>, ProofError> {
+    let centre = Enclosure {
+        x: set.c.map(point),
+        v: identity(),
+    };
+    let (_, at_c) = step(f, k, &centre, slot, false)?;
+    set.advance(jac, &at_c.x)
+        .ok_or(ProofError::Unbounded { step: k })
+}
+
 /// Lohner's basis: Gram–Schmidt on the columns of `m`, taken in the order of the
 /// widths they carry (`‖m_k‖·rad r_k`, largest first), so the widest direction is kept
 /// exactly. A degenerate column is replaced by the unit vector that completes the basis.
@@ -555,34 +573,55 @@ fn orthonormal_basis<const N: usize>(m: &[[f64; N]; N], r: &[Interval; N]) -> [[
     std::array::from_fn(|i| std::array::from_fn(|k| basis[k][i]))
 }
 
-/// An enclosure of `a⁻¹` (interval Gauss–Jordan with partial pivoting on midpoints);
-/// `None` when a pivot contains 0.
-fn interval_inverse<const N: usize>(a: &[[f64; N]; N]) -> Option<[[Interval; N]; N]> {
-    let mut m: [[Interval; N]; N] = a.map(|r| r.map(point));
-    let mut inv: [[Interval; N]; N] = identity();
+/// Gauss–Jordan with partial pivoting (largest `mag`), in any ring with division:
+/// `None` when a pivot is `singular` or an entry of the inverse is not `usable`. One
+/// routine serves the interval enclosure of `A⁻¹` ([`interval_inverse`]) and the f64
+/// approximate inverse of Krawczyk's operator (`orbit`).
+pub(crate) fn gauss_jordan_inverse<R, const N: usize>(
+    a: [[R; N]; N],
+    mag: impl Fn(&R) -> f64,
+    singular: impl Fn(&R) -> bool,
+    usable: impl Fn(&R) -> bool,
+) -> Option<[[R; N]; N]>
+where
+    R: Ring + Copy + std::ops::Div<Output = R>,
+{
+    let mut m = a;
+    let mut inv: [[R; N]; N] = identity();
     for col in 0..N {
-        let p = (col..N).max_by(|&i, &j| m[i][col].mag().total_cmp(&m[j][col].mag()))?;
-        if m[p][col].contains(0.0) || !bounded(m[p][col]) {
+        let p = (col..N).max_by(|&i, &j| mag(&m[i][col]).total_cmp(&mag(&m[j][col])))?;
+        if singular(&m[p][col]) {
             return None;
         }
         m.swap(col, p);
         inv.swap(col, p);
         let d = m[col][col];
         for j in 0..N {
-            m[col][j] /= d;
-            inv[col][j] /= d;
+            m[col][j] = m[col][j] / d;
+            inv[col][j] = inv[col][j] / d;
         }
         for i in 0..N {
             if i != col {
                 let f = m[i][col];
                 for j in 0..N {
-                    m[i][j] -= f * m[col][j];
-                    inv[i][j] -= f * inv[col][j];
+                    m[i][j] = m[i][j] - f * m[col][j];
+                    inv[i][j] = inv[i][j] - f * inv[col][j];
                 }
             }
         }
     }
-    inv.iter().flatten().all(|v| bounded(*v)).then_some(inv)
+    inv.iter().flatten().all(usable).then_some(inv)
+}
+
+/// An enclosure of `a⁻¹` (interval Gauss–Jordan, pivots by magnitude); `None` when a
+/// pivot contains 0.
+fn interval_inverse<const N: usize>(a: &[[f64; N]; N]) -> Option<[[Interval; N]; N]> {
+    gauss_jordan_inverse(
+        a.map(|r| r.map(point)),
+        |v| v.mag(),
+        |v| v.contains(0.0) || !bounded(*v),
+        |v| bounded(*v),
+    )
 }
 
 /// [`period_run`], with the monodromy only when `variational` (else the ends' `v`
@@ -609,20 +648,8 @@ pub fn period_run_with<F: CertifiedField<N>, const N: usize>(
     };
     for (k, slot) in slots.iter().enumerate() {
         let (poly, over_box) = step(f, k, &Enclosure { x: hull, v: id }, slot, true)?;
-        let (_, at_c) = step(
-            f,
-            k,
-            &Enclosure {
-                x: set.c.map(point),
-                v: id,
-            },
-            slot,
-            false,
-        )?;
         let jac = over_box.v;
-        set = set
-            .advance(&jac, &at_c.x)
-            .ok_or(ProofError::Unbounded { step: k })?;
+        set = advance_point(f, k, slot, &set, &jac)?;
         let lohner = set.hull();
         hull = std::array::from_fn(|i| lohner[i].intersection(over_box.x[i]));
         if !hull.iter().all(|a| bounded(*a)) {
@@ -677,7 +704,6 @@ pub fn image_of_point<F: CertifiedField<N>, const N: usize>(
             reason: "the point run must use the box run's schedule, from a finite point",
         });
     }
-    let id: [[Interval; N]; N] = identity();
     let mut set = Lohner::from_box(&x.map(point));
     for (k, slot) in slots.iter().enumerate() {
         let hull = set.hull();
@@ -685,19 +711,7 @@ pub fn image_of_point<F: CertifiedField<N>, const N: usize>(
             let radius = hull.iter().map(|a| a.rad()).fold(0.0, f64::max);
             return Err(ProofError::OutsideBox { step: k, radius });
         }
-        let (_, at_c) = step(
-            f,
-            k,
-            &Enclosure {
-                x: set.c.map(point),
-                v: id,
-            },
-            slot,
-            false,
-        )?;
-        set = set
-            .advance(&over.jacobians[k], &at_c.x)
-            .ok_or(ProofError::Unbounded { step: k })?;
+        set = advance_point(f, k, slot, &set, &over.jacobians[k])?;
     }
     let end = set.hull();
     if !end.iter().all(|a| bounded(*a)) {

@@ -5,7 +5,8 @@
 
 use super::field::{CertifiedField, Phase};
 use super::integrate::{
-    PeriodRun, image_of_point, image_of_point_direct, mat_mul, period_map_f64, period_run,
+    PeriodRun, gauss_jordan_inverse, image_of_point, image_of_point_direct, mat_mul,
+    period_map_f64, period_run,
 };
 use super::ring::{Dual, point};
 use crate::error::ProofError;
@@ -56,36 +57,15 @@ impl<const N: usize> CertifiedOrbit<N> {
     }
 }
 
-/// Inverse of a small real matrix by Gauss–Jordan with partial pivoting (any
-/// approximate inverse serves Krawczyk's operator; its quality only sets the margin).
+/// Inverse of a small real matrix (any approximate inverse serves Krawczyk's
+/// operator; its quality only sets the margin).
 fn inverse<const N: usize>(a: [[f64; N]; N]) -> Option<[[f64; N]; N]> {
-    let mut m = a;
-    let mut inv: [[f64; N]; N] =
-        std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 }));
-    for col in 0..N {
-        let p = (col..N).max_by(|&i, &j| m[i][col].abs().total_cmp(&m[j][col].abs()))?;
-        let pivot = m[p][col].abs();
-        if pivot.is_nan() || pivot == 0.0 {
-            return None;
-        }
-        m.swap(col, p);
-        inv.swap(col, p);
-        let d = m[col][col];
-        for j in 0..N {
-            m[col][j] /= d;
-            inv[col][j] /= d;
-        }
-        for i in 0..N {
-            if i != col {
-                let f = m[i][col];
-                for j in 0..N {
-                    m[i][j] -= f * m[col][j];
-                    inv[i][j] -= f * inv[col][j];
-                }
-            }
-        }
-    }
-    inv.iter().flatten().all(|v| v.is_finite()).then_some(inv)
+    gauss_jordan_inverse(
+        a,
+        |v| v.abs(),
+        |v| v.is_nan() || *v == 0.0,
+        |v| v.is_finite(),
+    )
 }
 
 /// Upper bound of the induced ∞-norm of an interval matrix.
