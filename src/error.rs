@@ -182,6 +182,10 @@ pub enum ProofError {
     InvalidSteps { steps: usize, max: usize },
     #[error("invalid certified field: {reason}")]
     InvalidField { reason: &'static str },
+    /// The validated shape flow of a homogeneous loop did not close on some arc of
+    /// shapes (`certified::homogeneous`): too many arcs, or none enclosed.
+    #[error("the shape flow's enclosure did not close ({arcs} arcs)")]
+    NoShapeEnclosure { arcs: usize },
 }
 
 /// Invalid model parameters.

@@ -415,3 +415,54 @@ fn example_4_4_1_enclosures_contain_the_floating_point_orbit() {
         assert!(o.stable);
     }
 }
+
+/// Example 4.3.3's homogeneous contraction proof against the crate's floating-point
+/// PWM loop (4.26): for shapes κ₀ = y/x³ on the sphere ρ = (x⁶ + y²)^{1/6} = 1, the
+/// f64 period map's `ln(ρ(P z)⁶)` lies in the proof's point enclosure (to the f64
+/// integration's error across the feedback's jumps), and no sampled `ρ(P z)` exceeds
+/// the proved upper end of `sup ρ(P z)`.
+#[test]
+fn ex_4_3_3_contraction_contains_the_f64_loop() {
+    use flapping_flight::certified::homogeneous::{SearchOptions, exponent_at, prove_contraction};
+    use flapping_flight::model::catalogue::ex_4_3_3;
+    use flapping_flight::numerics::integrate::{IntegratorOptions, Schedule, flow};
+    use nalgebra::Vector2;
+    let o = IntegratorOptions::default().scaled(1e-2);
+    for t in [0.125, 0.015625] {
+        let f = ex_4_3_3(t).unwrap();
+        let schedule = Schedule::of(&f).unwrap();
+        let c = prove_contraction(t, 1, SearchOptions::sweep(t)).unwrap();
+        assert!(c.contracts());
+        let mut sampled_max = 0.0f64;
+        let mut worst_miss = 0.0f64;
+        for i in 0..24 {
+            // κ₀ from −7.9 to 7.9, avoiding the folds exactly.
+            let k0 = -7.9 + 15.8 * (i as f64 + 0.37) / 24.0;
+            let x0 = (1.0 + k0 * k0).powf(-1.0 / 6.0);
+            let z0 = Vector2::new(x0, k0 * x0.powi(3));
+            let z1 = flow(&f, &schedule, 0.0, &z0, t, &o).unwrap();
+            let rho6 = z1[0].powi(6) + z1[1].powi(2);
+            sampled_max = sampled_max.max(rho6.powf(1.0 / 6.0));
+            let e = exponent_at(k0, t, 1, 2e-3).unwrap();
+            let ln = rho6.ln();
+            let miss = (e.inf() - ln).max(ln - e.sup()).max(0.0);
+            worst_miss = worst_miss.max(miss);
+        }
+        eprintln!(
+            "T = {t}: f64 sampled max ρ(Pz) {sampled_max:.7}, proved sup in {:?}, worst miss {worst_miss:e}",
+            (c.factor.inf(), c.factor.sup())
+        );
+        // Dop853 steps across the jumps of φ⁻¹ with its error control (no event
+        // location): its error there, not the enclosure's, sets this tolerance.
+        assert!(
+            worst_miss < 1e-6,
+            "T = {t}: f64 value outside the enclosure by {worst_miss:e}"
+        );
+        assert!(
+            sampled_max <= c.factor.sup(),
+            "T = {t}: {sampled_max} > {:?}",
+            c.factor
+        );
+        assert!(sampled_max < 1.0);
+    }
+}

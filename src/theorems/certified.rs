@@ -30,6 +30,7 @@ pub const CHECKS: &[Check] = &[
     Check::new(&["lemma-4.2.1/iv/certified"], Run::One(homogeneous)),
     Check::new(&["ex-4.3.1/certified"], Run::One(ex_4_3_1)),
     Check::new(&["ex-4.3.2/certified"], Run::One(ex_4_3_2)),
+    Check::new(&["ex-4.3.3/certified"], Run::One(ex_4_3_3)),
     Check::new(&["ex-4.4.1/certified"], Run::One(ex_4_4_1)),
 ];
 
@@ -313,6 +314,156 @@ pub fn ex_4_3_2() -> Result<Evidence, Error> {
         )
         .kind(Kind::Proved))
 }
+
+/// Example 4.3.3's stabilizing PWM loop (4.26) with the crate's φ⁻¹: its feedback is
+/// discontinuous on y = x³ and y = 4x³ and not Lipschitz at the origin (E15), so there is
+/// no monodromy to bound. The loop commutes with `(x, y) → (λx, λ³y)`, and
+/// `certified::homogeneous` proves `ρ(P^m z) ≤ c ρ(z)` with `c < 1` for the homogeneous
+/// norm `ρ = (x⁶ + y²)^{1/6}`, from validated integration of the shape `y/x³` over every
+/// arc of the circle `ρ = 1`: the origin is then globally exponentially stable and the
+/// only periodic orbit in the plane. `c` is the analogue here of max|μ|.
+pub fn ex_4_3_3() -> Result<Evidence, Error> {
+    use crate::certified::homogeneous::{
+        Contraction, SearchOptions, fold_rates, folds_as_assumed, prove_contraction,
+    };
+    let sweep = Sweep::dyadic(3, 9)?;
+    let attempt = |t: f64, o: SearchOptions| -> Option<Contraction> {
+        // m = 1 first; P^m for more periods if one is not enough.
+        [1usize, 2, 4, 8]
+            .into_iter()
+            .filter_map(|m| prove_contraction(t, m, o).ok())
+            .find(|c| c.contracts())
+    };
+    let rates = fold_rates()?;
+    let folds_ok = folds_as_assumed(&rates);
+    let mut e = Evidence::new(
+        "ex-4.3.3/certified",
+        "Example 4.3.3's stabilizing PWM loop (4.26): at every T of the sweep the origin is the unique T-periodic orbit in the plane and it is exponentially stable: ρ(P(z)) ≤ c ρ(z) with c < 1, ρ = (x⁶ + y²)^{1/6}",
+    )
+    .reading("with the crate's φ⁻¹ (branch C for y/x³ < 1, B on [1, 4], A above 4; E15); Floquet multipliers do not exist at the origin (φ⁻¹ is not Lipschitz there), so stability is the contraction c < 1 of the period map in a homogeneous norm; solutions are the Carathéodory solutions of the loop, both continuations followed where a solution starts on a repelling fold");
+    for r in &rates {
+        let tag = format!(
+            "phase {}, κ = {}",
+            if r.phase == crate::certified::homogeneous::Phase::First {
+                1
+            } else {
+                2
+            },
+            crate::error::num(r.fold)
+        );
+        e = e
+            .enclosure(
+                format!("shape rate F below the fold ({tag})"),
+                r.below.inf(),
+                r.below.sup(),
+                true,
+            )
+            .enclosure(
+                format!("shape rate F above the fold ({tag})"),
+                r.above.inf(),
+                r.above.sup(),
+                true,
+            );
+    }
+    let mut proved = Vec::new();
+    for &t in sweep.values() {
+        let c = attempt(t, SearchOptions::sweep(t));
+        let tag = format!("T = {}", crate::error::num(t));
+        if let Some(c) = &c {
+            e = e
+                .enclosure(
+                    format!("sup over ρ(z) = 1 of ρ(P^m z), m = {}, at {tag}", c.periods),
+                    c.factor.inf(),
+                    c.factor.sup(),
+                    true,
+                )
+                .enclosure(
+                    format!("decay rate −ln(c)/(mT) at {tag}, 1/s"),
+                    c.decay_rate().inf(),
+                    c.decay_rate().sup(),
+                    true,
+                );
+        }
+        proved.push((t, c));
+    }
+    let all = proved.iter().all(|(_, c)| c.is_some());
+    let mut reach = proved
+        .iter()
+        .filter(|(_, c)| c.is_some())
+        .map(|(t, _)| *t)
+        .fold(0.0, f64::max);
+    let top = sweep.values().iter().copied().fold(0.0, f64::max);
+    if reach == top {
+        let mut t = top;
+        while t * 2.0 <= T_CAP && folds_ok {
+            t *= 2.0;
+            if attempt(t, SearchOptions::REACH).is_none() {
+                break;
+            }
+            reach = t;
+        }
+    }
+    // The smallest proved margin 1 − c (1 − the upper end of c's enclosure).
+    let margin = proved
+        .iter()
+        .filter_map(|(_, c)| {
+            c.as_ref()
+                .map(|c| (crate::certified::ring::point(1.0) - c.factor).inf())
+        })
+        .fold(f64::INFINITY, f64::min);
+    let slowest = proved
+        .iter()
+        .filter_map(|(_, c)| c.as_ref().map(|c| c.decay_rate().inf()))
+        .fold(f64::INFINITY, f64::min);
+    let most_periods = proved
+        .iter()
+        .filter_map(|(_, c)| c.as_ref().map(|c| c.periods))
+        .max()
+        .unwrap_or(0);
+    let span = top / sweep.values().iter().copied().fold(f64::INFINITY, f64::min);
+    let origin = crate::model::catalogue::Pwm::new(0.0625, 0.75)?
+        .inverse(&nalgebra::Vector2::zeros())
+        == nalgebra::Vector2::zeros();
+    Ok(e
+        .figure(
+            "T values certified",
+            proved.iter().filter(|(_, c)| c.is_some()).count() as f64,
+        )
+        .figure("span of the T sweep (max/min)", span)
+        .figure("largest T certified (a proved lower bound on T*)", reach)
+        .figure("smallest proved margin 1 − c over the sweep", margin)
+        .figure("smallest proved decay rate −ln(c)/(mT) over the sweep, 1/s", slowest)
+        .figure_with_floor("periods m needed (largest over the sweep)", most_periods as f64, 0.0)
+        .enclosure("sup|x_T| (every T)", 0.0, 0.0, false)
+        .figure_with_floor("existence box radius (the orbit is exactly 0; uniqueness holds in the whole plane)", 0.0, 0.0)
+        .require(
+            "in each PWM phase the fold y = x³ or y = 4x³ either repels (F⁻ < 0 < F⁺) or is crossed (F⁻, F⁺ of one sign): no fold attracts, so no solution slides",
+            "the shape rate F = c(c² − 3κ) at κ = 1, 4 from each side, with the roots of (4.23) enclosed",
+            folds_ok,
+        )
+        .kind(Kind::Proved)
+        .require(
+            "stability: at every T of the sweep, ρ(P^m z) ≤ c ρ(z) for every z with c < 1 (m periods): the origin is globally exponentially stable",
+            PROOF,
+            all && folds_ok,
+        )
+        .kind(Kind::Proved)
+        .require(
+            "existence and uniqueness: at every T of the sweep the origin is a T-periodic orbit and the only one in the plane (z = P^m z gives ρ(z) ≤ c ρ(z), so z = 0)",
+            PROOF,
+            all && folds_ok && origin,
+        )
+        .kind(Kind::Proved)
+        .require(
+            "size: x_T ≡ 0, so sup|x_T| = 0 ≤ kT for every k: φ⁻¹(0, 0) = (0, 0), u ≡ 0 at the origin",
+            "the crate's φ⁻¹ at V = 0 (an identity: shown, not measured)",
+            origin,
+        )
+        .demonstration())
+}
+
+/// What Example 4.3.3's stability and uniqueness rest on.
+const PROOF: &str = "homogeneity of (4.26) under (x, y) → (λx, λ³y); validated first/second-order integration of the shape y/x³ (charts y/x³ and x/y^{1/3}) over a cover of ρ = 1 by arcs, the exponent ln ρ⁶ integrated along every path (certified::homogeneous)";
 
 /// The ε values of the Example 4.4.1 proofs: those of `lemma-4.4.1/orbit/ex-4.4.1`,
 /// whose `T` sweep (2⁻³ … 2⁻⁹) they share.

@@ -12,7 +12,11 @@
 //! never claimed for an unstable orbit.
 
 use crate::*;
+use flapping_flight::certified::elementary::exp;
 use flapping_flight::certified::field::{CertifiedField, Phase, eval_at, jacobian_at, piece_at};
+use flapping_flight::certified::homogeneous::{
+    SearchOptions, exponent_at, fold_rates, folds_as_assumed, prove_contraction,
+};
 use flapping_flight::certified::integrate::{
     MAX_STEPS, PeriodRun, image_of_point, image_of_point_direct, period_map_f64, period_run,
     period_run_with,
@@ -29,7 +33,7 @@ use std::f64::consts::{PI, TAU};
 use std::sync::OnceLock;
 
 /// Cases in this module (asserted).
-const CASES: u32 = 2980;
+const CASES: u32 = 3381;
 
 // ---------------------------------------------------------------------------------------
 // Intervals
@@ -1289,6 +1293,102 @@ fn fuzz_certified() {
             };
             all_bounded("sup_distance", [r])?;
             encloses("sup_t |d(t)|", r, want, ulps(8.0 * (want + c.abs())))?;
+            Ok(Out::Accepted)
+        },
+    );
+
+    // --- elementary::exp and Example 4.3.3's homogeneous contraction -----------------------
+    m.fuzz("elementary::exp", 300, hostile_interval(), |x| {
+        let e = exp(x);
+        check(
+            e.is_empty() == x.is_empty() && (e.is_empty() || e.inf() >= 0.0),
+            || format!("exp({x:?}) = {e:?}: not a part of [0, ∞], empty exactly when x is"),
+        )?;
+        for t in samples(x) {
+            if t.abs() > 700.0 {
+                continue;
+            }
+            let v = t.exp();
+            // libm's exp is within 1 ulp.
+            encloses(
+                &format!("exp({t:e}) in exp({x:?})"),
+                e,
+                v,
+                2.0 * f64::EPSILON * v + 1e-320,
+            )?;
+        }
+        Ok(Out::Accepted)
+    });
+    m.fuzz(
+        "homogeneous::exponent_at",
+        60,
+        (
+            mostly(3, -9.0f64..9.0),
+            mostly(3, decades(-3.0, -1.3)),
+            prop_oneof![3 => 1usize..4, 1 => hostile_usize()],
+            mostly(3, decades(-3.0, -1.0)),
+        ),
+        |(k0, t, periods, frac)| {
+            // Cost grows as m·T/step_fraction (bounded by MAX_RUN_STEPS): long valid runs
+            // are counted survived unrun.
+            if periods <= 64 && t <= 64.0 && (periods as f64) * t > 0.2 {
+                return Ok(Out::Survived);
+            }
+            match exponent_at(k0, t, periods, frac) {
+                Ok(e) => {
+                    all_bounded("exponent", [e])?;
+                    check(e.wid() < 1.0, || format!("exponent {e:?} wider than 1"))?;
+                    Ok(Out::Accepted)
+                }
+                Err(e) => rejected(&e),
+            }
+        },
+    );
+    m.fuzz(
+        "homogeneous::prove_contraction",
+        40,
+        (
+            mostly(4, decades(-3.0, -1.6)),
+            prop_oneof![3 => Just(1usize), 1 => hostile_usize()],
+            prop_oneof![3 => 0usize..80, 1 => hostile_usize()],
+            mostly(3, 0.0f64..1.0),
+            mostly(3, decades(-3.0, -1.5)),
+        ),
+        |(t, periods, budget, rel_gap, frac)| {
+            // The initial cover alone is 63 arcs, each costing ∝ m·T: long valid runs are
+            // counted survived unrun.
+            if periods <= 64 && t <= 64.0 && (periods as f64) * t > 0.03 {
+                return Ok(Out::Survived);
+            }
+            let o = SearchOptions {
+                budget,
+                rel_gap,
+                step_fraction: frac,
+            };
+            match prove_contraction(t, periods, o) {
+                Ok(c) => {
+                    all_bounded("factor", [c.factor])?;
+                    check(c.factor.inf() >= 0.0, || {
+                        format!("factor {:?} below 0", c.factor)
+                    })?;
+                    // A bound at or above 1 is a weak proof, not a false one; but a
+                    // contraction claimed must come with c's upper end below 1.
+                    check(!c.contracts() || c.factor.sup() <= 1.0, || {
+                        format!("contracts() with factor {:?}", c.factor)
+                    })?;
+                    Ok(Out::Accepted)
+                }
+                Err(e) => rejected(&e),
+            }
+        },
+    );
+    m.fuzz(
+        "homogeneous::{fold_rates, folds_as_assumed}",
+        1,
+        Just(()),
+        |()| {
+            let r = fold_rates().map_err(|e| Bad::Post(e.to_string()))?;
+            check(folds_as_assumed(&r), || format!("{r:?}"))?;
             Ok(Out::Accepted)
         },
     );

@@ -121,7 +121,12 @@
 //! piecewise, blowing-up and cubic fields and a two-dimensional spiral (closed-form
 //! fixed points, multipliers and sizes enclosed; `stable` never for `a ≥ 0`), and on the
 //! catalogue's `CertifiedField`s (`Ex41`, `Ex421`, `ex_4_3_1`, `Ex432Exact::new`,
-//! `Ex441`).
+//! `Ex441`); `elementary::exp` on hostile intervals (libm's values enclosed);
+//! `homogeneous::{exponent_at, prove_contraction, fold_rates, folds_as_assumed}` with
+//! hostile shapes, periods, period counts, budgets, gaps and step fractions (valid runs
+//! whose cost m·T is above 0.2 s, or 0.03 s for a whole proof, are counted survived
+//! unrun: their cost is linear in what the caller asks and bounded by `MAX_RUN_STEPS`
+//! and `MAX_BUDGET`).
 //!
 //! **`cli`** ([`cli`]): the binary (`verify`, `list`, `figure`, `atlas`, `atlas merge`,
 //! `insect`, `report` (unwritable `--out` directories), `help`, `--version`, garbage)
