@@ -1,5 +1,8 @@
 //! The erratum table: every erratum a check cites has an entry in docs/errata.md, and
-//! every entry is cited by some check (so none is left without its evidence). The
+//! every entry is cited by some check (so none is left without its evidence), except the
+//! typographical ones (`- **Kind:** typographical`), a typo, a unit or a cross-reference, whose
+//! evidence is the corrected reading (and the record that uses it, where one does); each of
+//! those must say so and must not be cited by a check as if it had been measured. The
 //! table of ids and titles is a golden: a new, renamed or dropped erratum is reviewed.
 //! Every record an entry names as its evidence exists (from the registry, no check run).
 //! docs/coverage.md cites every erratum in the rows it concerns (tests/coverage_table.rs).
@@ -19,6 +22,23 @@ fn table() -> Vec<(String, String)> {
         .filter_map(|l| l.split_once(" — "))
         .map(|(id, title)| (id.to_string(), title.to_string()))
         .collect()
+}
+
+/// Ids of the entries marked `- **Kind:** typographical`.
+fn typographical() -> BTreeSet<String> {
+    let text = std::fs::read_to_string(root().join("docs/errata.md")).expect("docs/errata.md");
+    let mut out = BTreeSet::new();
+    let mut current = None;
+    for l in text.lines() {
+        if let Some(h) = l.strip_prefix("## ") {
+            current = h.split(' ').next().map(str::to_string);
+        } else if l.starts_with("- **Kind:** typographical")
+            && let Some(id) = &current
+        {
+            out.insert(id.clone());
+        }
+    }
+    out
 }
 
 /// Every `.rs` file below `dir`, recursively: splitting a file into a folder must not
@@ -71,8 +91,21 @@ fn every_cited_erratum_has_an_entry_and_every_entry_is_cited() {
     let ids: BTreeSet<String> = t.iter().map(|(id, _)| id.clone()).collect();
     assert_eq!(ids.len(), t.len(), "duplicate erratum headings: {t:?}");
     let c = cited();
+    let typo = typographical();
     let missing: Vec<_> = c.difference(&ids).collect();
-    let uncited: Vec<_> = ids.difference(&c).collect();
+    let uncited: Vec<_> = ids
+        .difference(&c)
+        .filter(|id| !typo.contains(*id))
+        .collect();
+    let measured_typos: Vec<_> = typo.intersection(&c).collect();
+    assert!(
+        measured_typos.is_empty(),
+        "typographical errata cited by a check (a measured erratum is not typographical): {measured_typos:?}"
+    );
+    assert!(
+        typo.len() >= 9,
+        "the typographical entries (E36–E44) must be marked: found {typo:?}"
+    );
     assert!(
         missing.is_empty(),
         "cited but not in docs/errata.md: {missing:?}"

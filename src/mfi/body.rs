@@ -186,6 +186,22 @@ pub fn flapping_rhs(
     rigid_body_rhs_with(m, x, &w, &trig, &r)
 }
 
+/// [`flapping_rhs`] with the wing forces of (3.9): the body's velocity left out of the
+/// wings' airspeed, so the wrench depends on `(g(v, t), ġ(v, t))` alone, as (5.3)–(5.6)
+/// assume. Only for measuring what the body-velocity term (3.10) does
+/// (`eq-5.26/cruise-body-velocity`); the crate's exact model is [`flapping_rhs`].
+pub fn flapping_rhs_without_body_velocity(
+    m: &Morphology,
+    v: &SVector<f64, 6>,
+    t: f64,
+    x: &SVector<f64, 12>,
+) -> SVector<f64, 12> {
+    let trig = EulerTrig::new(&Vector3::new(x[6], x[7], x[8]));
+    let r = trig.rotation();
+    let w = wrench_at(m, v, t, &Vector3::zeros());
+    rigid_body_rhs_with(m, x, &w, &trig, &r)
+}
+
 /// Integrator options for the exact flapping models (5.4), open or closed loop:
 /// Dop853 with `rtol = 1e-8`, `atol = 1e-10`.
 ///

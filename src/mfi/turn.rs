@@ -18,7 +18,7 @@
 //! parameters are the minimum-norm solution of the affine map's rows
 //! `(f_x, f_z, τ) = (0, |F|, ω × Iω)` (the lateral force is not controllable, (5.18)).
 
-use super::body::{flapping_rhs, rigid_body_rhs};
+use super::body::{flapping_rhs, flapping_rhs_without_body_velocity, rigid_body_rhs};
 use super::morphology::Morphology;
 use super::trim::CruiseTrim;
 use crate::error::Error;
@@ -190,24 +190,7 @@ impl TurnLoop {
         beats: usize,
         o: &crate::numerics::integrate::IntegratorOptions,
     ) -> Result<(SVector<f64, 9>, f64), Error> {
-        use crate::numerics::integrate::{Schedule, flow};
-        // Checked here, not only by `flow`: with 0 beats z0 is the answer.
-        if let Some(&bad) = z0.iter().find(|v| !v.is_finite()) {
-            return Err(crate::error::NumericsError::InvalidArgument {
-                name: "z0",
-                value: bad,
-                reason: "must be finite",
-            }
-            .into());
-        }
-        let sched = Schedule::of(self)?;
-        let t = self.morphology.period();
-        let (mut z, mut peak) = (*z0, 0.0f64);
-        for i in 0..beats {
-            z = flow(self, &sched, i as f64 * t, &z, (i + 1) as f64 * t, o)?;
-            peak = peak.max(self.unclipped_command(&z).amax());
-        }
-        Ok((z, peak))
+        settle_field(self, self, z0, beats, o)
     }
 
     /// The flown parameters, clipped to `‖v‖∞ ≤ 1`.
@@ -229,5 +212,70 @@ impl PeriodicField<9> for TurnLoop {
     }
     fn breakpoints(&self) -> Vec<f64> {
         vec![0.25, 0.5, 0.75]
+    }
+}
+
+/// `beats` wingbeats of `field` (the loop `lp`, possibly with other wing forces) from `z0`:
+/// the final state and the largest unclipped `‖v‖∞` of `lp` at the wingbeat ends.
+fn settle_field<F: PeriodicField<9>>(
+    field: &F,
+    lp: &TurnLoop,
+    z0: &SVector<f64, 9>,
+    beats: usize,
+    o: &crate::numerics::integrate::IntegratorOptions,
+) -> Result<(SVector<f64, 9>, f64), Error> {
+    use crate::numerics::integrate::{Schedule, flow};
+    // Checked here, not only by `flow`: with 0 beats z0 is the answer.
+    if let Some(&bad) = z0.iter().find(|v| !v.is_finite()) {
+        return Err(crate::error::NumericsError::InvalidArgument {
+            name: "z0",
+            value: bad,
+            reason: "must be finite",
+        }
+        .into());
+    }
+    let sched = Schedule::of(field)?;
+    let t = lp.morphology.period();
+    let (mut z, mut peak) = (*z0, 0.0f64);
+    for i in 0..beats {
+        z = flow(field, &sched, i as f64 * t, &z, (i + 1) as f64 * t, o)?;
+        peak = peak.max(lp.unclipped_command(&z).amax());
+    }
+    Ok((z, peak))
+}
+
+/// [`TurnLoop`] with the wing forces of (3.9), the body's velocity left out of the wings'
+/// airspeed ([`flapping_rhs_without_body_velocity`]): the exact loop of the design model's
+/// assumption, for measuring what (3.10) does (`eq-5.26/cruise-body-velocity`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurnLoopWithout310(pub TurnLoop);
+
+impl TurnLoopWithout310 {
+    /// As [`TurnLoop::settle`].
+    pub fn settle(
+        &self,
+        z0: &SVector<f64, 9>,
+        beats: usize,
+        o: &crate::numerics::integrate::IntegratorOptions,
+    ) -> Result<(SVector<f64, 9>, f64), Error> {
+        settle_field(self, &self.0, z0, beats, o)
+    }
+}
+
+impl VectorField<9> for TurnLoopWithout310 {
+    fn eval(&self, t: f64, z: &SVector<f64, 9>) -> SVector<f64, 9> {
+        let lp = &self.0;
+        let dx =
+            flapping_rhs_without_body_velocity(&lp.morphology, &lp.command(z), t, &body_state(z));
+        heading_frame(z, &dx, lp.trim.rate)
+    }
+}
+
+impl PeriodicField<9> for TurnLoopWithout310 {
+    fn period(&self) -> f64 {
+        self.0.morphology.period()
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        self.0.breakpoints()
     }
 }

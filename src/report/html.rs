@@ -460,6 +460,11 @@ pub fn markdown(md: &str) -> (String, BTreeMap<String, String>) {
     };
     for line in md.lines() {
         let t = line.trim();
+        // A line that is one HTML comment (errata.md's `<!-- fig: … -->` tags, read by
+        // tests/errata_figures.rs) renders to nothing, as in Markdown.
+        if t.starts_with("<!--") && t.ends_with("-->") {
+            continue;
+        }
         let is_item = t.starts_with("- ") || t.starts_with("* ");
         let is_table = t.starts_with('|');
         // A list item's continuation: an indented line inside a list.
@@ -588,6 +593,17 @@ mod tests {
         assert_eq!(numbered("eq-5.18/five-dof", "eq-").as_deref(), Some("5.18"));
         assert_eq!(numbered("fig-5.5/x", "fig-").as_deref(), Some("5.5"));
         assert_eq!(numbered("ex-4.1", "eq-"), None);
+    }
+
+    #[test]
+    fn comment_lines_render_to_nothing() {
+        let (html, _) =
+            markdown("- **Evidence:** a figure 0.5\n  <!-- fig: a/b / c = 0.5 ±0.05 -->\n\ntext");
+        assert!(!html.contains("fig:"), "{html}");
+        assert!(
+            html.contains("a figure 0.5") && html.contains("<p>text</p>"),
+            "{html}"
+        );
     }
 
     #[test]

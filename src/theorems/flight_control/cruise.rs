@@ -129,7 +129,178 @@ pub fn cruise_loop() -> Result<Evidence, Error> {
                 state_err,
             )
             .error(state_err, "the fixed point's error (periodic_orbit::fixed_point_error)")
-            .not_established("the exact loop flies ≈ 20 % slow; attributed to the body-velocity term (3.10), which the design model (the map fitted at hover) lacks, not yet tested (issue: second pass over the thesis)");
+            .not_established("the exact loop flies ≈ 20 % slow because the design model (the map fitted at hover) lacks the body-velocity term (3.10) of the simulated one: with (3.10) switched off the same loop flies v* (eq-5.26/cruise-body-velocity, E35); whether §5.2 claims v* on the model with (3.10) or on its design model is a reading the thesis does not settle");
     }
     Ok(e)
+}
+
+/// The mean wrench (N, N·m, body frame) of kinematic parameters `v` with the body moving at
+/// `v_body` (body frame) in the wing forces (3.10): `n` midpoints of a wingbeat (the kinks move
+/// with `v_body`, so no fixed schedule of pieces applies; the midpoint rule's error is
+/// `O(n⁻²)` there).
+fn mean_wrench_moving(
+    m: &crate::mfi::morphology::Morphology,
+    v: &SVector<f64, 6>,
+    v_body: &Vector3<f64>,
+    n: usize,
+) -> SVector<f64, 6> {
+    let t = m.period();
+    let mut acc = SVector::<f64, 6>::zeros();
+    for i in 0..n {
+        acc += crate::mfi::wrench::wrench_at(m, v, t * (i as f64 + 0.5) / n as f64, v_body);
+    }
+    acc / n as f64
+}
+
+/// The steady state of the averaged cruise loop (5.6) with the body-velocity term (3.10) in
+/// the mean wrench: `z` (heading-frame velocity, Euler angles, Euler rates) where the
+/// averaged dynamics under `v = clip(v_trim − K(z − z*))` vanish. Newton with central
+/// differences (step 1e-4, above the midpoint rule's jitter); `n` midpoints per wingbeat.
+fn averaged_cruise_with_3_10(lp: &CruiseLoop, n: usize) -> Result<SVector<f64, 9>, Error> {
+    let m = lp.morphology;
+    let field = |z: &SVector<f64, 9>| -> SVector<f64, 9> {
+        let mut x = SVector::<f64, 12>::zeros();
+        x.fixed_rows_mut::<9>(3).copy_from(z);
+        let r = crate::mfi::body::rotation(&Vector3::new(z[3], z[4], z[5]));
+        let vb = r.transpose() * Vector3::new(z[0], z[1], z[2]);
+        let w = mean_wrench_moving(&m, &lp.command(z), &vb, n);
+        let dx = crate::mfi::body::rigid_body_rhs(&m, &x, &w);
+        SVector::<f64, 9>::from_fn(|i, _| dx[3 + i])
+    };
+    let mut z = lp.trim.state();
+    for _ in 0..30 {
+        let f = field(&z);
+        if f.amax() < 1e-9 {
+            return Ok(z);
+        }
+        let j = crate::numerics::differences::central_jacobian_of(field, &z, 1e-4);
+        let dz = j
+            .lu()
+            .solve(&(-f))
+            .ok_or(crate::error::NumericsError::Singular {
+                context: "averaged cruise with (3.10): Newton's Jacobian",
+                rank: 8,
+                need: 9,
+            })?;
+        z += dz;
+    }
+    Err(crate::error::NumericsError::InvalidArgument {
+        name: "averaged cruise with (3.10)",
+        value: field(&z).amax(),
+        reason: "Newton did not reach |f| < 1e-9 in 30 steps",
+    }
+    .into())
+}
+
+/// `eq-5.26/cruise-body-velocity` (erratum E35): how much of the cruise loop's shortfall the
+/// body-velocity term (3.10) explains, by the averaged model (5.6) with and without it and by
+/// the exact loop with and without it, at three commanded velocities. Velocities m/s.
+pub fn cruise_body_velocity() -> Result<Evidence, Error> {
+    let s = HoverScenario::blowfly()?;
+    let (m, fit) = (s.morphology, &s.fit);
+    let mut e = Evidence::new(
+        "eq-5.26/cruise-body-velocity",
+        "(5.6)'s x̄' = s(x̄) + S(x̄)w̄(v) 'for any input parametrization' leaves out the body's velocity, which the model used for simulation has in its wing forces (3.10): with it the mean wrench depends on v^b, and the averaged model with (3.10) predicts the exact cruise loop's shortfall, which switching (3.10) off in the exact model removes",
+    )
+    .reading("the cruise loops of eq-5.26/cruise (LQR on the map fitted at hover, v clipped to the unit box); 'without (3.10)' is the exact model with the wings' airspeed of (3.9) (mfi::body::flapping_rhs_without_body_velocity); the averaged model with (3.10) by Newton on its steady state, the mean wrench by 8192 midpoints per wingbeat (4096 for the error); a share is (v* − v)/(v* − v_exact) of the forward-speed shortfall");
+    let (mut least_share_exact, mut least_share_avg, mut largest_dfx) =
+        (f64::INFINITY, f64::INFINITY, 0.0f64);
+    let (mut err_exact, mut err_avg) = (0.0f64, 0.0f64);
+    for (vx, vz) in [(1.0, 0.0), (0.5, 0.0), (1.0, 0.3)] {
+        let trim = cruise_trim(&m, &fit.w0, &fit.w, vx, vz)?;
+        let (a, b) = cruise_linearization(&m, &fit.w0, &fit.w, &trim);
+        let (k, _) = design_cruise(&a, &b, &HoverWeights::default())?;
+        let lp = CruiseLoop {
+            morphology: m,
+            trim: crate::mfi::turn::TurnTrim::from_cruise(&trim),
+            k,
+        };
+        let tag = format!("v*=({vx}, {vz})");
+        // The mean wrench at the trim: at rest (5.7) and moving at v* (3.10).
+        let r = crate::mfi::body::rotation(&Vector3::new(0.0, trim.pitch, 0.0));
+        let vb = r.transpose() * trim.velocity;
+        let moving = mean_wrench_moving(&m, &trim.v, &vb, 8192);
+        let rest = mean_wrench_moving(&m, &trim.v, &Vector3::zeros(), 8192);
+        let dfx = (r * Vector3::new(
+            moving[0] - rest[0],
+            moving[1] - rest[1],
+            moving[2] - rest[2],
+        ))[0]
+            / m.f0();
+        largest_dfx = largest_dfx.max(dfx.abs());
+        // Exact loops.
+        let sh = flapping_shooting();
+        let (z, _) = lp.settle(&SVector::zeros(), 300, &flapping_integrator())?;
+        let with = find_periodic_orbit(&lp, &z, &sh)?;
+        let off = crate::mfi::turn::TurnLoopWithout310(lp);
+        let (z2, _) = off.settle(&SVector::zeros(), 300, &flapping_integrator())?;
+        let without = find_periodic_orbit(&off, &z2, &sh)?;
+        let (v_with, v_without) = (with.mean()[0], without.mean()[0]);
+        let fp_err = with.fixed_point_error(sh.integrator.rtol)
+            + without.fixed_point_error(sh.integrator.rtol);
+        // Averaged with (3.10).
+        let za = averaged_cruise_with_3_10(&lp, 8192)?;
+        let za_coarse = averaged_cruise_with_3_10(&lp, 4096)?;
+        let v_avg = za[0];
+        let gap = vx - v_with;
+        let share_exact = (v_without - v_with) / gap;
+        let share_avg = (vx - v_avg) / gap;
+        least_share_exact = least_share_exact.min(share_exact);
+        least_share_avg = least_share_avg.min(share_avg);
+        err_exact = err_exact.max(fp_err * (1.0 + share_exact.abs()) / gap.abs());
+        err_avg =
+            err_avg.max(((za[0] - za_coarse[0]).abs() + fp_err * share_avg.abs()) / gap.abs());
+        e = e
+            .figure(
+                format!("exact loop with (3.10): mean v_x ({tag}), m/s"),
+                v_with,
+            )
+            .figure(
+                format!("exact loop without (3.10): mean v_x ({tag}), m/s"),
+                v_without,
+            )
+            .figure(
+                format!("averaged (5.6) with (3.10): v_x ({tag}), m/s"),
+                v_avg,
+            )
+            .figure(
+                format!("max |μ| without (3.10) ({tag})"),
+                without.spectral_radius(),
+            )
+            .figure(
+                format!("share of the shortfall removed by switching (3.10) off ({tag})"),
+                share_exact,
+            )
+            .figure(
+                format!("share of the shortfall the averaged model with (3.10) predicts ({tag})"),
+                share_avg,
+            )
+            .figure(
+                format!("Δ mean f_x (world) from (3.10) at the trim ({tag}), f₀"),
+                dfx,
+            );
+    }
+    Ok(e
+        .above(
+            "(5.6) as printed misses the mean wrench of the simulated model in cruise: (3.10) changes the mean forward force at the trim by > 0.01 f₀; an erratum must be seen",
+            "(3.10): the wings' airspeed includes v^b, so w̄ depends on x̄; 0.01 f₀ a chosen level, ten times the midpoint rule's error",
+            largest_dfx,
+            0.01,
+        )
+        .demonstration()
+        .above(
+            "the attribution: switching (3.10) off in the exact loop removes more than half of the forward-speed shortfall, at every v*",
+            "eq-5.26/cruise attributes the shortfall to (3.10); 'more than half' is what attributing a cause means here",
+            least_share_exact,
+            0.5,
+        )
+        .error(err_exact, "the fixed points' errors (periodic_orbit::fixed_point_error) of both loops, over the shortfall")
+        .above(
+            "the averaged model (5.6) with (3.10) predicts more than half of the shortfall, at every v*",
+            "the same attribution, on the averaged side",
+            least_share_avg,
+            0.5,
+        )
+        .error(err_avg, "8192 against 4096 midpoints per wingbeat, and the exact loop's fixed-point error, over the shortfall")
+        .erratum("E35"))
 }

@@ -12,10 +12,12 @@
 //! | [`steering`] | `sec-5.2/yaw-on-the-spot`, `sec-5.2/banked-turn` |
 //! | [`breaking_ratio`] | `sec-4.5/breaking-ratio` |
 //! | [`thorax`] | `lemma-4.4.1/thorax-…` |
-//! | [`cruise`] | `eq-5.24/…`, `eq-5.26/cruise` |
+//! | [`cruise`] | `eq-5.24/…`, `eq-5.26/cruise`, `eq-5.26/cruise-body-velocity` |
+//! | [`feedforward`] | `eq-5.30/steady-state-reason` |
 
 pub mod breaking_ratio;
 pub mod cruise;
+pub mod feedforward;
 pub mod hover;
 pub mod steering;
 pub mod thorax;
@@ -59,6 +61,14 @@ pub const CHECKS: &[Check] = &[
     Check::new(&["eq-5.24/linearization"], Run::One(cruise::linearization)),
     Check::new(&["eq-5.26/cruise"], Run::One(cruise::cruise_loop)),
     Check::new(&["sec-5.2/banked-turn"], Run::One(steering::banked_turn)),
+    Check::new(
+        &["eq-5.30/steady-state-reason"],
+        Run::One(feedforward::steady_state_reason),
+    ),
+    Check::new(
+        &["eq-5.26/cruise-body-velocity"],
+        Run::One(cruise::cruise_body_velocity),
+    ),
 ];
 
 /// Every record of the group.

@@ -14,12 +14,14 @@
 //! | [`wrench_map`] | `eq-5.16/fit`, `eq-5.17/…`, `eq-5.18/five-dof` |
 //! | [`open_loop`] | `open-loop/hover`, `eq-5.4/integrator-plateau` |
 //! | [`parameter_roles`] | `sec-5.1/parameter-roles` |
+//! | [`second_pass`] | `eq-3.6/r2-definition`, `sec-5.1/stroke-convention` |
 
 pub mod aerodynamics;
 pub mod mean_wrench;
 pub mod open_loop;
 pub mod parameter_roles;
 pub mod rigid_body;
+pub mod second_pass;
 pub mod wrench_map;
 
 use super::registry::{Check, Run};
@@ -59,6 +61,14 @@ pub const CHECKS: &[Check] = &[
     Check::new(
         &["sec-5.1/parameter-roles"],
         Run::One(parameter_roles::parameter_roles),
+    ),
+    Check::new(
+        &["eq-3.6/r2-definition"],
+        Run::One(second_pass::r2_definition),
+    ),
+    Check::new(
+        &["sec-5.1/stroke-convention"],
+        Run::One(second_pass::stroke_convention),
     ),
 ];
 

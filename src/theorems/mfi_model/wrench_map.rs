@@ -228,9 +228,12 @@ pub fn sensitivity() -> Result<Evidence, Error> {
     let entries = SENSITIVITY_ENTRIES;
     let mut e = Evidence::new(
         "eq-5.17/sensitivity",
-        "the dominant entries of W keep their signs, and change size by tens of per cent, across the unstated assumptions (r̂₂, ĉ, hinge offset, stroke-plane tilt)",
+        "the dominant entries of W keep their signs, and change size by under 10 % (the largest relative change is a figure; the torques scale with r̂₂), across the unstated assumptions (r̂₂, ĉ, hinge offset, stroke-plane tilt)",
     );
     let mut base_signs = [0.0f64; 6];
+    let mut base_values = [0.0f64; 6];
+    // The largest |entry/baseline − 1| over the variants and entries.
+    let mut largest_change = 0.0f64;
     // The smallest entry times the baseline's sign over all variants: > 0 iff every
     // sign is kept.
     let mut least_signed = f64::INFINITY;
@@ -241,7 +244,9 @@ pub fn sensitivity() -> Result<Evidence, Error> {
             e = e.figure(format!("{label} ({name})"), w[(*r, *c)]);
             if k == 0 {
                 base_signs[j] = w[(*r, *c)].signum();
+                base_values[j] = w[(*r, *c)];
             }
+            largest_change = largest_change.max((w[(*r, *c)] / base_values[j] - 1.0).abs());
             least_signed = least_signed.min(base_signs[j] * w[(*r, *c)]);
         }
     }
@@ -255,6 +260,7 @@ pub fn sensitivity() -> Result<Evidence, Error> {
         })
         .fold(0.0, f64::max);
     Ok(e.figure("least entry × its baseline sign over the variants", least_signed)
+    .figure("largest relative change of a dominant entry over the variants", largest_change)
     .above(
         "every dominant entry keeps its sign in every variant",
         "the reading of (5.17) must not hang on an unstated parameter",

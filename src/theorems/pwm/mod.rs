@@ -2,6 +2,7 @@
 //! three ways, the empirical map (5.52) with the scatter of Figure 5.9, and hover with
 //! PWM inputs (5.53) on the exact model with actuator dynamics.
 
+mod pitch_offset;
 mod steady_state;
 
 use super::registry::{Check, Run};
@@ -242,6 +243,10 @@ pub const CHECKS: &[Check] = &[
     ),
     Check::new(&["eq-5.52/pwm-map"], Run::One(map)),
     Check::new(&["eq-5.53/pwm-hover"], Run::One(hover)),
+    Check::new(
+        &["sec-5.4.2/pitch-offset"],
+        Run::One(pitch_offset::pitch_offset),
+    ),
 ];
 
 /// Every record of the group.

@@ -279,6 +279,83 @@ pub fn offset_check() -> Result<Evidence, Error> {
         .demonstration())
 }
 
+/// Theorem 4.4.2's constants "independent of each other" (P7): its proof takes `T*(ε)` from
+/// Theorem 4.2.1 and a `k₂` of unstated `ε`-dependence, and averages (4.37)–(4.38), whose `ȳ`
+/// is fast, which needs `T` small against `ε`. On the `p̄(0, 0) ≠ 0` system of
+/// [`offset_check`] the statement `sup|x_T| ≤ k(ε + T)` is measured on a grid of `ε` and `T`
+/// from `T = ε/64` to `T = 64ε`.
+///
+/// The bound `k = 1 + T`: as `ε → 0`, `z = (1 − x) sin(t/T)` and `y = 1 − x` solves
+/// `y' = 1 − (1 + sin(t/T))y`, whose periodic solution is `y = e^{T cos(t/T)}I₀(T)(1 + O(T))`,
+/// so `sup|x_T| = e^T I₀(T) − 1 = T + 3T²/4 + O(T³)`; for `ε > 0` the fast system's lag scales
+/// the ripple by `a = T/√(T² + ε²) ≤ 1` and shifts the centre by `x* = εa²/(2 + εa²) ≤ ε/2`
+/// (`offset_check`). So `sup|x_T| ≤ ε/2 + T + 3T²/4 ≤ (1 + T)(ε + T)`, up to `O(εT + T³)`.
+/// (A first version held `k = 1`, the leading order; it missed the `3T²/4` and failed by 3.4 %
+/// at `T = 0.08`, `ε = 0.00125`, where `e^T I₀(T) − 1` predicts 4.4 %.)
+pub fn uniform_k_check() -> Result<Evidence, Error> {
+    let sh = ShootingOptions::default();
+    let grid = [0.00125, 0.005, 0.02, 0.08];
+    let mut e = Evidence::new(
+        "thm-4.4.2/uniform-constants/offset",
+        "Theorem 4.4.2's statement with ε*, T* and k independent of each other: on x' = −x + z, εz' = −z + (1 − x) sin(t/T) the orbit exists, is stable, and sup|x_T| ≤ k(ε + T) with one k (1 + T, derived) from T = ε/64 (T ≪ ε) to T = 64ε (T ≫ ε), although the proof's T*(ε) would need T small against ε",
+    )
+    .reading("constructed system of thm-4.4.2/offset/pbar-nonzero (not in the thesis); ε, T ∈ {0.00125, 0.005, 0.02, 0.08}; orbits by shooting (default options)");
+    let (mut k_fast, mut k_slow, mut k_mid) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut kmin, mut err) = (f64::INFINITY, 0.0f64);
+    let mut radii = Vec::new();
+    for &eps in &grid {
+        for &t in &grid {
+            let f = Offset442::new(eps, t)?;
+            let orb = find_periodic_orbit(&f, &Vector2::zeros(), &sh)?;
+            let sup_x = orb.samples.iter().map(|s| s[0].abs()).fold(0.0, f64::max);
+            let k = sup_x / ((eps + t) * (1.0 + t));
+            err = err.max(orb.fixed_point_error(sh.integrator.rtol) / (eps + t));
+            radii.push(spectral_radius_with_error(&f, &orb, &sh, 100.0)?);
+            kmin = kmin.min(k);
+            let ratio = t / eps;
+            if ratio >= 4.0 {
+                k_fast = k_fast.max(k);
+            } else if ratio <= 0.25 {
+                k_slow = k_slow.max(k);
+            } else {
+                k_mid = k_mid.max(k);
+            }
+            e = e.detail(format!("sup|x_T|/((1 + T)(ε + T)) at ε={eps}, T={t}"), k);
+        }
+    }
+    let (rho, rho_err) =
+        SpectralRadius::worst(&radii).map_or((f64::NAN, f64::NAN), |r| (r.value, r.error));
+    Ok(e
+        .figure("max sup|x_T|/((1 + T)(ε + T)), T ≥ 4ε", k_fast)
+        .figure("max sup|x_T|/((1 + T)(ε + T)), T ≤ ε/4", k_slow)
+        .figure("max sup|x_T|/((1 + T)(ε + T)), ε/4 < T < 4ε", k_mid)
+        .figure("min sup|x_T|/((1 + T)(ε + T))", kmin)
+        .figure("max Floquet multiplier modulus", rho)
+        .below("an orbit exists and is stable at every grid point: |μ| < 1", "Theorem 4.4.2: a unique, locally exponentially stable orbit", rho, 1.0)
+        .error(rho_err, "monodromy at rtol and rtol/100 (periodic_orbit::spectral_radius_with_error)")
+        .at_most(
+            "k = 1 + T holds where T ≪ ε (T ≤ ε/4): sup|x_T| ≤ (1 + T)(ε + T)",
+            "the orbit to second order: sup|x_T| ≤ ε/2 + T + 3T²/4 ≤ (1 + T)(ε + T) (the doc comment's derivation)",
+            k_slow,
+            1.0,
+        )
+        .error(err, "the fixed point's error (periodic_orbit::fixed_point_error) over ε + T")
+        .at_most(
+            "the same k = 1 + T holds where T ≫ ε (T ≥ 4ε), outside the proof's T*(ε)",
+            "the second-order orbit, as above",
+            k_fast,
+            1.0,
+        )
+        .error(err, "the fixed point's error (periodic_orbit::fixed_point_error) over ε + T")
+        .at_most(
+            "and in between (ε/4 < T < 4ε)",
+            "the second-order orbit, as above",
+            k_mid,
+            1.0,
+        )
+        .error(err, "the fixed point's error (periodic_orbit::fixed_point_error) over ε + T"))
+}
+
 /// The orbit mean's distance from the averaged equilibrium is second order: a sweep of
 /// `T` at `ε = T/8` and its fitted order (the bound of `offset/pbar-nonzero` made derived).
 pub fn offset_order() -> Result<Evidence, Error> {
@@ -336,6 +413,10 @@ pub const CHECKS: &[Check] = &[
     ),
     Check::new(&["thm-4.4.2/offset/pbar-nonzero"], Run::One(offset_check)),
     Check::new(&["thm-4.4.2/offset/second-order"], Run::One(offset_order)),
+    Check::new(
+        &["thm-4.4.2/uniform-constants/offset"],
+        Run::One(uniform_k_check),
+    ),
 ];
 
 /// Every record of the group.
