@@ -12,7 +12,8 @@
 //! figure's own units: a quote in per cent is tagged as the fraction), and `±` the
 //! tolerance the quote's digits carry (half a unit of its last digit, unless the tag says
 //! otherwise). A tag may also read `|figure| = …` to compare the absolute value, for a
-//! quote that states a size without its sign. The test runs every check that produces a
+//! quote that states a size without its sign (unless the record has a figure of that very
+//! name, bars included, which is then the one compared). The test runs every check that produces a
 //! tagged record, once, and asserts each tagged figure lies within its tolerance. A quote
 //! without a tag is not tested: the list of entries with tags is in the report of
 //! `tagged_entries_are_listed`.
@@ -31,6 +32,8 @@ fn root() -> std::path::PathBuf {
 struct Quote {
     erratum: String,
     record: String,
+    /// The name as tagged (a record's own name may be `|κ* − 1|`).
+    raw: String,
     figure: String,
     value: f64,
     tol: f64,
@@ -54,6 +57,7 @@ fn parse_tag(erratum: &str, body: &str) -> Result<Quote, String> {
             .map_err(|e| format!("'{s}' in tag '{body}': {e}"))
     };
     let figure = figure.trim();
+    let raw = figure.to_string();
     let (figure, absolute) = match figure.strip_prefix('|').and_then(|f| f.strip_suffix('|')) {
         Some(f) => (f.to_string(), true),
         None => (figure.to_string(), false),
@@ -61,6 +65,7 @@ fn parse_tag(erratum: &str, body: &str) -> Result<Quote, String> {
     Ok(Quote {
         erratum: erratum.to_string(),
         record: record.trim().to_string(),
+        raw,
         figure,
         value: parse(value)?,
         tol: parse(tol)?,
@@ -141,7 +146,13 @@ fn quoted_figures_match_their_records() {
             wrong.push(format!("{}: no record {}", q.erratum, q.record));
             continue;
         };
-        let Some(v) = e.get(&q.figure) else {
+        // A name the record has literally (`|κ* − 1|`) is that figure; otherwise `|name|`
+        // asks for the absolute value of `name`.
+        let (v, absolute) = match e.get(&q.raw) {
+            Some(v) => (Some(v), false),
+            None => (e.get(&q.figure), q.absolute),
+        };
+        let Some(v) = v else {
             wrong.push(format!(
                 "{}: {} has no figure '{}' (it has: {:?})",
                 q.erratum,
@@ -154,7 +165,7 @@ fn quoted_figures_match_their_records() {
             ));
             continue;
         };
-        let v = if q.absolute { v.abs() } else { v };
+        let v = if absolute { v.abs() } else { v };
         // A NaN fails too.
         let within = (v - q.value).abs() <= q.tol;
         if !within {
@@ -182,6 +193,7 @@ fn tagged_entries_are_listed() {
 /// The errata whose quoted figures carry tags (the others quote none, or quote only
 /// closed forms, or are typographical).
 const TAGGED: &[&str] = &[
-    "E1", "E2", "E3", "E5", "E6", "E7", "E9", "E11", "E12", "E16", "E17", "E18", "E19", "E22",
-    "E23", "E24", "E25", "E26", "E27", "E28", "E29", "E30", "E31", "E32", "E33", "E34", "E35",
+    "E1", "E2", "E3", "E5", "E6", "E7", "E9", "E10", "E11", "E12", "E15", "E16", "E17", "E18",
+    "E19", "E21", "E22", "E23", "E24", "E25", "E26", "E27", "E28", "E29", "E30", "E31", "E32",
+    "E33", "E34", "E35",
 ];
