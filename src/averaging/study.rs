@@ -58,6 +58,22 @@ pub enum OrbitSearch {
     Skip,
 }
 
+/// Whether [`run_study`] refuses an equilibrium that is not an exponentially stable zero
+/// of the averaged field (the hypothesis of Lemma 4.2.1 and Theorem 4.3.1), or measures
+/// the bullets anyway.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EquilibriumCheck {
+    /// Refuse with [`NumericsError::NotStableEquilibrium`] before anything is integrated.
+    #[default]
+    Require,
+    /// Measure bullets i–iii whatever the averaged equilibrium: a study of a system that
+    /// violates the hypothesis then fails where the measurement says (an unstable orbit
+    /// fails bullet iii's `|μ| < 1`). The hypothesis itself is reported by
+    /// [`crate::theorems::generic::equilibrium_evidence`].
+    Measure,
+}
+
 /// What to measure, and where. As JSON (`Serialize`/`Deserialize`), vectors as plain
 /// arrays of `N` numbers; a study read back is validated again by [`run_study`].
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -93,6 +109,9 @@ pub struct AveragingStudy<const N: usize> {
     /// Whether to shoot for the orbit (default) or skip it (bullets i/ii only).
     #[serde(default)]
     pub orbit: OrbitSearch,
+    /// Whether a non-stable averaged equilibrium is refused (default) or measured.
+    #[serde(default)]
+    pub equilibrium_check: EquilibriumCheck,
 }
 
 impl<const N: usize> AveragingStudy<N> {
@@ -120,6 +139,7 @@ impl<const N: usize> AveragingStudy<N> {
             shooting: ShootingOptions::default(),
             expected_order: 1.0,
             orbit: OrbitSearch::Shoot,
+            equilibrium_check: EquilibriumCheck::Require,
         }
     }
 }
@@ -415,6 +435,73 @@ pub fn check_periodic<const N: usize, F: PeriodicField<N>>(
     Ok(())
 }
 
+/// The hypothesis of Lemma 4.2.1 and Theorem 4.3.1 at one sweep value: is `x*` a zero of
+/// the averaged field `f̄` with the Jacobian `∂f̄/∂x(x*)` Hurwitz?
+#[derive(Debug, Clone, PartialEq)]
+pub struct EquilibriumTest {
+    /// `‖f̄(x*)‖∞` (state units per second).
+    pub residual: f64,
+    /// The tolerance of "a zero": `1e-8·(1 + ‖x*‖∞)` (state units per second).
+    pub tolerance: f64,
+    /// The eigenvalues of the central-difference Jacobian `∂f̄/∂x(x*)` (1/s).
+    pub eigenvalues: Vec<nalgebra::Complex<f64>>,
+    /// `‖∂f̄/∂x(x*)‖∞` (1/s): the scale of the eigenvalues' round-off.
+    pub jacobian_norm: f64,
+}
+
+impl EquilibriumTest {
+    /// Evaluates `f̄` and its Jacobian at `x*` (errors: non-finite Jacobian entries).
+    pub fn of<const N: usize, G: VectorField<N>>(
+        g: &G,
+        equilibrium: &SVector<f64, N>,
+    ) -> Result<Self, NumericsError> {
+        let residual = g.eval(0.0, equilibrium).amax();
+        let j = g.jacobian(0.0, equilibrium);
+        let eigenvalues = crate::numerics::linalg::eigenvalues(&j)?;
+        let jacobian_norm = (0..N)
+            .map(|i| (0..N).map(|k| j[(i, k)].abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        Ok(Self {
+            residual,
+            tolerance: 1e-8 * (1.0 + equilibrium.amax()),
+            eigenvalues,
+            jacobian_norm,
+        })
+    }
+
+    /// The largest real part of the eigenvalues (1/s; `−∞` for `N = 0`).
+    pub fn abscissa(&self) -> f64 {
+        self.eigenvalues
+            .iter()
+            .map(|l| l.re)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// A zero within the tolerance, every eigenvalue in the open left half-plane. A NaN
+    /// residual or eigenvalue is not stable.
+    pub fn stable(&self) -> bool {
+        // Negated on purpose: a NaN residual must be refused.
+        let is_zero = self.residual <= self.tolerance;
+        is_zero && self.eigenvalues.iter().all(|l| l.re < 0.0)
+    }
+
+    /// The eigenvalues as text, `a ± bj` each, comma-separated.
+    pub fn eigenvalues_text(&self) -> String {
+        self.eigenvalues
+            .iter()
+            .map(|l| {
+                format!(
+                    "{} {} {}j",
+                    crate::error::num(l.re),
+                    if l.im < 0.0 { "−" } else { "+" },
+                    crate::error::num(l.im.abs())
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
 /// Runs the study: for each `T`, the exact and averaged solutions from `x0` and the
 /// periodic orbit from each guess. `exact(T)` and `averaged(T)` build the fields.
 ///
@@ -474,32 +561,18 @@ where
     }
     // Lemma 4.2.1's hypothesis, checked before anything is integrated: the study's centre
     // is an exponentially stable equilibrium of the averaged field at every sweep value.
-    for &p in s.sweep.values() {
-        let g = averaged(p)?;
-        let r = g.eval(0.0, &s.equilibrium);
-        let residual = r.amax();
-        let eig = crate::numerics::linalg::eigenvalues(&g.jacobian(0.0, &s.equilibrium))?;
-        let hurwitz = eig.iter().all(|l| l.re < 0.0);
-        // Negated on purpose: a NaN residual must be refused.
-        let is_zero = residual <= 1e-8 * (1.0 + s.equilibrium.amax());
-        if !is_zero || !hurwitz {
-            let eigenvalues = eig
-                .iter()
-                .map(|l| {
-                    format!(
-                        "{} {} {}j",
-                        crate::error::num(l.re),
-                        if l.im < 0.0 { "−" } else { "+" },
-                        crate::error::num(l.im.abs())
-                    )
-                })
-                .collect::<Vec<_>>()
-                .join(", ");
+    let checked: &[f64] = match s.equilibrium_check {
+        EquilibriumCheck::Require => s.sweep.values(),
+        EquilibriumCheck::Measure => &[],
+    };
+    for &p in checked {
+        let test = EquilibriumTest::of(&averaged(p)?, &s.equilibrium)?;
+        if !test.stable() {
             return Err(NumericsError::NotStableEquilibrium {
                 parameter_name: s.parameter.clone(),
                 parameter: p,
-                residual,
-                eigenvalues,
+                residual: test.residual,
+                eigenvalues: test.eigenvalues_text(),
             }
             .into());
         }

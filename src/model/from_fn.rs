@@ -9,6 +9,7 @@
 //! }).unwrap();
 //! ```
 
+use super::closed_loop::ClosedLoop;
 use super::{ControlSystem, Feedback, Parametrization, PeriodicField, VectorField};
 use crate::error::{ModelError, positive};
 use nalgebra::SVector;
@@ -124,6 +125,8 @@ pub struct ParamFn<F> {
 }
 
 impl<F> ParamFn<F> {
+    /// The parametrization `u = g(v, t/T)` of period `period` (s) from the closure
+    /// `g(v, phase)`, `phase ∈ [0, 1)`; errors if `period` is not finite and > 0.
     pub fn new(period: f64, g: F) -> Result<Self, ModelError> {
         Ok(Self {
             g,
@@ -131,6 +134,7 @@ impl<F> ParamFn<F> {
             breakpoints: Vec::new(),
         })
     }
+    /// Switching phases of `g` in (0, 1), increasing (where `g` jumps in `τ`).
     pub fn with_breakpoints(mut self, phases: &[f64]) -> Result<Self, ModelError> {
         self.breakpoints = validate_phases(phases)?;
         Ok(self)
@@ -161,4 +165,43 @@ impl<const N: usize, const P: usize, F: Fn(&SVector<f64, N>) -> SVector<f64, P>>
     fn eval(&self, x: &SVector<f64, N>) -> SVector<f64, P> {
         (self.0)(x)
     }
+}
+
+/// The closed loop of Theorem 4.3.1, `x' = f(x, g(h(x), t/T))` (eqs. (4.11), (4.12),
+/// (4.15)), from three closures: the control system `f(x, u)` (`x ∈ R^N`, `u ∈ R^M`), the
+/// parametrization `g(v, τ)` with `τ = t/T mod 1 ∈ [0, 1)` (`v ∈ R^P`), and the feedback
+/// `h(x)`. `period` is `T` (s). Errors if `period` is not finite and > 0.
+///
+/// ```
+/// use flapping_flight::model::from_fn::control_loop;
+/// use flapping_flight::model::VectorField;
+/// use nalgebra::{Vector1, Vector2};
+/// use std::f64::consts::PI;
+/// // x' = u, y' = u² − 2y with u = v + sin 2πτ and v = −x.
+/// let f = control_loop(
+///     0.01,
+///     |x: &Vector2<f64>, u: &Vector1<f64>| Vector2::new(u[0], u[0] * u[0] - 2.0 * x[1]),
+///     |v: &Vector1<f64>, tau: f64| Vector1::new(v[0] + (2.0 * PI * tau).sin()),
+///     |x: &Vector2<f64>| Vector1::new(-x[0]),
+/// )
+/// .unwrap();
+/// assert_eq!(f.eval(0.0, &Vector2::new(1.0, 0.0)), Vector2::new(-1.0, 1.0));
+/// ```
+#[allow(clippy::type_complexity)]
+pub fn control_loop<const N: usize, const M: usize, const P: usize, F, G, H>(
+    period: f64,
+    f: F,
+    g: G,
+    h: H,
+) -> Result<ClosedLoop<ControlFn<F>, ParamFn<G>, FeedbackFn<H>, M, P>, ModelError>
+where
+    F: Fn(&SVector<f64, N>, &SVector<f64, M>) -> SVector<f64, N>,
+    G: Fn(&SVector<f64, P>, f64) -> SVector<f64, M>,
+    H: Fn(&SVector<f64, N>) -> SVector<f64, P>,
+{
+    Ok(ClosedLoop::new(
+        ControlFn(f),
+        ParamFn::new(period, g)?,
+        FeedbackFn(h),
+    ))
 }

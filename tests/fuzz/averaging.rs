@@ -14,7 +14,9 @@ use flapping_flight::model::brockett::{
 };
 use flapping_flight::model::catalogue::*;
 use flapping_flight::model::closed_loop::ClosedLoop;
-use flapping_flight::model::from_fn::{ControlFn, FeedbackFn, FnField, ParamFn, PeriodicFn};
+use flapping_flight::model::from_fn::{
+    ControlFn, FeedbackFn, FnField, ParamFn, PeriodicFn, control_loop,
+};
 use flapping_flight::model::{Parametrization, PeriodicField, VectorField};
 use flapping_flight::numerics::convergence::{PowerLawFit, Sweep};
 use flapping_flight::numerics::filippov::{FilippovOptions, Side, SwitchedField, sample_switched};
@@ -22,14 +24,15 @@ use flapping_flight::numerics::integrate::{IntegratorOptions, Schedule, flow};
 use flapping_flight::numerics::periodic_orbit::{Multiplier, ShootingOptions, find_periodic_orbit};
 use flapping_flight::theorems::brockett::{directions, distance_bounds, search};
 use flapping_flight::theorems::generic::{
-    AveragingStudy, GuessOrbit, GuessOutcome, OrbitFailure, OrbitOutcome, OrbitReport, StudyPoint,
-    StudyResult, order_evidence, require_order, run_study, with_sweep_figures,
+    AveragingStudy, BulletIds, EquilibriumCheck, FastSlow, GuessOrbit, GuessOutcome, OrbitFailure,
+    OrbitOutcome, OrbitReport, StudyPoint, StudyResult, TwoTimescaleStudy, check_control_study,
+    check_two_timescale_study, order_evidence, require_order, run_study, with_sweep_figures,
 };
 use nalgebra::{SMatrix, SVector, Vector1, Vector2, Vector3};
 use std::f64::consts::PI;
 
 /// Cases in this module (asserted).
-const CASES: u32 = 2250;
+const CASES: u32 = 2300;
 
 const LAWS: [Ex433Law; 3] = [
     Ex433Law::Stabilize,
@@ -635,6 +638,112 @@ fn fuzz_averaging() {
                                 readable(&e.to_string())?;
                             }
                         }
+                    }
+                    Ok(Out::Accepted)
+                }
+                Err(e) => rejected(&e),
+            }
+        },
+    );
+    m.fuzz(
+        "check_control_study, control_loop, EquilibriumTest (hostile linear loops)",
+        30,
+        (
+            (mostly(6, -2.0f64..2.0), mostly(6, -2.0f64..2.0)),
+            (mostly(6, -2.0f64..2.0), mostly(6, 0.1f64..2.0)),
+            any::<bool>(),
+            prop_oneof![3 => (3i32..5).prop_map(|k| (k, k + 2)), 1 => (-3i32..3, -3i32..3)],
+        ),
+        |((a, b), (k, c), measure, (k0, k1))| {
+            let sweep = match Sweep::dyadic(k0, k1) {
+                Ok(s) => s,
+                Err(e) => return rejected(&e),
+            };
+            let mut s = AveragingStudy::new("user/fuzz", sweep, Vector1::new(0.3));
+            if measure {
+                s.equilibrium_check = EquilibriumCheck::Measure;
+            }
+            let ids = BulletIds::for_system(&s.system);
+            let r = check_control_study(&s, &ids, |t| {
+                Ok(control_loop(
+                    t,
+                    move |x: &Vector1<f64>, u: &Vector1<f64>| Vector1::new(a * x[0] + b * u[0]),
+                    move |v: &Vector1<f64>, tau: f64| {
+                        Vector1::new(v[0] + c * (2.0 * PI * tau).sin())
+                    },
+                    move |x: &Vector1<f64>| Vector1::new(k * x[0]),
+                )?)
+            });
+            match r {
+                Ok(ev) => {
+                    let records = ev.records();
+                    check(records.len() == 4, || format!("{} records", records.len()))?;
+                    // x' = (a + bk)x + bc sin: the hypothesis is a + bk < 0.
+                    let rate = a + b * k;
+                    if !measure {
+                        let slack = 1e-9 * (1.0 + a.abs() + (b * k).abs());
+                        check(rate < slack, || {
+                            format!("unstable loop {rate} passed the check")
+                        })?;
+                    }
+                    for e in &records {
+                        check(e.erratum.is_none(), || format!("{}: an erratum", e.id))?;
+                        let _ = e.verdict();
+                        serde_json::to_string(e).map_err(|e| Bad::Post(e.to_string()))?;
+                    }
+                    serde_json::to_string(&ev.result).map_err(|e| Bad::Post(e.to_string()))?;
+                    Ok(Out::Accepted)
+                }
+                Err(e) => rejected(&e),
+            }
+        },
+    );
+    m.fuzz(
+        "check_two_timescale_study, FastSlow (hostile ε, T, A_z, gains)",
+        20,
+        (
+            (mostly(6, decades(-2.0, -0.5)), mostly(6, -3.0f64..-0.2)),
+            (mostly(6, -2.0f64..2.0), mostly(6, -2.0f64..2.0)),
+            prop_oneof![3 => (4i32..6).prop_map(|k| (k, k + 2)), 1 => (-3i32..3, -3i32..3)],
+            any::<bool>(),
+        ),
+        |((eps, az), (a, k), (k0, k1), empty)| {
+            let sweep = match Sweep::dyadic(k0, k1) {
+                Ok(s) => s,
+                Err(e) => return rejected(&e),
+            };
+            let grid = if empty { Vec::new() } else { vec![eps] };
+            let s = TwoTimescaleStudy::<1>::new("user/fuzz-fast-slow", grid, sweep);
+            let r = check_two_timescale_study::<1, 1, 1, 2, _, _, _>(&s, |e, t| {
+                Ok(FastSlow::new(
+                    move |x: &Vector1<f64>, z: &Vector1<f64>| {
+                        Vector1::new(a * x[0] + z[0] * z[0] - 0.5)
+                    },
+                    SMatrix::<f64, 1, 1>::new(az),
+                    move |v: &Vector1<f64>, tt: f64| Vector1::new(v[0] * (2.0 * PI * tt / t).sin()),
+                    move |x: &Vector1<f64>| Vector1::new(1.0 + k * x[0]),
+                    e,
+                    t,
+                )?)
+            });
+            match r {
+                Ok(ev) => {
+                    check(!empty, || "an empty ε grid ran".into())?;
+                    for p in &ev.points {
+                        all_finite(
+                            "point",
+                            [
+                                p.slow_size,
+                                p.fast_size,
+                                p.spectral_radius,
+                                p.fast_spectral_radius,
+                            ],
+                        )?;
+                    }
+                    for e in ev.records() {
+                        check(e.erratum.is_none(), || format!("{}: an erratum", e.id))?;
+                        let _ = e.verdict();
+                        serde_json::to_string(&e).map_err(|e| Bad::Post(e.to_string()))?;
                     }
                     Ok(Out::Accepted)
                 }

@@ -67,7 +67,13 @@
 //! `model::closed_loop::ClosedLoop::new`; `model::brockett::eval_joint` and every
 //! `ColumnBounds::column_bounds`; `averaging::{Averaged::{new, with_nodes, inner},
 //! Trajectory::{smooth, at}}`; `averaging::study::AveragingStudy::new` and
-//! `theorems::generic::run_study` with user closures; `theorems::generic::{order_evidence,
+//! `theorems::generic::run_study` with user closures; `theorems::generic::{check_control_study,
+//! check_study, equilibrium_evidence, BulletIds::for_system, StudyEvidence::records}`,
+//! `averaging::study::EquilibriumTest::{of, abscissa, stable, eigenvalues_text}` and
+//! `model::from_fn::control_loop` with hostile linear loops;
+//! `theorems::generic::{check_two_timescale_study, TwoTimescaleStudy::new,
+//! TwoTimescaleEvidence::records}`, `two_timescale::{FastSlow::{new, steady_state_at,
+//! full}, AveragedSlow}` with hostile ε, T, A_z and gains; `theorems::generic::{order_evidence,
 //! require_order, with_sweep_figures, StudyResult::{finite_horizon, long_horizon,
 //! orbit}}`; `averaging::two_timescale::{spectral_abscissa, steady_state}`;
 //! `theorems::brockett::{distance_bounds, directions, search}`;

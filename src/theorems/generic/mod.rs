@@ -18,14 +18,23 @@ pub const CLEAN_FIT_RMS: f64 = 0.05;
 pub const MIN_SPAN: f64 = 50.0;
 
 mod bullets;
+pub mod control;
 pub mod limit_cycle;
+pub mod two_timescale;
 
 pub use crate::averaging::study::{
-    AveragingStudy, GuessOrbit, GuessOutcome, OrbitFailure, OrbitOutcome, OrbitReport, OrbitSearch,
-    StudyPoint, StudyResult, check_periodic, run_study,
+    AveragingStudy, EquilibriumCheck, EquilibriumTest, GuessOrbit, GuessOutcome, OrbitFailure,
+    OrbitOutcome, OrbitReport, OrbitSearch, StudyPoint, StudyResult, check_periodic, run_study,
 };
 pub use crate::numerics::limit_cycle::{LimitCycleReport, PhaseCondition};
+pub use control::{
+    BulletIds, StudyEvidence, check_control_study, check_control_study_with_average, check_study,
+    equilibrium_evidence, equilibrium_evidence_at,
+};
 pub use limit_cycle::{check_limit_cycle, limit_cycle_evidence};
+pub use two_timescale::{
+    FastSlow, TwoTimescaleEvidence, TwoTimescalePoint, TwoTimescaleStudy, check_two_timescale_study,
+};
 
 /// Adds a sweep's values and a fit's figures to a record. `values` has one entry per
 /// parameter and `fit` is the fit of this sweep (one local slope fewer than points),

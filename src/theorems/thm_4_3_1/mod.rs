@@ -23,7 +23,7 @@ pub use ex_4_3_3::{ex_4_3_3_averaging_checks, ex_4_3_3_checks};
 pub use hypotheses::hypotheses as ex_4_3_2_hypotheses;
 pub use phi_inverse::ex_4_3_3_phi_inverse;
 
-use super::generic::{AveragingStudy, order_evidence, run_study};
+use super::generic::{AveragingStudy, BulletIds, check_control_study_with_average, order_evidence};
 use super::registry::{Check, Run};
 use crate::averaging::Averaged;
 use crate::error::Error;
@@ -68,12 +68,19 @@ pub fn ex_4_3_1_checks() -> Result<Vec<Evidence>, Error> {
     );
     let mut s = AveragingStudy::new("ex-4.3.1", Sweep::dyadic(2, 8)?, V1::new(0.5));
     s.guesses = vec![V1::zeros(), V1::new(-0.2), V1::new(0.2)];
-    let r = run_study(&s, |t| Ok(ex_4_3_1(t)?), |_| Ok(stroke_average()))?;
-    out.push(
-        r.long_horizon("thm-4.3.1/long-horizon/ex-4.3.1")?
-            .reading("u̇ = ∂g/∂t at frozen v"),
-    );
-    out.push(r.orbit("thm-4.3.1/orbit/ex-4.3.1")?);
+    // The generic Theorem 4.3.1 study, as a user's system runs it; the thesis prints no
+    // finite-horizon or hypothesis claim for this example, so only bullets ii and iii
+    // are its records.
+    let ids = BulletIds {
+        hypothesis: "thm-4.3.1/hypothesis/ex-4.3.1".into(),
+        finite_horizon: "thm-4.3.1/finite-horizon/ex-4.3.1".into(),
+        long_horizon: "thm-4.3.1/long-horizon/ex-4.3.1".into(),
+        orbit: "thm-4.3.1/orbit/ex-4.3.1".into(),
+    };
+    let r =
+        check_control_study_with_average(&s, &ids, |t| Ok(ex_4_3_1(t)?), |_| Ok(stroke_average()))?;
+    out.push(r.long_horizon.reading("u̇ = ∂g/∂t at frozen v"));
+    out.push(r.orbit);
     // Input size: sup |u| = (T/2π)·sup|1 − x| along the orbit.
     let params: Vec<f64> = s.sweep.values().to_vec();
     let mut sizes = Vec::new();
