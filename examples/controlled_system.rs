@@ -35,12 +35,11 @@
 //!
 //! The example exits 1 unless both verdicts come out so.
 //!
-//! **A known limitation it shows.** At the smallest `T` the guesses `±0.1` reach the
-//! equilibrium only to the shooting's accuracy (`‖x0 − x*‖` about 1e-8: the tolerance
-//! times `‖(M − I)⁻¹‖ ≈ 1/(|λ|T)`), above the near rule's floor `10·NEAR_FLOOR`, so bullet
-//! iii counts them as "orbits found away from x*" (stable, so the verdict is unchanged).
-//! They are printed with their distance; the rule's floor does not yet scale with the
-//! shooting's conditioning.
+//! **Near x* to the shooting's accuracy.** At the smallest `T` the guesses `±0.1` reach
+//! the equilibrium only to the shooting's accuracy (`‖x0 − x*‖` about 3e-8: the tolerance
+//! times `‖(M − I)⁻¹‖ ≈ 1/(|λ|T)`). The near rule is floored by each orbit's own shooting
+//! resolution (`averaging::study::shooting_resolution`), so these are the orbit at x*, not
+//! "orbits found away from x*"; the example prints any orbit still called away (none).
 //!
 //! Run with `cargo run --release --example controlled_system`.
 

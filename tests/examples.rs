@@ -53,6 +53,8 @@ fn controlled_system_is_right_on_both_sides_of_kapitzas_condition() {
     assert!(s.contains("3 passed, 0 failed"), "{s}");
     assert!(s.contains("verdict above the threshold: PASS"), "{s}");
     assert!(s.contains("run_study refuses the study"), "{s}");
+    // The guesses reach x* to the shooting's resolution: near, not "away".
+    assert!(!s.contains("called away"), "{s}");
     assert!(
         s.contains("verdict below the threshold: REFUSED and unstable"),
         "{s}"

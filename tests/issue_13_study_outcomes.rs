@@ -368,3 +368,55 @@ fn a_stable_orbit_away_from_the_equilibrium_is_named() {
     );
     assert_eq!(iii.verdict(), Verdict::Pass, "{iii:#?}");
 }
+
+/// The near rule's floor is the shooting's own resolution `tol·(1 + ‖x0‖∞)·‖(M − I)⁻¹‖∞`:
+/// Kapitza's pendulum in momentum coordinates (`examples/controlled_system.rs`, β = 2,
+/// g/l = 1, c = 0.2), whose orbit is the upright equilibrium itself, at `T = 2⁻⁹`. Its
+/// multipliers are `1 − O(T)`, so the guesses ±0.1 reach x* only to about 3e-8, above
+/// the size floor `10·NEAR_FLOOR = 1e-8`; before the resolution floor they were called
+/// "orbits found away from x*". They are the orbit at x*.
+#[test]
+fn an_orbit_reached_to_the_shootings_resolution_is_near() {
+    type V2 = Vector2<f64>;
+    let (beta, c) = (2.0, 0.2);
+    let s = AveragingStudy::new(
+        "user/kapitza",
+        Sweep::dyadic(7, 9).unwrap(),
+        V2::new(0.3, 0.0),
+    );
+    let r = run_study(
+        &s,
+        |t| {
+            Ok(PeriodicFn::new(t, move |tt: f64, x: &V2| {
+                let w = (2.0 * PI * tt / t).sin();
+                let (sn, cs) = x[0].sin_cos();
+                let d = x[1] - beta * w * sn;
+                V2::new(d, sn - c * d + beta * w * cs * d)
+            })?)
+        },
+        |_| {
+            Ok(FnField::new(move |_t: f64, x: &V2| {
+                V2::new(
+                    x[1],
+                    x[0].sin() - c * x[1] - beta * beta / 4.0 * (2.0 * x[0]).sin(),
+                )
+            }))
+        },
+    )
+    .unwrap();
+    let mut worst = 0.0f64;
+    for p in &r.points {
+        for g in p.converged() {
+            worst = worst.max(g.distance_from_equilibrium);
+            assert!(g.near_equilibrium, "T = {}: {g:?}", p.parameter);
+        }
+    }
+    println!("largest distance of a guess's orbit from x*: {worst:.2e}");
+    assert!(worst > 1e-8, "the case must exercise the floor: {worst:e}");
+    let iii = r.orbit("iii").unwrap();
+    assert!(
+        !iii.figures.iter().any(|f| f.name.contains("away")),
+        "{iii:?}"
+    );
+    assert_eq!(iii.verdict(), Verdict::Pass);
+}

@@ -13,7 +13,8 @@
 //! **Which orbit is the Lemma's.** The orbits found from the guesses are compared with
 //! the smallest of them: an orbit whose state at the section lies farther from `x*` than
 //! [`NEAR_FACTOR`] times the smallest converged orbit's size (floored at
-//! [`NEAR_FLOOR`]`·(1 + ‖x*‖∞)`) is *away from the equilibrium*, not the Lemma's orbit
+//! [`NEAR_FLOOR`]`·(1 + ‖x*‖∞)` and at the orbit's own shooting resolution,
+//! [`shooting_resolution`]) is *away from the equilibrium*, not the Lemma's orbit
 //! (Lemma 4.2.1 speaks of the orbit in a neighbourhood of `x*`, of size `O(T)`), and is
 //! reported as such ([`GuessOrbit::near_equilibrium`]); the point's orbit report is
 //! built from the orbits near `x*` only. An orbit with a multiplier outside the unit
@@ -33,8 +34,11 @@ use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 /// An orbit is near the equilibrium when `‖x0 − x*‖₂ ≤ NEAR_FACTOR · a` with `a` the size
-/// `sup_t ‖x_T(t) − x*‖₂` of the smallest orbit converged at the same sweep value
-/// (floored, [`NEAR_FLOOR`]). Shootings of one orbit from different guesses agree to
+/// `sup_t ‖x_T(t) − x*‖₂` of the smallest orbit converged at the same sweep value,
+/// floored by [`NEAR_FLOOR`]`·(1 + ‖x*‖∞)` and by the orbit's own shooting resolution
+/// `tol·(1 + ‖x0‖∞)·‖(M − I)⁻¹‖∞` ([`shooting_resolution`]: a weakly contracting orbit,
+/// `|μ| = 1 − O(T)`, is located only to `tol/O(T)`, and a second shooting of the
+/// equilibrium itself lands that far from it). Shootings of one orbit from different guesses agree to
 /// the shooting's tolerance, and the orbit's own state at the section lies within its
 /// size of `x*`; a state 10× farther out than the smallest orbit's size belongs to
 /// another orbit (in the thesis's studies every guess reaches the same orbit).
@@ -636,6 +640,23 @@ where
     })
 }
 
+/// How far a converged shooting's fixed point can lie from the true one:
+/// `tol·(1 + ‖x0‖∞)·‖(M − I)⁻¹‖∞` (its residual, at most the tolerance scaled by the state,
+/// times the inverse of the fixed-point map's Jacobian), state units; infinite when
+/// `M − I` is singular. Half of [`OrbitReport::uniqueness_bound`]'s term, and the floor of
+/// the near rule ([`NEAR_FACTOR`]).
+pub fn shooting_resolution<const N: usize>(o: &PeriodicOrbit<N>, tol: f64) -> f64 {
+    let a = o.monodromy - nalgebra::SMatrix::<f64, N, N>::identity();
+    a.try_inverse()
+        .map(|inv| {
+            let norm = (0..N)
+                .map(|i| (0..N).map(|j| inv[(i, j)].abs()).sum::<f64>())
+                .fold(0.0, f64::max);
+            tol * (1.0 + o.x0.amax()) * norm
+        })
+        .unwrap_or(f64::INFINITY)
+}
+
 fn to_vec<const N: usize>(v: &SVector<f64, N>) -> Vec<f64> {
     v.iter().copied().collect()
 }
@@ -667,7 +688,7 @@ fn shoot_point<const N: usize, F: PeriodicField<N>>(
         .copied()
         .filter(|a| !a.is_nan())
         .fold(f64::INFINITY, f64::min);
-    let scale = NEAR_FACTOR * smallest.max(NEAR_FLOOR * (1.0 + xs.amax()));
+    let floor = smallest.max(NEAR_FLOOR * (1.0 + xs.amax()));
     let mut outcomes = Vec::with_capacity(shot.len());
     // The orbits near x*, with their guesses, in the guesses' order.
     let mut near: Vec<(&SVector<f64, N>, &PeriodicOrbit<N>)> = Vec::new();
@@ -676,6 +697,9 @@ fn shoot_point<const N: usize, F: PeriodicField<N>>(
             Err(cause) => outcomes.push(GuessOutcome::Failed(failure(g0, cause.clone()))),
             Ok(orbit) => {
                 let distance = (orbit.x0 - xs).norm();
+                // The scale is floored by this shooting's own uncertainty: two shootings
+                // of one orbit land up to their resolutions apart.
+                let scale = NEAR_FACTOR * floor.max(shooting_resolution(orbit, s.shooting.tol));
                 // A NaN distance is kept near, where its figures show.
                 let near_equilibrium = distance.is_nan() || distance <= scale;
                 let rho = orbit.spectral_radius();
@@ -739,17 +763,7 @@ fn shoot_point<const N: usize, F: PeriodicField<N>>(
     };
     let uniqueness_bound = near
         .iter()
-        .map(|(_, o)| {
-            let a = o.monodromy - nalgebra::SMatrix::<f64, N, N>::identity();
-            a.try_inverse()
-                .map(|inv| {
-                    let norm = (0..N)
-                        .map(|i| (0..N).map(|j| inv[(i, j)].abs()).sum::<f64>())
-                        .fold(0.0, f64::max);
-                    2.0 * s.shooting.tol * (1.0 + o.x0.amax()) * norm
-                })
-                .unwrap_or(f64::INFINITY)
-        })
+        .map(|(_, o)| 2.0 * shooting_resolution(o, s.shooting.tol))
         .fold(0.0, f64::max);
     (
         OrbitOutcome::Found(OrbitReport {

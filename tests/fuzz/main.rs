@@ -69,7 +69,8 @@
 //! Trajectory::{smooth, at}}`; `averaging::study::AveragingStudy::new` and
 //! `theorems::generic::run_study` with user closures; `theorems::generic::{check_control_study,
 //! check_study, equilibrium_evidence, BulletIds::for_system, StudyEvidence::records}`,
-//! `averaging::study::EquilibriumTest::{of, abscissa, stable, eigenvalues_text}` and
+//! `averaging::study::EquilibriumTest::{of, abscissa, stable, eigenvalues_text}`,
+//! `averaging::study::shooting_resolution` (through `run_study`, every converged guess) and
 //! `model::from_fn::control_loop` with hostile linear loops;
 //! `theorems::generic::{check_two_timescale_study, TwoTimescaleStudy::new,
 //! TwoTimescaleEvidence::records}`, `two_timescale::{FastSlow::{new, steady_state_at,
