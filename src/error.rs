@@ -143,6 +143,29 @@ pub enum NumericsError {
     },
 }
 
+impl NumericsError {
+    /// The variant's name (`"Singular"`, `"NewtonDidNotConverge"`, …): the `kind` of a
+    /// [`crate::averaging::study::StudyError`] record.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::InvalidArgument { .. } => "InvalidArgument",
+            Self::Integration { .. } => "Integration",
+            Self::NewtonDidNotConverge { .. } => "NewtonDidNotConverge",
+            Self::TooFewPoints { .. } => "TooFewPoints",
+            Self::Singular { .. } => "Singular",
+            Self::Unstabilizable { .. } => "Unstabilizable",
+            Self::ImaginaryAxisEigenvalue { .. } => "ImaginaryAxisEigenvalue",
+            Self::ZeroToPrecision { .. } => "ZeroToPrecision",
+            Self::Inaccurate { .. } => "Inaccurate",
+            Self::WorkLimit { .. } => "WorkLimit",
+            Self::NotConverged { .. } => "NotConverged",
+            Self::NotStableEquilibrium { .. } => "NotStableEquilibrium",
+            Self::NotPeriodic { .. } => "NotPeriodic",
+            Self::AtSweepValue { .. } => "AtSweepValue",
+        }
+    }
+}
+
 /// The state and the two field values of [`NumericsError::NotPeriodic`], as text
 /// (`(c1, c2, …)`, the field's units).
 #[derive(Debug, Clone, PartialEq)]

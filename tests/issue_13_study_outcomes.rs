@@ -6,7 +6,6 @@
 //! option skips the orbit, and bullet iii cannot pass with a point without an orbit.
 
 use flapping_flight::averaging::Averaged;
-use flapping_flight::error::NumericsError;
 use flapping_flight::evidence::Verdict;
 use flapping_flight::model::from_fn::{FnField, PeriodicFn};
 use flapping_flight::numerics::convergence::Sweep;
@@ -54,11 +53,7 @@ fn a_failed_shooting_is_one_points_outcome_not_the_studys_error() {
             };
             assert_eq!(f.parameter, bad);
             assert_eq!(f.guess, vec![0.0], "the first guess is named");
-            assert!(
-                matches!(f.cause, NumericsError::Singular { .. }),
-                "{}",
-                f.cause
-            );
+            assert_eq!(f.cause.kind, "Singular", "{}", f.cause);
             for (g, want) in p.guesses.iter().zip(&s.guesses) {
                 let GuessOutcome::Failed(f) = g else {
                     panic!("a guess converged at the bad point")
@@ -312,10 +307,18 @@ fn a_study_result_is_written_as_json() {
     );
     let failed = &pts[2]["orbit"]["failed"];
     assert_eq!(failed["parameter"].as_f64().unwrap(), bad);
+    assert_eq!(failed["cause"]["kind"], "Singular", "{failed}");
     assert!(
-        failed["cause"].as_str().unwrap().contains("singular"),
+        failed["cause"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("singular"),
         "{failed}"
     );
+    // The result reads back equal, failures and all.
+    let back: flapping_flight::theorems::generic::StudyResult =
+        serde_json::from_str(&text).unwrap();
+    assert_eq!(back, r);
     // The study itself reads back.
     let js = serde_json::to_string(&s).unwrap();
     let back: AveragingStudy<1> = serde_json::from_str(&js).unwrap();
@@ -419,4 +422,33 @@ fn an_orbit_reached_to_the_shootings_resolution_is_near() {
         "{iii:?}"
     );
     assert_eq!(iii.verdict(), Verdict::Pass);
+}
+
+/// Non-finite numbers (an infinite uniqueness bound, a NaN) are written as "inf"/"NaN"
+/// and read back equal in value; a wrong text is refused.
+#[test]
+fn non_finite_numbers_of_a_result_round_trip() {
+    let s = AveragingStudy::new("user/json-inf", Sweep::dyadic(3, 5).unwrap(), V1::new(0.5));
+    let mut r = run_study(&s, |t| field(-1.0, t), |_| Ok(minus_x())).unwrap();
+    let OrbitOutcome::Found(o) = &mut r.points[0].orbit else {
+        panic!("an orbit")
+    };
+    o.uniqueness_bound = f64::INFINITY;
+    r.points[1].finite_error = f64::NEG_INFINITY;
+    let text = serde_json::to_string(&r).unwrap();
+    assert!(text.contains("\"uniqueness_bound\":\"inf\""), "{text}");
+    let back: flapping_flight::theorems::generic::StudyResult =
+        serde_json::from_str(&text).unwrap();
+    assert_eq!(back, r);
+    r.points[2].long_error = f64::NAN;
+    let text = serde_json::to_string(&r).unwrap();
+    let back: flapping_flight::theorems::generic::StudyResult =
+        serde_json::from_str(&text).unwrap();
+    assert!(back.points[2].long_error.is_nan());
+    assert!(
+        serde_json::from_str::<flapping_flight::theorems::generic::StudyResult>(
+            &text.replace("\"NaN\"", "\"infinity\"")
+        )
+        .is_err()
+    );
 }

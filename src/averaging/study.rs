@@ -177,6 +177,25 @@ mod svector {
     }
 }
 
+/// `Option<f64>` as [`real`] (`null` for `None`).
+mod real_opt {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            Some(x) => super::real::serialize(x, s),
+            None => s.serialize_none(),
+        }
+    }
+
+    #[derive(Deserialize)]
+    struct Wrapped(#[serde(with = "super::real")] f64);
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+        Ok(Option::<Wrapped>::deserialize(d)?.map(|w| w.0))
+    }
+}
+
 /// `Vec<SVector<f64, N>>` as an array of arrays (see [`svector`]).
 mod svectors {
     use nalgebra::SVector;
@@ -199,23 +218,91 @@ mod svectors {
     }
 }
 
-/// An error as its message (the typed value stays in memory; JSON carries the text).
-fn as_message<S: serde::Serializer>(e: &NumericsError, s: S) -> Result<S::Ok, S::Error> {
-    s.collect_str(e)
+/// Why a shooting failed, as owned data: the [`NumericsError`]'s variant name and its
+/// message. As JSON `{"kind": …, "message": …}`, read back equal.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct StudyError {
+    /// The error's variant, e.g. `Singular`, `NewtonDidNotConverge`
+    /// ([`NumericsError::kind`]).
+    pub kind: String,
+    /// The error's message (its `Display`).
+    pub message: String,
+}
+
+impl From<&NumericsError> for StudyError {
+    fn from(e: &NumericsError) -> Self {
+        Self {
+            kind: e.kind().to_string(),
+            message: e.to_string(),
+        }
+    }
+}
+
+impl From<NumericsError> for StudyError {
+    fn from(e: NumericsError) -> Self {
+        Self::from(&e)
+    }
+}
+
+impl std::fmt::Display for StudyError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// `f64` fields that may be non-finite (an infinite uniqueness bound, a NaN distance): a
+/// finite value as a JSON number, NaN and ±∞ as the strings `"NaN"`, `"inf"`, `"-inf"`
+/// (JSON has no such numbers, and `serde_json` would write `null`, which reads back as
+/// nothing). Either form is read.
+mod real {
+    use serde::{Deserialize, Deserializer, Serializer, de::Error as _};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if v.is_finite() {
+            s.serialize_f64(*v)
+        } else if v.is_nan() {
+            s.serialize_str("NaN")
+        } else if *v > 0.0 {
+            s.serialize_str("inf")
+        } else {
+            s.serialize_str("-inf")
+        }
+    }
+
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Real {
+        Number(f64),
+        Text(String),
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        match Real::deserialize(d)? {
+            Real::Number(v) => Ok(v),
+            Real::Text(t) => match t.as_str() {
+                "NaN" => Ok(f64::NAN),
+                "inf" => Ok(f64::INFINITY),
+                "-inf" => Ok(f64::NEG_INFINITY),
+                other => Err(D::Error::custom(format!(
+                    "a number, \"NaN\", \"inf\" or \"-inf\", got {other:?}"
+                ))),
+            },
+        }
+    }
 }
 
 /// A shooting that did not give an orbit: at which parameter value, from which guess,
 /// and why.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OrbitFailure {
     /// The sweep value (`T`, in the parameter's unit).
+    #[serde(with = "real")]
     pub parameter: f64,
     /// The guess, as an offset from the equilibrium `x*` (state units).
     pub guess: Vec<f64>,
     /// Why: Newton did not converge, `M − I` was singular, the integration failed, or
-    /// the multipliers' error bar could not be computed. In JSON, the error's message.
-    #[serde(serialize_with = "as_message")]
-    pub cause: NumericsError,
+    /// the multipliers' error bar could not be computed (the error's kind and message).
+    pub cause: StudyError,
 }
 
 /// An orbit one guess converged to.
@@ -226,13 +313,17 @@ pub struct GuessOrbit {
     /// The orbit's state at the section `t0 = phase·T` (state units).
     pub x0: Vec<f64>,
     /// `‖x0 − x*‖₂` (state units).
+    #[serde(with = "real")]
     pub distance_from_equilibrium: f64,
     /// `sup_t ‖x_T(t) − x*‖₂` over the sampled period (state units).
+    #[serde(with = "real")]
     pub amplitude: f64,
     /// `max |μ|` of the orbit's monodromy.
+    #[serde(with = "real")]
     pub spectral_radius: f64,
     /// The error of `spectral_radius` (monodromy at two tolerances), estimated only for
     /// an orbit with `spectral_radius ≥ 1` (a candidate saddle); `None` otherwise.
+    #[serde(with = "real_opt")]
     pub spectral_radius_error: Option<f64>,
     /// Every Floquet multiplier, without error bars (those of the point's orbit are in
     /// [`OrbitReport::multipliers`]).
@@ -247,7 +338,7 @@ pub struct GuessOrbit {
 }
 
 /// What one guess gave.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum GuessOutcome {
     /// Newton converged to an orbit.
@@ -264,31 +355,38 @@ pub struct OrbitReport {
     /// The state at the section of the orbit from the first guess near `x*` (state units).
     pub x0: Vec<f64>,
     /// `‖x0 − x*‖₂` (state units).
+    #[serde(with = "real")]
     pub distance_from_equilibrium: f64,
     /// `sup_t ‖x_T(t) − x*‖₂` (state units), of the same orbit: bullet iii's size.
+    #[serde(with = "real")]
     pub amplitude: f64,
     /// `max |μ|` over the orbits near `x*` (the largest one's).
+    #[serde(with = "real")]
     pub spectral_radius: f64,
     /// The error of `spectral_radius` (monodromy at two tolerances,
     /// [`crate::numerics::periodic_orbit::spectral_radius_with_error`]).
+    #[serde(with = "real")]
     pub spectral_radius_error: f64,
     /// Every Floquet multiplier of that orbit (the one with the largest `ρ`), each with
     /// its error ([`crate::numerics::periodic_orbit::multipliers_with_error`]).
     pub multipliers: Vec<Multiplier>,
     /// `min |μ − 1|` over the multipliers (the orbit with the largest `ρ`): a multiplier
     /// at 1 within its error means a non-isolated orbit (a continuum of them).
+    #[serde(with = "real")]
     pub distance_from_one: f64,
     /// Largest distance between the orbits near `x*` found from the different guesses
     /// (state units).
+    #[serde(with = "real")]
     pub uniqueness_spread: f64,
     /// How far apart two converged shootings of one orbit can land:
     /// `2·tol·(1 + ‖x‖∞)·‖(M − I)⁻¹‖∞` (each fixed point is within its residual
     /// times `‖(M − I)⁻¹‖` of the true one). Infinite when `M − I` is singular.
+    #[serde(with = "real")]
     pub uniqueness_bound: f64,
 }
 
 /// The orbit of one sweep point.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum OrbitOutcome {
     /// At least one guess converged: the orbit near `x*`.
@@ -301,17 +399,21 @@ pub enum OrbitOutcome {
 }
 
 /// One point of the sweep.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StudyPoint {
     /// The sweep value (`T`, in the parameter's unit).
+    #[serde(with = "real")]
     pub parameter: f64,
     /// The field's period at this value (s).
+    #[serde(with = "real")]
     pub period: f64,
     /// `sup_{[0,b]} ‖x − x̄‖` (state units).
+    #[serde(with = "real")]
     pub finite_error: f64,
     /// `sup_{[0,∞)} ‖x − x̄‖` (state units): the sampled sup over the long horizon, and
     /// the orbit's size when the orbit was found (see `AveragingStudy::long_horizon`);
     /// the sampled sup alone when it was not.
+    #[serde(with = "real")]
     pub long_error: f64,
     /// The orbit of this point.
     pub orbit: OrbitOutcome,
@@ -346,18 +448,22 @@ impl StudyPoint {
     }
 }
 
-/// All points of a study. As JSON (`Serialize`); errors as their messages.
-#[derive(Debug, Clone, Serialize)]
+/// All points of a study. As JSON (`Serialize` and `Deserialize`: a result written reads
+/// back equal, non-finite numbers as `"NaN"`/`"inf"`/`"-inf"`); errors as
+/// [`StudyError`]s.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StudyResult {
     /// [`AveragingStudy::system`].
     pub system: String,
     /// [`AveragingStudy::parameter`].
     pub parameter: String,
     /// `max/min` of the sweep.
+    #[serde(with = "real")]
     pub span: f64,
     /// One per sweep value, in the sweep's order.
     pub points: Vec<StudyPoint>,
     /// [`AveragingStudy::expected_order`].
+    #[serde(with = "real")]
     pub expected_order: f64,
 }
 
@@ -672,7 +778,7 @@ fn shoot_point<const N: usize, F: PeriodicField<N>>(
     let failure = |g0: &SVector<f64, N>, cause: NumericsError| OrbitFailure {
         parameter: p,
         guess: to_vec(g0),
-        cause,
+        cause: StudyError::from(cause),
     };
     let shot: Vec<Result<PeriodicOrbit<N>, NumericsError>> = s
         .guesses

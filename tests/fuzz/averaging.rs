@@ -826,7 +826,8 @@ fn fuzz_averaging() {
                                 cause: NumericsError::NewtonDidNotConverge {
                                     iterations: 1,
                                     residual: v[2],
-                                },
+                                }
+                                .into(),
                             })
                         } else {
                             OrbitOutcome::Found(OrbitReport {
@@ -860,8 +861,36 @@ fn fuzz_averaging() {
                     })
                     .collect(),
             };
-            // Hostile numbers (NaN, ±∞) write as JSON too (as null).
-            serde_json::to_string(&res).map_err(|e| Bad::Post(e.to_string()))?;
+            // Hostile numbers (NaN, ±∞) write as JSON too: the result's own fields as
+            // "NaN"/"inf"/"-inf", which read back; vectors and multipliers as null.
+            let text = serde_json::to_string(&res).map_err(|e| Bad::Post(e.to_string()))?;
+            let in_vectors_finite = res.points.iter().all(|p| {
+                let mut xs: Vec<f64> = Vec::new();
+                if let OrbitOutcome::Found(o) = &p.orbit {
+                    xs.extend(&o.x0);
+                    for m in &o.multipliers {
+                        xs.extend([m.re, m.im]);
+                        xs.extend(m.error);
+                    }
+                }
+                if let OrbitOutcome::Failed(f) = &p.orbit {
+                    xs.extend(&f.guess);
+                }
+                for g in &p.guesses {
+                    if let GuessOutcome::Converged(o) = g {
+                        xs.extend(o.guess.iter().chain(&o.x0));
+                    }
+                }
+                xs.iter().all(|x| x.is_finite())
+            });
+            if in_vectors_finite {
+                let back: StudyResult =
+                    serde_json::from_str(&text).map_err(|e| Bad::Post(e.to_string()))?;
+                // Debug text: NaN reads back as NaN (and NaN != NaN).
+                check(format!("{back:?}") == format!("{res:?}"), || {
+                    format!("read back differs: {text}")
+                })?;
+            }
             for e in [
                 res.finite_horizon("i"),
                 res.long_horizon("ii"),

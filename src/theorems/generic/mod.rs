@@ -24,7 +24,8 @@ pub mod two_timescale;
 
 pub use crate::averaging::study::{
     AveragingStudy, EquilibriumCheck, EquilibriumTest, GuessOrbit, GuessOutcome, OrbitFailure,
-    OrbitOutcome, OrbitReport, OrbitSearch, StudyPoint, StudyResult, check_periodic, run_study,
+    OrbitOutcome, OrbitReport, OrbitSearch, StudyError, StudyPoint, StudyResult, check_periodic,
+    run_study,
 };
 pub use crate::numerics::limit_cycle::{LimitCycleReport, PhaseCondition};
 pub use control::{
