@@ -26,8 +26,11 @@ use serde::ser::{SerializeMap, Serializer};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Verdict {
+    /// Every requirement holds beyond its error bar.
     Pass,
+    /// Some requirement is within its error bar of its bound, or not established.
     Inconclusive,
+    /// Some requirement misses beyond its error bar (or a figure is NaN).
     Fail,
 }
 
@@ -46,13 +49,18 @@ impl Verdict {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Kind {
+    /// A value locked to notice change, not a claim of the thesis.
     Regression,
+    /// An erratum shown, or a construction that holds by design.
     Demonstration,
+    /// A measured figure against a bound, with its numerical error.
     Numerical,
+    /// An enclosure computed with rigorous rounding.
     Proved,
 }
 
 impl Kind {
+    /// `proved`, `numerical`, `regression`, `demonstration`, as the table prints them.
     pub fn label(self) -> &'static str {
         match self {
             Kind::Proved => "proved",
@@ -66,7 +74,9 @@ impl Kind {
 /// One measured number.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Figure {
+    /// The figure's name, with its quantity and where it was measured.
     pub name: String,
+    /// The measured value (the unit the name states).
     pub value: f64,
     /// Values with `|value| < floor` are integrator noise: goldens show them as `< floor`.
     pub floor: f64,
@@ -92,6 +102,7 @@ pub struct Requirement {
     pub source: String,
     /// Whether the bound holds at the measured value (its error aside).
     pub holds: bool,
+    /// What kind of evidence the requirement is.
     pub kind: Kind,
     /// The compared numbers, when the requirement is one comparison (built by
     /// [`Evidence::at_most`] and its siblings): what the margin is computed from.
@@ -176,18 +187,26 @@ impl Serialize for Requirement {
 /// A requirement as data: `value` against `limit` by `relation`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Comparison {
+    /// The measured figure.
     pub value: f64,
+    /// How it is held to `limit`.
     pub relation: Relation,
+    /// The bound (the target, for [`Relation::Within`]).
     pub limit: f64,
 }
 
 /// How a value is held to its limit. `Within(tol)` compares `|value − limit| ≤ tol`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Relation {
+    /// `value ≤ limit`.
     AtMost,
+    /// `value < limit`.
     Below,
+    /// `value ≥ limit`.
     AtLeast,
+    /// `value > limit`.
     Above,
+    /// `|value − limit| ≤ tol`, the tolerance given.
     Within(f64),
 }
 
@@ -231,9 +250,13 @@ impl Comparison {
 /// The record of one check.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Evidence {
+    /// The record's stable id, e.g. `lemma-4.2.1/iii/ex-4.2.1`.
     pub id: String,
+    /// The claim checked, in words.
     pub claim: String,
+    /// The figures measured, in insertion order.
     pub figures: Vec<Figure>,
+    /// The requirements the figures are held to.
     pub requirements: Vec<Requirement>,
     /// The id of an erratum in `docs/errata.md` this check settles, if any.
     pub erratum: Option<String>,
@@ -252,10 +275,13 @@ pub struct SweepData {
     pub parameter: String,
     /// What was measured at each point (`sup|x−x̄| on [0,b]`).
     pub what: String,
+    /// The parameter's values, in the sweep's order.
     pub params: Vec<f64>,
+    /// The measured values, one per parameter value.
     pub values: Vec<f64>,
-    /// The fitted order `p` and constant `k`.
+    /// The fitted order `p` of `values ≈ k·params^p`.
     pub order: f64,
+    /// The fitted constant `k`.
     pub constant: f64,
     /// `ln(v_{i+1}/v_i)/ln(p_{i+1}/p_i)`, one fewer than the points.
     pub local_slopes: Vec<f64>,
@@ -268,6 +294,7 @@ pub struct SweepData {
 pub const DEFAULT_FLOOR: f64 = 1e-9;
 
 impl Evidence {
+    /// An empty record: its id and its claim in words.
     pub fn new(id: impl Into<String>, claim: impl Into<String>) -> Self {
         Self {
             id: id.into(),
@@ -528,6 +555,7 @@ impl Evidence {
         )
     }
 
+    /// Names the erratum of `docs/errata.md` the record settles.
     pub fn erratum(mut self, id: impl Into<String>) -> Self {
         self.erratum = Some(id.into());
         self
@@ -566,6 +594,7 @@ impl Evidence {
             .unwrap_or(Kind::Regression)
     }
 
+    /// Whether the verdict is [`Verdict::Pass`].
     pub fn passed(&self) -> bool {
         self.verdict() == Verdict::Pass
     }

@@ -22,14 +22,20 @@
 //!
 //! `tests/import_graph.rs` holds the crate to this order and to no import cycle.
 //!
+//! **Your own system:** the [`guide`] walks one system from its field to a verdict (a
+//! periodic field and Lemma 4.2.1, a limit cycle, a control system of Theorem 4.3.1).
+//!
 //! Conventions: SI units, radians, `t` in seconds; a periodic field states its
 //! period `T` explicitly (a printed forcing `sin(t/T)` has period `2πT`).
+
+#![warn(missing_docs)]
 
 pub mod atlas;
 pub mod averaging;
 pub mod certified;
 pub mod error;
 pub mod evidence;
+pub mod guide;
 pub mod insect;
 pub mod mfi;
 pub mod model;

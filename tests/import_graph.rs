@@ -20,6 +20,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("atlas", 5),
     ("report", 6),
     ("insect", 7),
+    ("guide", 8),
 ];
 
 fn modules(root: &Path) -> BTreeMap<String, String> {

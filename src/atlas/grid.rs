@@ -84,7 +84,9 @@ impl LoopKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Axis {
+    /// The parameter's name (a key of the grid file).
     pub name: String,
+    /// Its values, in the order the grid runs them (the parameter's unit).
     pub values: Vec<f64>,
 }
 
@@ -101,10 +103,12 @@ pub struct Grid {
     pub insect_name: String,
     /// The insect every point starts from (balanced if it was loaded so), SI units.
     pub insect: Morphology,
+    /// The closed loop flown at every point.
     #[serde(rename = "loop")]
     pub loop_kind: LoopKind,
     /// Re-balance the wing area at every point (after the morphology axes are set).
     pub balance_wing_area: bool,
+    /// The axes, the last one varying fastest.
     pub axes: Vec<Axis>,
 }
 
@@ -598,7 +602,9 @@ fn axis_values(a: &AxisFile) -> Result<Vec<f64>, Error> {
 /// shard `j mod n`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
+    /// This shard's index, `0 ≤ k < n`.
     pub k: usize,
+    /// The number of shards.
     pub n: usize,
 }
 

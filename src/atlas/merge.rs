@@ -12,11 +12,13 @@ use crate::output::Output;
 use std::path::{Path, PathBuf};
 
 /// The merged atlas, one record per line in index order.
+/// The merged points, one JSON record per line.
 pub const ATLAS_FILE: &str = "atlas.jsonl";
 /// The same points as CSV (for heat maps).
 pub const CSV_FILE: &str = "atlas.csv";
 /// The summary for tools, and for people.
 pub const SUMMARY_JSON: &str = "summary.json";
+/// The summary in words.
 pub const SUMMARY_TEXT: &str = "summary.txt";
 /// Points named in a "missing" error; the rest are counted.
 const NAMED: usize = 5;

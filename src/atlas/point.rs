@@ -155,11 +155,14 @@ pub struct PointRecord {
     pub design: Option<Design>,
     /// Newton shooting converged to a periodic orbit.
     pub orbit: bool,
+    /// Where Newton started (`None` when it did not run).
     pub start: Option<Start>,
+    /// Newton iterations taken.
     pub newton_iterations: Option<usize>,
     /// Largest Floquet multiplier modulus, and its error
     /// (`spectral_radius_with_error`: monodromy at tolerances and at tolerances / 100).
     pub max_mu: Option<f64>,
+    /// The error of `max_mu`.
     pub max_mu_error: Option<f64>,
     /// `min_i |μ_i − 1|`: how close a multiplier is to +1 (a fold has one there).
     pub distance_from_one: Option<f64>,

@@ -25,7 +25,9 @@ pub struct RunReport {
     pub points_file: PathBuf,
     /// Points of this shard, computed now, and found in the file (`resume`).
     pub shard_points: usize,
+    /// Points computed now.
     pub computed: usize,
+    /// Points found in the file (`--resume`).
     pub resumed: usize,
 }
 

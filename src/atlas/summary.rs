@@ -32,9 +32,11 @@ pub struct Crossing {
     pub at: BTreeMap<String, f64>,
     /// The axis value where the criterion holds, and where it does not.
     pub passing: f64,
+    /// The axis value where it does not.
     pub failing: f64,
     /// Their wingbeat/bandwidth ratios (`None`: no design there).
     pub ratio_passing: Option<f64>,
+    /// The failing point's ratio.
     pub ratio_failing: Option<f64>,
     /// Why the failing point fails.
     pub cause: Option<Cause>,
@@ -45,8 +47,11 @@ pub struct Crossing {
 /// min, median (the lower middle), max.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Spread {
+    /// The smallest value.
     pub min: f64,
+    /// The lower middle value.
     pub median: f64,
+    /// The largest value.
     pub max: f64,
 }
 
@@ -69,48 +74,64 @@ impl Spread {
 pub struct Boundary {
     /// Lines along the axis (other axes fixed) that pass everywhere, nowhere, or change.
     pub lines_all_pass: usize,
+    /// Lines that pass nowhere.
     pub lines_none_pass: usize,
+    /// Lines that change along the axis.
     pub lines_changing: usize,
     /// The critical ratio: the passing side's ratio at each crossing.
     pub critical_ratio: Option<Spread>,
     /// Crossings by their verdict on the rule.
     pub rule_fails: usize,
+    /// Crossings consistent with the rule.
     pub rule_consistent: usize,
+    /// Crossings where the rule is conservative.
     pub rule_conservative: usize,
     /// Crossings whose failing point has no design (`Cause::Design`: no wing area
     /// carries the weight, or the target bandwidth is out of reach): a limit of the
     /// design, not of averaging, so neither counted against the rule nor in the
     /// critical ratio.
     pub no_design: usize,
+    /// Every crossing.
     pub crossings: Vec<Crossing>,
 }
 
 /// Both criteria along one axis.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AxisSummary {
+    /// The axis's name.
     pub axis: String,
+    /// Its number of values.
     pub values: usize,
+    /// The boundary of "a stable orbit".
     pub stable: Boundary,
+    /// The boundary of "holds hover".
     pub holds: Boundary,
 }
 
 /// The summary written as `summary.json` (and, in words, `summary.txt`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
+    /// The grid's hash ([`super::grid::Grid::hash`]).
     pub grid: String,
+    /// The insect's name.
     pub insect: String,
+    /// The loop flown.
     #[serde(rename = "loop")]
     pub loop_kind: super::grid::LoopKind,
+    /// The grid's points.
     pub points: usize,
     /// Points that hold hover, that have a stable orbit, and the failures by cause.
     pub holding: usize,
+    /// Points with a stable orbit.
     pub stable: usize,
+    /// Failures by cause.
     pub causes: BTreeMap<&'static str, usize>,
     /// The unstable orbits by their dominant multiplier: `real_positive` (through +1),
     /// `real_negative` (through −1, period doubling), `complex` (a pair).
     pub unstable_through: BTreeMap<&'static str, usize>,
     /// The wingbeat/bandwidth ratios over the grid's designs.
     pub ratio: Option<Spread>,
+    /// One summary per axis.
     pub axes: Vec<AxisSummary>,
 }
 

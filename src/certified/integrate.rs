@@ -85,7 +85,9 @@ type S<R> = Series<R, P1>;
 /// State and its variational matrix (row `i` of `V` is `∂x_i/∂x_0`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Enclosure<const N: usize> {
+    /// An enclosure of the state `x(t)`.
     pub x: [Interval; N],
+    /// An enclosure of the variational matrix `V = ∂x(t)/∂x₀` (row `i`: `∂x_i/∂x₀`).
     pub v: [[Interval; N]; N],
 }
 
@@ -105,6 +107,7 @@ pub struct StepPolynomial<const N: usize> {
     /// The phase `ω t_k` at the step's start (an enclosure) and `ω`: the phase at
     /// `t_k + τ` is `theta + omega·τ`.
     pub theta: Interval,
+    /// The forcing's angular frequency `ω` (rad/s, an enclosure).
     pub omega: Interval,
 }
 

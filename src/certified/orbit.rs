@@ -80,11 +80,14 @@ fn norm_inf<const N: usize>(m: &[[Interval; N]; N]) -> f64 {
 /// `K(B) = x̂ − C g(x̂) + (I − C g'(B))(B − x̂) ⊂ int B` for `g(x) = P(x) − x`, which
 /// proves a unique fixed point of the period map in `B` (and in `K(B)`).
 pub struct Krawczyk<const N: usize> {
+    /// `K(B) ⊂ int B`: a unique fixed point of the period map in `B` is proved.
     pub inside: bool,
     /// `‖I − C g'(B)‖∞ < 1`: the operator contracts on the box (else no larger box
     /// will do).
     pub contracts: bool,
+    /// The box `B = x̂ ± radius` tested.
     pub box_: [Interval; N],
+    /// Its image `K(B)` under Krawczyk's operator.
     pub image: [Interval; N],
     /// The validated run from the whole box (its monodromy encloses `DP(B)`).
     pub run: PeriodRun<N>,

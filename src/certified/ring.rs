@@ -14,9 +14,11 @@ use std::ops::{Add, Mul, Neg, Sub};
 pub trait Ring:
     Clone + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
 {
+    /// An enclosure of the real number `c` (exact for every type here).
     fn constant(c: f64) -> Self;
     /// An enclosure of a real number given as an interval (the midpoint for `f64`).
     fn enclosure(c: Interval) -> Self;
+    /// The exact zero.
     fn zero() -> Self {
         Self::constant(0.0)
     }
@@ -59,7 +61,9 @@ impl Ring for Interval {
 /// `v + Σ dᵢ εᵢ` with `εᵢεⱼ = 0`: forward-mode derivatives along `N` directions.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dual<R, const N: usize> {
+    /// The value `v`.
     pub v: R,
+    /// The derivatives `dᵢ` along the `N` directions.
     pub d: [R; N],
 }
 

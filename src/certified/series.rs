@@ -13,8 +13,11 @@ use super::ring::Ring;
 use inari::Interval;
 use std::ops::{Add, Mul, Neg, Sub};
 
+/// A truncated Taylor series `Σ_{j<P} c[j] τʲ` over a [`Ring`], of which the first `n`
+/// coefficients are known.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Series<R, const P: usize> {
+    /// The coefficients `c[j]` of `τʲ`.
     pub c: [R; P],
     /// Known leading coefficients (1 ≤ n ≤ P).
     pub n: usize,
@@ -23,6 +26,7 @@ pub struct Series<R, const P: usize> {
 }
 
 impl<R: Ring, const P: usize> Series<R, P> {
+    /// The constant series `v` (only `c[0]` nonzero, all `P` coefficients known).
     pub fn constant_series(v: R) -> Self {
         let mut c: [R; P] = std::array::from_fn(|_| R::zero());
         c[0] = v;

@@ -48,7 +48,9 @@ pub const MAX_BYTES: u64 = 64 << 20;
 pub struct WrenchData {
     /// The file as named on the command line.
     pub path: String,
+    /// The kinematic parameters `v` (5.14) of each sample, one per data line.
     pub v: Vec<SVector<f64, 6>>,
+    /// The mean wrench `w̄(v)` of each sample (N, N·m; body frame).
     pub w: Vec<SVector<f64, 6>>,
 }
 

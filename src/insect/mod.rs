@@ -305,15 +305,24 @@ pub fn balance(file: &InsectFile) -> Result<(Morphology, Balance), Error> {
 pub enum MapSource {
     /// The quasi-steady model's mean wrench (5.7) on [`MAP_SAMPLES`] uniform samples of
     /// the unit box (seed `mfi::map::SEED`), as Figure 5.3.
-    Model { samples: usize },
+    Model {
+        /// The number of samples.
+        samples: usize,
+    },
     /// Measured or computed samples (`--wrench-data`).
-    Data { file: String, samples: usize },
+    Data {
+        /// The data file.
+        file: String,
+        /// Its number of samples.
+        samples: usize,
+    },
 }
 
 /// Step 2: the map (5.16) and its structure (5.18).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MapReport {
+    /// Where the map came from.
     pub source: MapSource,
     /// `w₀` in units of f₀, τ₀.
     pub w0: [f64; 6],
@@ -399,6 +408,7 @@ pub struct OrbitReport {
     pub multipliers: Vec<[f64; 2]>,
     /// max |μ| and its error bar (the monodromy again at tolerances / 100).
     pub max_mu: Option<f64>,
+    /// The error bar of `max_mu`.
     pub max_mu_error: Option<f64>,
     /// `true`: max|μ| + error < 1; `false`: max|μ| − error > 1; `None`: within the bar.
     pub stable: Option<bool>,
@@ -407,9 +417,11 @@ pub struct OrbitReport {
     /// Pitch ripple peak to peak on the orbit's samples, and its upper end between
     /// samples, degrees (§5.2: below 1°).
     pub pitch_ripple_deg: Option<f64>,
+    /// The ripple's upper end between samples (degrees).
     pub pitch_ripple_upper_deg: Option<f64>,
     /// Mean position offset |p̄|, m, and mean pitch θ̄, degrees.
     pub mean_offset: Option<f64>,
+    /// The mean pitch θ̄ (degrees).
     pub mean_pitch_deg: Option<f64>,
     /// Largest unclipped ‖v‖∞ on the orbit (> 1: the command saturates).
     pub peak_unclipped_v: Option<f64>,
@@ -430,6 +442,7 @@ pub struct BreakingReport {
     /// The highest frequency with an unstable or no orbit, Hz (`None`: every frequency
     /// scanned was stable, down to `scanned_down_to_hz`).
     pub highest_unstable_hz: Option<f64>,
+    /// The lowest frequency scanned (Hz).
     pub scanned_down_to_hz: f64,
     /// How the map is refitted at each frequency.
     pub method: String,
@@ -439,9 +452,11 @@ pub struct BreakingReport {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SensitivityRow {
+    /// The assumption varied, in words.
     pub variant: String,
     /// The entries of [`SENSITIVITY_ENTRIES`] (units f₀, τ₀), or why the variant fails.
     pub entries: Option<[f64; 6]>,
+    /// Why the variant fails, when it does.
     pub message: Option<String>,
 }
 
@@ -451,6 +466,7 @@ pub struct SensitivityRow {
 pub struct SensitivityReport {
     /// The entries' names, `f_x/β_r` …
     pub entries: [String; 6],
+    /// One row per variant.
     pub variants: Vec<SensitivityRow>,
     /// Largest relative change of an entry from the baseline over the variants.
     pub max_relative_change: f64,
@@ -462,17 +478,23 @@ pub struct SensitivityReport {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InsectReport {
+    /// The insect's name (the file's `name`, else its stem).
     pub name: String,
     /// The morphology flown (wing area balanced), SI units.
     pub morphology: Morphology,
     /// Fields the file did not give (the blowfly's values were taken).
     pub defaulted: Vec<String>,
+    /// Step 1: the wing area balance.
     pub balance: Balance,
+    /// Step 2: the mean-wrench map.
     pub map: MapReport,
+    /// Step 3: the hover LQR design.
     pub control: ControlReport,
+    /// Step 4: the exact hover orbit.
     pub orbit: OrbitReport,
     /// `None` when the search could not run (the message says why).
     pub breaking: Option<BreakingReport>,
+    /// Why the breaking-ratio search could not run, when it could not.
     pub breaking_message: Option<String>,
     /// `None` with a data map (the variants are the model's).
     pub sensitivity: Option<SensitivityReport>,

@@ -59,7 +59,9 @@ impl Thorax {
 /// The torques are the feedforward (5.31) of the commanded kinematics at `v = clip(−K x̃)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActuatedHover {
+    /// The hover loop (insect, gain `K`, heading) whose kinematics are commanded.
     pub hover: HoverLoop,
+    /// The thorax actuators (5.29)–(5.31) that drive the wings.
     pub thorax: Thorax,
 }
 
@@ -162,8 +164,11 @@ fn feedforward(thorax: &Thorax, period: f64, v: &SVector<f64, 6>, t: f64) -> [f6
 /// wingbeat-by-wingbeat loop): torques (5.31) of `g(v, t)` for the fixed `v`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActuatedHeld {
+    /// The insect.
     pub morphology: Morphology,
+    /// The thorax actuators (5.29)–(5.31).
     pub thorax: Thorax,
+    /// The kinematic parameters `v = (γ_r, γ_l, β_r, β_l, ρ_r, ρ_l)` (5.14), held.
     pub v: SVector<f64, 6>,
 }
 

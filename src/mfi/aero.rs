@@ -34,7 +34,9 @@ use std::f64::consts::PI;
 /// Which wing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Side {
+    /// The right wing.
     Right,
+    /// The left wing.
     Left,
 }
 

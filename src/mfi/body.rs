@@ -31,6 +31,7 @@ pub struct EulerTrig {
 }
 
 impl EulerTrig {
+    /// The sines and cosines of the Euler angles `(roll, pitch, yaw)` (rad).
     pub fn new(euler: &Vector3<f64>) -> Self {
         let (sf, cf) = libm::sincos(euler[0]);
         let (st, ct) = libm::sincos(euler[1]);
@@ -219,7 +220,9 @@ pub fn flapping_shooting() -> ShootingOptions {
 /// (3.10)) at fixed kinematic parameters `v`. Periodic with the wingbeat period.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlappingBody {
+    /// The insect.
     pub morphology: Morphology,
+    /// The kinematic parameters `v` (5.14), held.
     pub v: SVector<f64, 6>,
 }
 
@@ -250,7 +253,9 @@ impl PeriodicField<12> for FlappingBody {
 /// The averaged body: the same rigid body driven by the mean wrench `w̄(v)` (5.6).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AveragedBody {
+    /// The insect.
     pub morphology: Morphology,
+    /// The mean wrench `(f̄, τ̄)` (N, N·m; body frame) that drives it.
     pub mean_wrench: SVector<f64, 6>,
 }
 

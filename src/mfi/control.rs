@@ -113,9 +113,13 @@ impl Default for HoverWeights {
 /// The hover gain and what it does on the averaged linear model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HoverDesign {
+    /// `A` of the averaged linear hover model (5.21), state `(p, ṗ, Θ, Θ̇)`.
     pub a: SMatrix<f64, 12, 12>,
+    /// `B` of (5.21): the fitted map's `W` entering through `S(0)`.
     pub b: SMatrix<f64, 12, 6>,
+    /// The hover gain `K_h` of (5.22): `v = −K_h x`.
     pub k: SMatrix<f64, 6, 12>,
+    /// The LQR solution behind `K_h` (Riccati solution, closed-loop eigenvalues).
     pub lqr: Lqr,
 }
 
@@ -168,8 +172,11 @@ pub fn design_hover(
 /// `x̃ = (R_z(−ψ*)p, R_z(−ψ*)ṗ, Θ − (0, 0, ψ*), Θ̇)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HoverLoop {
+    /// The insect.
     pub morphology: Morphology,
+    /// The hover gain `K_h` (5.22).
     pub k: SMatrix<f64, 6, 12>,
+    /// The target heading `ψ*` (rad).
     pub heading: f64,
 }
 
@@ -275,7 +282,9 @@ impl HoverLoop {
 /// the integrator reports as an error.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AveragedHoverLoop {
+    /// The insect.
     pub morphology: Morphology,
+    /// The hover gain `K_h` (5.22).
     pub k: SMatrix<f64, 6, 12>,
 }
 

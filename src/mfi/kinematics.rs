@@ -24,17 +24,22 @@ use std::f64::consts::PI;
 pub struct WingState {
     /// Stroke angle `φ`.
     pub stroke: f64,
+    /// Its rate `φ̇`.
     pub stroke_rate: f64,
     /// Rotation angle `ϕ = 90° − α` (nominal).
     pub rotation: f64,
+    /// Its rate `ϕ̇`.
     pub rotation_rate: f64,
 }
 
 /// Kinematic parameters of one wing: amplitude `γ`, rotation timing `β`, offset `ρ`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WingParams {
+    /// `γ`: the weight of `g_γ` in the stroke angle (5.8).
     pub gamma: f64,
+    /// `β`: the weight of `g_β` in the rotation angle (5.9).
     pub beta: f64,
+    /// `ρ`: the weight of the stroke offset `g_ρ = π/15` (5.8).
     pub rho: f64,
 }
 

@@ -35,9 +35,13 @@ pub fn unit_box_samples(n: usize, seed: u64) -> Result<Vec<SVector<f64, 6>>, Num
 /// A fitted map with its quality, like Figure 5.3.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapFit {
+    /// The offset `w₀` of the map `w̄(v) ≈ w₀ + W v` (5.16) (N, N·m; body frame).
     pub w0: SVector<f64, 6>,
+    /// The gain `W` of (5.16), per unit of `v`.
     pub w: SMatrix<f64, 6, 6>,
+    /// `R²` of the fit, per wrench component.
     pub r_squared: [f64; 6],
+    /// The largest `|w̄ − (w₀ + W v)|` over the samples, per component (N, N·m).
     pub max_residual: [f64; 6],
     /// `(v, exact w̄(v), predicted w₀ + W v)` for every sample (the scatter of Figure 5.3).
     pub samples: Vec<(SVector<f64, 6>, SVector<f64, 6>, SVector<f64, 6>)>,

@@ -102,7 +102,9 @@ pub fn v0() -> SVector<f64, 6> {
 /// The second-order actuator (5.45)–(5.46): resonance `ω₀`, quality factor `Q`, DC gain `K`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PwmActuator {
+    /// The resonance `ω₀` (rad/s).
     pub omega0: f64,
+    /// The quality factor `Q`.
     pub q: f64,
     /// DC gain `K`, rad/V.
     pub gain: f64,
@@ -155,7 +157,9 @@ impl PwmActuator {
 /// The PWM-driven insect: actuator, voltage scale `V₀`, force constant `A` of (5.35), arm `r̂₂R`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PwmInsect {
+    /// The insect.
     pub morphology: Morphology,
+    /// The wings' actuator (both wings alike).
     pub actuator: PwmActuator,
     /// `V₀`, V: the symmetric stroke spans 120° peak to peak.
     pub voltage: f64,
@@ -166,13 +170,17 @@ pub struct PwmInsect {
 /// The steady state of one wing on one period: the start of each constant-voltage piece.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteadyState {
+    /// The PWM period `T` (s).
     pub period: f64,
+    /// The duty ratio `d`: the high voltage on `[0, dT)`.
     pub duty: f64,
-    /// `(φ, φ̇)` at `t = 0` and at `t = dT`.
+    /// `(φ, φ̇)` at `t = 0` (rad, rad/s).
     pub x0: Vector2<f64>,
+    /// `(φ, φ̇)` at `t = dT` (rad, rad/s).
     pub x1: Vector2<f64>,
-    /// Voltages of the two pieces.
+    /// Voltages of the two pieces: on `[0, dT)` (V).
     pub v_high: f64,
+    /// On `[dT, T)` (V).
     pub v_low: f64,
     actuator: PwmActuator,
 }
@@ -497,7 +505,9 @@ pub fn printed_map() -> nalgebra::SMatrix<f64, 6, 6> {
 /// body `(p, ṗ, Θ, Θ̇)`, then `(φ_l, φ̇_l, φ_r, φ̇_r)` of the actuators (5.45).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PwmBody {
+    /// The PWM insect.
     pub insect: PwmInsect,
+    /// The PWM parameters `v`, held over the wingbeat.
     pub v: SVector<f64, 6>,
 }
 
@@ -542,7 +552,9 @@ impl PeriodicField<16> for PwmBody {
 /// `K` comes from LQR on (5.21) with the fitted map (5.52) in place of (5.17).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PwmHover {
+    /// The PWM insect.
     pub insect: PwmInsect,
+    /// The hover gain `K` of (5.53).
     pub k: nalgebra::SMatrix<f64, 6, 12>,
 }
 

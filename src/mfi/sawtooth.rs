@@ -23,17 +23,24 @@ use nalgebra::SVector;
 /// One wing's parameters `(ρ, κ, γ)`: downstroke fraction, amplitude change, offset.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SawParams {
+    /// `ρ`: the downstroke's fraction of the period.
     pub rho: f64,
+    /// `κ`: the amplitude change, `a = A₀(1 + κ)`.
     pub kappa: f64,
+    /// `γ`: the offset, `c = γA₀`.
     pub gamma: f64,
 }
 
 /// The sawtooth insect: force constant `A`, stroke range `A₀`, period `T`, arm `r̂₂R`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sawtooth {
+    /// `A = ¼ρ_a C A_w r̂₂²R²` (N·s²/rad²): `F_L = Aφ̇²`.
     pub force_constant: f64,
+    /// The stroke range `A₀` (rad).
     pub a0: f64,
+    /// The wingbeat period `T` (s).
     pub period: f64,
+    /// The arm `r̂₂R` (m).
     pub arm: f64,
 }
 

@@ -26,9 +26,13 @@ pub fn fitted_map(morphology: &Morphology) -> Result<MapFit, Error> {
 /// gain `K_h` designed by LQR on (5.21) with `weights`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HoverScenario {
+    /// The insect.
     pub morphology: Morphology,
+    /// Its fitted map (5.16).
     pub fit: MapFit,
+    /// The LQR weights of the design.
     pub weights: HoverWeights,
+    /// The hover design (5.21)–(5.22).
     pub design: HoverDesign,
 }
 
@@ -144,9 +148,13 @@ pub const BANDWIDTH_SCALES: (f64, f64) = (1e-4, 1e4);
 /// with the Bryson weights but `|v − v₀| ≤ 0.1`, the box the map is fitted in.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PwmHoverScenario {
+    /// The PWM-driven blowfly.
     pub insect: PwmInsect,
+    /// Its fitted map (5.52).
     pub fit: MapFit,
+    /// The LQR weights of the design.
     pub weights: HoverWeights,
+    /// The hover design with the map (5.52).
     pub design: HoverDesign,
 }
 

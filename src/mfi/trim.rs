@@ -10,6 +10,7 @@ use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, Vector3};
 /// mean thrust `f₀` along the body z axis, world velocity `v* = (v_x, 0, v_z)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CruiseTrim {
+    /// The world velocity `v* = (v_x, 0, v_z)` (m/s).
     pub velocity: Vector3<f64>,
     /// `θ₀ = atan(c v_x / (c v_z + mg))`.
     pub pitch: f64,

@@ -167,8 +167,11 @@ pub fn turn_linearization(
 /// box, in the heading frame (so the loop is `T`-periodic).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TurnLoop {
+    /// The insect.
     pub morphology: Morphology,
+    /// The turn's trim `(v_trim, z*)`.
     pub trim: TurnTrim,
+    /// The turn gain `K` on the 9-state heading-frame error.
     pub k: SMatrix<f64, 6, 9>,
 }
 

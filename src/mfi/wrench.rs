@@ -396,6 +396,8 @@ pub fn torque_3_17(
 /// (3.17) as printed and corrected; see [`torque_3_17`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Torque317 {
+    /// The torque as (3.17) prints it (N·m, stroke-plane frame).
     pub printed: Vector3<f64>,
+    /// With the `τ_y` that `Σ p × F` gives (erratum E7) (N·m).
     pub corrected: Vector3<f64>,
 }

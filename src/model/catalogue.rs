@@ -22,11 +22,14 @@ type V1 = Vector1<f64>;
 /// Example 4.1, eq. (4.1): `x' = −x + A sin(2πt/T)`, period `T`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ex41 {
+    /// The forcing's amplitude `A` (state units per second).
     pub amplitude: f64,
+    /// The period `T` (s).
     pub period: f64,
 }
 
 impl Ex41 {
+    /// Errors unless `amplitude` is finite and `period` finite and > 0.
     pub fn new(amplitude: f64, period: f64) -> Result<Self, ModelError> {
         Ok(Self {
             amplitude: crate::error::finite("amplitude", amplitude)?,
@@ -96,6 +99,7 @@ pub struct Ex421 {
 }
 
 impl Ex421 {
+    /// The thesis's field (forcing 1, no quadratic term) at the printed `T` (s, > 0).
     pub fn new(t: f64) -> Result<Self, ModelError> {
         Ok(Self {
             t: positive("T", t)?,
@@ -166,10 +170,12 @@ impl ControlSystem<1, 1> for StrokeRateSystem {
 /// Example 4.3.1: `u = v sin(2πt/T)`; yields the rate `u̇ = v(2π/T) cos(2πt/T)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SineStroke {
+    /// The period `T` (s).
     pub period: f64,
 }
 
 impl SineStroke {
+    /// Errors unless `period` (s) is finite and > 0.
     pub fn new(period: f64) -> Result<Self, ModelError> {
         Ok(Self {
             period: positive("period", period)?,
@@ -194,10 +200,12 @@ impl Parametrization<1, 1> for SineStroke {
 /// Example 4.3.2: the sawtooth `u = v(4t/T − 1)` then `v(1 − 4(t − T/2)/T)`; rate `±4v/T`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SawtoothStroke {
+    /// The period `T` (s).
     pub period: f64,
 }
 
 impl SawtoothStroke {
+    /// Errors unless `period` (s) is finite and > 0.
     pub fn new(period: f64) -> Result<Self, ModelError> {
         Ok(Self {
             period: positive("period", period)?,
@@ -222,6 +230,7 @@ impl Parametrization<1, 1> for SawtoothStroke {
 /// `v = c(1 − x)`: the feedbacks of Examples 4.3.1 (`c = T/2π`) and 4.3.2 (`c = T/(4√2)`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AffineFeedback {
+    /// `c` in `v = c(1 − x)`.
     pub gain: f64,
 }
 
@@ -291,6 +300,7 @@ pub struct Ex432Exact {
 }
 
 impl Ex432Exact {
+    /// Errors unless `period` (s) is finite and > 0.
     pub fn new(period: f64) -> Result<Self, ModelError> {
         Ok(Self {
             period: positive("period", period)?,
@@ -336,7 +346,9 @@ impl ControlSystem<2, 1> for CubicPair {
 /// The PWM input (4.20): `u = v₁` on `[kT, kT + ρT)`, `u = −v₂` on the rest; ρ = 0.75 in the thesis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pwm {
+    /// The period `T` (s).
     pub period: f64,
+    /// The duty ratio `ρ`: the fraction of the period on which `u = v₁`.
     pub duty: f64,
 }
 
@@ -437,8 +449,11 @@ impl Pwm {
 /// A branch of φ⁻¹ by the rank of its `v₁` among the roots of the cubic ([`Pwm::branch`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PreimageBranch {
+    /// The root with the smallest `v₁`.
     Smallest,
+    /// The middle real root, continued past the folds ([`Pwm::branch`]).
     Middle,
+    /// The root with the largest `v₁`.
     Largest,
 }
 
@@ -458,6 +473,7 @@ impl Parametrization<2, 1> for Pwm {
 /// The feedback of (4.25)–(4.26): `(v₁, v₂) = φ⁻¹(−x, −y)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PwmInverseFeedback {
+    /// The PWM input whose map φ is inverted.
     pub pwm: Pwm,
 }
 
@@ -524,7 +540,9 @@ impl Ex433Law {
 /// with `Schedule::periodic(T, &[0.75])`, or event-located with [`Ex433Switched`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ex433Tracking {
+    /// The PWM input (period `T`, duty 0.75).
     pub pwm: Pwm,
+    /// The averaged-loop law `V(t, x)` whose φ⁻¹ is the input parameter.
     pub law: Ex433Law,
 }
 
@@ -753,11 +771,14 @@ impl VectorField<2> for Ex433TrackingAveraged {
 /// State `(x, z)`; period `2πT`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ex441 {
+    /// The fast system's time-scale ratio `ε` (> 0).
     pub eps: f64,
+    /// The printed `T` (s; the period is `2πT`).
     pub t: f64,
 }
 
 impl Ex441 {
+    /// Errors unless `eps` and `t` are finite and > 0.
     pub fn new(eps: f64, t: f64) -> Result<Self, ModelError> {
         Ok(Self {
             eps: positive("eps", eps)?,
@@ -850,7 +871,9 @@ impl VectorField<2> for Ex441SmallT {
 /// `A_x = −1`, `A_y = −1`; `p(0, 0) = c`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Perturbed441 {
+    /// The time-scale ratio `ε` (> 0).
     pub eps: f64,
+    /// `c = p(0, 0)`: 0 keeps the equilibrium at the origin.
     pub c: f64,
 }
 
@@ -868,11 +891,14 @@ impl VectorField<2> for Perturbed441 {
 /// and `p̄(0, 0) = a²/2`, so the orbit's centre moves by `O(ε)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Offset442 {
+    /// The fast system's time-scale ratio `ε` (> 0).
     pub eps: f64,
+    /// The printed `T` (s; the period is `2πT`).
     pub t: f64,
 }
 
 impl Offset442 {
+    /// Errors unless `eps` and `t` are finite and > 0.
     pub fn new(eps: f64, t: f64) -> Result<Self, ModelError> {
         Ok(Self {
             eps: positive("eps", eps)?,
@@ -908,9 +934,13 @@ impl PeriodicField<2> for Offset442 {
 /// with `A = |1/(m(jω)² + b jω + k)|`. State `(x, z, ż)`; period `2π/ω`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ex442 {
+    /// The actuator's mass `m` of `m z'' = −b ż − k z + v` (the example's units).
     pub m: f64,
+    /// Its damping `b`.
     pub b: f64,
+    /// Its stiffness `k`.
     pub k: f64,
+    /// The drive frequency `ω` (rad per unit time; the period is `2π/ω`).
     pub omega: f64,
 }
 
@@ -934,9 +964,11 @@ impl Ex442 {
         );
         Self::at_resonance(m, m * w / q, m * w * w)
     }
+    /// The quality factor `Q = √(mk)/b`.
     pub fn q(&self) -> f64 {
         (self.m * self.k).sqrt() / self.b
     }
+    /// The natural frequency `ω₀ = √(k/m)` (the unit of `ω`).
     pub fn omega0(&self) -> f64 {
         (self.k / self.m).sqrt()
     }

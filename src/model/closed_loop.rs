@@ -9,13 +9,17 @@ use std::marker::PhantomData;
 /// The feedback is evaluated continuously in time (v = h(x(t))), the reading of
 /// Theorem 4.3.1; a wingbeat-by-wingbeat update would be a sampled-data loop.
 pub struct ClosedLoop<S, G, H, const M: usize, const P: usize> {
+    /// The control system `f(x, u)` (4.11).
     pub system: S,
+    /// The periodic input parametrization `g(v, t/T)` (4.12); its period is the loop's.
     pub input: G,
+    /// The feedback `v = h(x)` (4.15).
     pub feedback: H,
     _dims: PhantomData<([(); M], [(); P])>,
 }
 
 impl<S, G, H, const M: usize, const P: usize> ClosedLoop<S, G, H, M, P> {
+    /// The loop `x' = f(x, g(h(x), t/T))` of the three parts.
     pub fn new(system: S, input: G, feedback: H) -> Self {
         Self {
             system,

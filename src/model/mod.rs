@@ -17,6 +17,7 @@ pub use crate::numerics::field::{PeriodicField, VectorField};
 
 /// A control system `x' = f(x, u)` with state in `R^N` and input in `R^M` (eq. (4.11)).
 pub trait ControlSystem<const N: usize, const M: usize> {
+    /// `f(x, u)`: the state's rate (state units per second).
     fn eval(&self, x: &SVector<f64, N>, u: &SVector<f64, M>) -> SVector<f64, N>;
 }
 
@@ -34,5 +35,6 @@ pub trait Parametrization<const P: usize, const M: usize> {
 
 /// A static feedback `v = h(x)` (eq. (4.15)).
 pub trait Feedback<const N: usize, const P: usize> {
+    /// `h(x)`: the input parameters at state `x`.
     fn eval(&self, x: &SVector<f64, N>) -> SVector<f64, P>;
 }

@@ -27,8 +27,12 @@ pub struct MinimumBounds {
 /// or `budget` boxes evaluated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stop {
+    /// Stop once the certified lower bound is at least this fraction of the best value
+    /// found (dimensionless).
     pub lower_over_upper: f64,
+    /// Stop once a value at or below this is attained (the units of `g`).
     pub reached: f64,
+    /// Stop after this many boxes evaluated.
     pub budget: usize,
 }
 

@@ -62,7 +62,9 @@ pub fn sup_distance<A, B>(
 /// enclosure; the certified path of interval arithmetic is what encloses).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SupBound {
+    /// The largest sampled value of `g` (attained at `at`).
     pub lower: f64,
+    /// The estimated upper end between samples (not an enclosure; see the type's doc).
     pub upper: f64,
     /// Time of the sample attaining `lower`.
     pub at: f64,

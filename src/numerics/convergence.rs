@@ -98,6 +98,7 @@ impl Sweep {
         Self::new((k_min..=k_max).map(|k| 2f64.powi(-k)).collect())
     }
 
+    /// The sweep's values, in order (the parameter's unit).
     pub fn values(&self) -> &[f64] {
         &self.values
     }

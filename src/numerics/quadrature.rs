@@ -13,7 +13,9 @@ use nalgebra::SVector;
 /// Gauss–Legendre nodes and weights on `[0, 1]`.
 #[derive(Debug, Clone)]
 pub struct GaussLegendre {
+    /// The nodes in `(0, 1)`, increasing.
     pub nodes: Vec<f64>,
+    /// The weights, one per node, summing to 1.
     pub weights: Vec<f64>,
 }
 
@@ -154,10 +156,12 @@ impl PeriodicRule {
         Ok(Self { phases, weights })
     }
 
+    /// The number of nodes of the rule over one period.
     pub fn len(&self) -> usize {
         self.phases.len()
     }
 
+    /// Whether the rule has no nodes.
     pub fn is_empty(&self) -> bool {
         self.phases.is_empty()
     }

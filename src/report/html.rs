@@ -114,6 +114,7 @@ for(var k=0;k<boxes.length;k++){boxes[k].addEventListener('change',apply);}apply
 
 /// One figure of the report: the thesis figure and, if its computation failed, why.
 pub struct FigureEntry<'a> {
+    /// The thesis figure.
     pub figure: &'a ThesisFigure,
     /// `Err(message)` when its data or SVG could not be made (then no file is linked).
     pub written: Result<(), String>,

@@ -24,6 +24,7 @@ pub fn checks() -> Result<Vec<Evidence>, Error> {
     super::registry::run_checks(CHECKS)
 }
 
+/// The group's checks, in the order `verify` prints them.
 pub const CHECKS: &[Check] = &[
     Check::new(&["ex-4.1/certified"], Run::One(ex_4_1)),
     Check::new(&["ex-4.2.1/certified"], Run::One(ex_4_2_1)),

@@ -8,7 +8,9 @@ use crate::evidence::Evidence;
 /// How a check runs: one record, or several that share one computation.
 #[derive(Clone, Copy)]
 pub enum Run {
+    /// A check that produces one record.
     One(fn() -> Result<Evidence, Error>),
+    /// A check that produces several records from one computation, in `ids`' order.
     Many(fn() -> Result<Vec<Evidence>, Error>),
 }
 
@@ -16,11 +18,14 @@ pub enum Run {
 /// `tests/registry.rs` runs every check and asserts it produces exactly `ids`.
 #[derive(Clone, Copy)]
 pub struct Check {
+    /// The record ids the check produces, in order.
     pub ids: &'static [&'static str],
+    /// How it runs.
     pub run: Run,
 }
 
 impl Check {
+    /// The check producing `ids` by `run`.
     pub const fn new(ids: &'static [&'static str], run: Run) -> Self {
         Self { ids, run }
     }
@@ -98,7 +103,9 @@ pub fn run_each(
 /// A named group of checks, as `verify` runs them and `proofs/` asserts them.
 #[derive(Clone, Copy)]
 pub struct Group {
+    /// The group's name (`verify`'s section, the `proofs/` test's).
     pub name: &'static str,
+    /// Its checks, in the order `verify` prints them.
     pub checks: &'static [Check],
 }
 

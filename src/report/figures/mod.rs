@@ -51,12 +51,14 @@ pub enum Style {
 pub struct Series {
     /// The legend's text.
     pub name: String,
+    /// How it is drawn.
     pub style: Style,
     /// `(x, y)` in the panel's units; finite (checked by [`FigureData::validate`]).
     pub points: Vec<(f64, f64)>,
 }
 
 impl Series {
+    /// A series of `points` named `name`, drawn as `style`.
     pub fn new(name: impl Into<String>, style: Style, points: Vec<(f64, f64)>) -> Self {
         Self {
             name: name.into(),
@@ -69,20 +71,27 @@ impl Series {
 /// One plot of a figure: axis labels (with units) and its series.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Panel {
+    /// The panel's title.
     pub title: String,
+    /// The x axis's label, with its unit.
     pub x_label: String,
+    /// The y axis's label, with its unit.
     pub y_label: String,
+    /// The series drawn, in legend order.
     pub series: Vec<Series>,
     /// Logarithmic axes (every value of that axis must then be > 0).
     pub log_x: bool,
+    /// The y axis logarithmic.
     pub log_y: bool,
     /// Fixed axis ranges instead of the data's (the unit disk's panel keeps its circle
     /// round).
     pub x_range: Option<(f64, f64)>,
+    /// The y axis's fixed range.
     pub y_range: Option<(f64, f64)>,
 }
 
 impl Panel {
+    /// An empty panel with linear axes and the data's ranges.
     pub fn new(title: impl Into<String>, x_label: &str, y_label: &str) -> Self {
         Self {
             title: title.into(),
@@ -95,6 +104,7 @@ impl Panel {
             y_range: None,
         }
     }
+    /// Adds a series.
     pub fn with(mut self, s: Series) -> Self {
         self.series.push(s);
         self
@@ -130,8 +140,11 @@ pub fn log_drawable(v: f64) -> bool {
 /// The data behind one figure: its panels on a grid of `columns` columns, filled by row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FigureData {
+    /// The thesis's figure number, e.g. `4.1`.
     pub number: &'static str,
+    /// Panels per row.
     pub columns: usize,
+    /// The panels, filled by row.
     pub panels: Vec<Panel>,
     /// The CSV `figure N --csv` wrote before this module existed (5.3, 5.9), kept byte
     /// for byte; `None`: the generic long format of [`FigureData::csv`].
@@ -150,24 +163,36 @@ pub const SNAPSHOT_DIGITS: usize = 4;
 /// [`SNAPSHOT_POINTS`] points as `[x, y]` text.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Snapshot {
+    /// The figure's number.
     pub figure: String,
+    /// Its panels.
     pub panels: Vec<SnapshotPanel>,
 }
 
+/// One panel of a [`Snapshot`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SnapshotPanel {
+    /// The panel's title.
     pub title: String,
+    /// The x axis's label.
     pub x: String,
+    /// The y axis's label.
     pub y: String,
+    /// Its series.
     pub series: Vec<SnapshotSeries>,
 }
 
+/// One series of a [`SnapshotPanel`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SnapshotSeries {
+    /// The legend's text.
     pub name: String,
+    /// How it is drawn.
     pub style: Style,
     /// How many points the figure draws (the snapshot keeps a subset).
     pub points: usize,
+    /// Up to [`SNAPSHOT_POINTS`] of its points, as `[x, y]` rounded to
+    /// [`SNAPSHOT_DIGITS`] significant digits.
     pub sample: Vec<[String; 2]>,
 }
 
@@ -326,27 +351,46 @@ fn csv_field(s: &str) -> String {
 pub enum FigureError {
     /// No figure of that number in the registry.
     #[error("no figure `{number}` (available: {available})")]
-    Unknown { number: String, available: String },
+    Unknown {
+        /// The number asked for.
+        number: String,
+        /// The registry's numbers.
+        available: String,
+    },
     /// A model failed while computing the figure's data.
     #[error("figure {number}: {source}")]
     Compute {
+        /// The figure's number.
         number: String,
+        /// The model's error.
         #[source]
         source: Error,
     },
     /// The data is unfit to draw (a NaN, an empty panel).
     #[error("figure {number}: {reason}")]
-    Data { number: String, reason: String },
+    Data {
+        /// The figure's number.
+        number: String,
+        /// What is wrong with the data.
+        reason: String,
+    },
     /// The plotting library failed (it should not on an in-memory SVG).
     #[error("figure {number}: drawing failed: {message}")]
-    Draw { number: String, message: String },
+    Draw {
+        /// The figure's number.
+        number: String,
+        /// The library's message.
+        message: String,
+    },
 }
 
 /// One figure of the thesis: number, caption (as printed), what was chosen where the
 /// caption is silent, and the computation of its data.
 #[derive(Clone, Copy)]
 pub struct Figure {
+    /// The thesis's figure number, e.g. `4.1`.
     pub number: &'static str,
+    /// The caption as printed.
     pub caption: &'static str,
     /// Parameters the caption does not give, and how the crate reads the figure.
     pub note: &'static str,

@@ -38,9 +38,13 @@ pub const PALETTE: [RGBColor; 7] = [
 /// A panel's rectangle in the SVG's pixels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Area {
+    /// The left edge (px).
     pub x: u32,
+    /// The top edge (px).
     pub y: u32,
+    /// The width (px).
     pub width: u32,
+    /// The height (px).
     pub height: u32,
 }
 
