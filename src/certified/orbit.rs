@@ -45,7 +45,7 @@ pub type TimeDual = Dual<Interval, 1>;
 
 impl<const N: usize> CertifiedOrbit<N> {
     /// An enclosure of `sup_t |d(t)|` over the period, where `d` is a signed distance
-    /// written in the [`Ring`] of time duals, from the phase's `sin ωt`, `cos ωt` and
+    /// written in the [`super::ring::Ring`] of time duals, from the phase's `sin ωt`, `cos ωt` and
     /// the state (e.g. `x_i − c_i`, or the distance from a time-dependent reference):
     /// the closure gets each argument with its τ-derivative, which gives the
     /// mean-value form that keeps the enclosure tight at a maximum.
@@ -192,7 +192,7 @@ const RADII: usize = 6;
 /// floating-point period map refines it), encloses its size about `center` and bounds
 /// its multipliers; `steps` steps per period. The box radius starts at 8 × the
 /// larger of the last Newton correction and `‖C‖·wid g(x̂) + |C mid g(x̂)|` (what the
-/// interval residual leaves of x̂'s error), and grows by 8, up to [`RADII`] boxes.
+/// interval residual leaves of x̂'s error), and grows by 8, up to `RADII` boxes.
 /// The field's `period() · omega()` must enclose 2π (`InvalidField` otherwise).
 pub fn certify<F: CertifiedField<N>, const N: usize>(
     f: &F,

@@ -10,7 +10,7 @@ use std::ops::{Add, Mul, Neg, Sub};
 ///
 /// `constant(c)` must enclose the real number `c` exactly (an `f64` is exact in every
 /// type here); constants that are not f64 numbers (π, 1/3) are passed to the field as
-/// enclosures instead (see [`super::field::Forcing`]).
+/// enclosures instead (through [`Ring::enclosure`], as the catalogue's fields pass `ω`).
 pub trait Ring:
     Clone + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
 {

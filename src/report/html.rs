@@ -442,7 +442,7 @@ fn cells(line: &str) -> Vec<&str> {
     out
 }
 
-/// Minimal markdown → HTML: `#` headings (with ids, see [`heading_id`]), `|` tables
+/// Minimal markdown → HTML: `#` headings (with ids, see `heading_id`), `|` tables
 /// (a row whose first cell is a row label such as `R1-01` gets it as its `id`), `-`
 /// lists (nested items flattened), paragraphs, `code` and **bold**. Returns the body
 /// and, for each `(N.M)` named in a table row's second cell, the id of its first row.

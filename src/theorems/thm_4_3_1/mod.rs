@@ -9,9 +9,9 @@
 //!
 //! Examples: 4.3.1 (sine stroke, `O(T)` orbit), 4.3.2 (sawtooth stroke, orbit
 //! identically zero), 4.3.3 (PWM on `x' = u, y' = u³`, stabilization and tracking).
-//! The Example 4.3.3 records are in [`ex_4_3_3`] (averaging, stabilization,
-//! zero-order-hold tracking), [`phi_inverse`] (φ of (4.22)–(4.23) is not invertible,
-//! E15) and [`continuous`] (the continuous loop, event-located; tracking, E16).
+//! The Example 4.3.3 records are in `ex_4_3_3` (averaging, stabilization,
+//! zero-order-hold tracking), `phi_inverse` (φ of (4.22)–(4.23) is not invertible,
+//! E15) and `continuous` (the continuous loop, event-located; tracking, E16).
 
 mod continuous;
 mod ex_4_3_3;
