@@ -6,7 +6,6 @@
 //! option skips the orbit, and bullet iii cannot pass with a point without an orbit.
 
 use flapping_flight::averaging::Averaged;
-use flapping_flight::error::NumericsError;
 use flapping_flight::evidence::Verdict;
 use flapping_flight::model::from_fn::{FnField, PeriodicFn};
 use flapping_flight::numerics::convergence::Sweep;
@@ -54,11 +53,7 @@ fn a_failed_shooting_is_one_points_outcome_not_the_studys_error() {
             };
             assert_eq!(f.parameter, bad);
             assert_eq!(f.guess, vec![0.0], "the first guess is named");
-            assert!(
-                matches!(f.cause, NumericsError::Singular { .. }),
-                "{}",
-                f.cause
-            );
+            assert_eq!(f.cause.kind, "Singular", "{}", f.cause);
             for (g, want) in p.guesses.iter().zip(&s.guesses) {
                 let GuessOutcome::Failed(f) = g else {
                     panic!("a guess converged at the bad point")
@@ -312,10 +307,18 @@ fn a_study_result_is_written_as_json() {
     );
     let failed = &pts[2]["orbit"]["failed"];
     assert_eq!(failed["parameter"].as_f64().unwrap(), bad);
+    assert_eq!(failed["cause"]["kind"], "Singular", "{failed}");
     assert!(
-        failed["cause"].as_str().unwrap().contains("singular"),
+        failed["cause"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("singular"),
         "{failed}"
     );
+    // The result reads back equal, failures and all.
+    let back: flapping_flight::theorems::generic::StudyResult =
+        serde_json::from_str(&text).unwrap();
+    assert_eq!(back, r);
     // The study itself reads back.
     let js = serde_json::to_string(&s).unwrap();
     let back: AveragingStudy<1> = serde_json::from_str(&js).unwrap();
@@ -367,4 +370,85 @@ fn a_stable_orbit_away_from_the_equilibrium_is_named() {
             .is_some_and(|d| (d - 2.0).abs() < 0.05)
     );
     assert_eq!(iii.verdict(), Verdict::Pass, "{iii:#?}");
+}
+
+/// The near rule's floor is the shooting's own resolution `tol·(1 + ‖x0‖∞)·‖(M − I)⁻¹‖∞`:
+/// Kapitza's pendulum in momentum coordinates (`examples/controlled_system.rs`, β = 2,
+/// g/l = 1, c = 0.2), whose orbit is the upright equilibrium itself, at `T = 2⁻⁹`. Its
+/// multipliers are `1 − O(T)`, so the guesses ±0.1 reach x* only to about 3e-8, above
+/// the size floor `10·NEAR_FLOOR = 1e-8`; before the resolution floor they were called
+/// "orbits found away from x*". They are the orbit at x*.
+#[test]
+fn an_orbit_reached_to_the_shootings_resolution_is_near() {
+    type V2 = Vector2<f64>;
+    let (beta, c) = (2.0, 0.2);
+    let s = AveragingStudy::new(
+        "user/kapitza",
+        Sweep::dyadic(7, 9).unwrap(),
+        V2::new(0.3, 0.0),
+    );
+    let r = run_study(
+        &s,
+        |t| {
+            Ok(PeriodicFn::new(t, move |tt: f64, x: &V2| {
+                let w = (2.0 * PI * tt / t).sin();
+                let (sn, cs) = x[0].sin_cos();
+                let d = x[1] - beta * w * sn;
+                V2::new(d, sn - c * d + beta * w * cs * d)
+            })?)
+        },
+        |_| {
+            Ok(FnField::new(move |_t: f64, x: &V2| {
+                V2::new(
+                    x[1],
+                    x[0].sin() - c * x[1] - beta * beta / 4.0 * (2.0 * x[0]).sin(),
+                )
+            }))
+        },
+    )
+    .unwrap();
+    let mut worst = 0.0f64;
+    for p in &r.points {
+        for g in p.converged() {
+            worst = worst.max(g.distance_from_equilibrium);
+            assert!(g.near_equilibrium, "T = {}: {g:?}", p.parameter);
+        }
+    }
+    println!("largest distance of a guess's orbit from x*: {worst:.2e}");
+    assert!(worst > 1e-8, "the case must exercise the floor: {worst:e}");
+    let iii = r.orbit("iii").unwrap();
+    assert!(
+        !iii.figures.iter().any(|f| f.name.contains("away")),
+        "{iii:?}"
+    );
+    assert_eq!(iii.verdict(), Verdict::Pass);
+}
+
+/// Non-finite numbers (an infinite uniqueness bound, a NaN) are written as "inf"/"NaN"
+/// and read back equal in value; a wrong text is refused.
+#[test]
+fn non_finite_numbers_of_a_result_round_trip() {
+    let s = AveragingStudy::new("user/json-inf", Sweep::dyadic(3, 5).unwrap(), V1::new(0.5));
+    let mut r = run_study(&s, |t| field(-1.0, t), |_| Ok(minus_x())).unwrap();
+    let OrbitOutcome::Found(o) = &mut r.points[0].orbit else {
+        panic!("an orbit")
+    };
+    o.uniqueness_bound = f64::INFINITY;
+    r.points[1].finite_error = f64::NEG_INFINITY;
+    let text = serde_json::to_string(&r).unwrap();
+    assert!(text.contains("\"uniqueness_bound\":\"inf\""), "{text}");
+    let back: flapping_flight::theorems::generic::StudyResult =
+        serde_json::from_str(&text).unwrap();
+    assert_eq!(back, r);
+    r.points[2].long_error = f64::NAN;
+    let text = serde_json::to_string(&r).unwrap();
+    let back: flapping_flight::theorems::generic::StudyResult =
+        serde_json::from_str(&text).unwrap();
+    assert!(back.points[2].long_error.is_nan());
+    assert!(
+        serde_json::from_str::<flapping_flight::theorems::generic::StudyResult>(
+            &text.replace("\"NaN\"", "\"infinity\"")
+        )
+        .is_err()
+    );
 }

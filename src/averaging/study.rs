@@ -13,7 +13,8 @@
 //! **Which orbit is the Lemma's.** The orbits found from the guesses are compared with
 //! the smallest of them: an orbit whose state at the section lies farther from `x*` than
 //! [`NEAR_FACTOR`] times the smallest converged orbit's size (floored at
-//! [`NEAR_FLOOR`]`·(1 + ‖x*‖∞)`) is *away from the equilibrium*, not the Lemma's orbit
+//! [`NEAR_FLOOR`]`·(1 + ‖x*‖∞)` and at the orbit's own shooting resolution,
+//! [`shooting_resolution`]) is *away from the equilibrium*, not the Lemma's orbit
 //! (Lemma 4.2.1 speaks of the orbit in a neighbourhood of `x*`, of size `O(T)`), and is
 //! reported as such ([`GuessOrbit::near_equilibrium`]); the point's orbit report is
 //! built from the orbits near `x*` only. An orbit with a multiplier outside the unit
@@ -33,8 +34,11 @@ use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 /// An orbit is near the equilibrium when `‖x0 − x*‖₂ ≤ NEAR_FACTOR · a` with `a` the size
-/// `sup_t ‖x_T(t) − x*‖₂` of the smallest orbit converged at the same sweep value
-/// (floored, [`NEAR_FLOOR`]). Shootings of one orbit from different guesses agree to
+/// `sup_t ‖x_T(t) − x*‖₂` of the smallest orbit converged at the same sweep value,
+/// floored by [`NEAR_FLOOR`]`·(1 + ‖x*‖∞)` and by the orbit's own shooting resolution
+/// `tol·(1 + ‖x0‖∞)·‖(M − I)⁻¹‖∞` ([`shooting_resolution`]: a weakly contracting orbit,
+/// `|μ| = 1 − O(T)`, is located only to `tol/O(T)`, and a second shooting of the
+/// equilibrium itself lands that far from it). Shootings of one orbit from different guesses agree to
 /// the shooting's tolerance, and the orbit's own state at the section lies within its
 /// size of `x*`; a state 10× farther out than the smallest orbit's size belongs to
 /// another orbit (in the thesis's studies every guess reaches the same orbit).
@@ -56,6 +60,22 @@ pub enum OrbitSearch {
     /// No orbit: bullets i/ii only. Every point's orbit is [`OrbitOutcome::Skipped`],
     /// `guesses` may be empty, and the long-horizon error is the sampled sup alone.
     Skip,
+}
+
+/// Whether [`run_study`] refuses an equilibrium that is not an exponentially stable zero
+/// of the averaged field (the hypothesis of Lemma 4.2.1 and Theorem 4.3.1), or measures
+/// the bullets anyway.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EquilibriumCheck {
+    /// Refuse with [`NumericsError::NotStableEquilibrium`] before anything is integrated.
+    #[default]
+    Require,
+    /// Measure bullets i–iii whatever the averaged equilibrium: a study of a system that
+    /// violates the hypothesis then fails where the measurement says (an unstable orbit
+    /// fails bullet iii's `|μ| < 1`). The hypothesis itself is reported by
+    /// [`crate::theorems::generic::equilibrium_evidence`].
+    Measure,
 }
 
 /// What to measure, and where. As JSON (`Serialize`/`Deserialize`), vectors as plain
@@ -93,6 +113,9 @@ pub struct AveragingStudy<const N: usize> {
     /// Whether to shoot for the orbit (default) or skip it (bullets i/ii only).
     #[serde(default)]
     pub orbit: OrbitSearch,
+    /// Whether a non-stable averaged equilibrium is refused (default) or measured.
+    #[serde(default)]
+    pub equilibrium_check: EquilibriumCheck,
 }
 
 impl<const N: usize> AveragingStudy<N> {
@@ -120,6 +143,7 @@ impl<const N: usize> AveragingStudy<N> {
             shooting: ShootingOptions::default(),
             expected_order: 1.0,
             orbit: OrbitSearch::Shoot,
+            equilibrium_check: EquilibriumCheck::Require,
         }
     }
 }
@@ -153,6 +177,25 @@ mod svector {
     }
 }
 
+/// `Option<f64>` as [`real`] (`null` for `None`).
+mod real_opt {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            Some(x) => super::real::serialize(x, s),
+            None => s.serialize_none(),
+        }
+    }
+
+    #[derive(Deserialize)]
+    struct Wrapped(#[serde(with = "super::real")] f64);
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+        Ok(Option::<Wrapped>::deserialize(d)?.map(|w| w.0))
+    }
+}
+
 /// `Vec<SVector<f64, N>>` as an array of arrays (see [`svector`]).
 mod svectors {
     use nalgebra::SVector;
@@ -175,23 +218,91 @@ mod svectors {
     }
 }
 
-/// An error as its message (the typed value stays in memory; JSON carries the text).
-fn as_message<S: serde::Serializer>(e: &NumericsError, s: S) -> Result<S::Ok, S::Error> {
-    s.collect_str(e)
+/// Why a shooting failed, as owned data: the [`NumericsError`]'s variant name and its
+/// message. As JSON `{"kind": …, "message": …}`, read back equal.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct StudyError {
+    /// The error's variant, e.g. `Singular`, `NewtonDidNotConverge`
+    /// ([`NumericsError::kind`]).
+    pub kind: String,
+    /// The error's message (its `Display`).
+    pub message: String,
+}
+
+impl From<&NumericsError> for StudyError {
+    fn from(e: &NumericsError) -> Self {
+        Self {
+            kind: e.kind().to_string(),
+            message: e.to_string(),
+        }
+    }
+}
+
+impl From<NumericsError> for StudyError {
+    fn from(e: NumericsError) -> Self {
+        Self::from(&e)
+    }
+}
+
+impl std::fmt::Display for StudyError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// `f64` fields that may be non-finite (an infinite uniqueness bound, a NaN distance): a
+/// finite value as a JSON number, NaN and ±∞ as the strings `"NaN"`, `"inf"`, `"-inf"`
+/// (JSON has no such numbers, and `serde_json` would write `null`, which reads back as
+/// nothing). Either form is read.
+mod real {
+    use serde::{Deserialize, Deserializer, Serializer, de::Error as _};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if v.is_finite() {
+            s.serialize_f64(*v)
+        } else if v.is_nan() {
+            s.serialize_str("NaN")
+        } else if *v > 0.0 {
+            s.serialize_str("inf")
+        } else {
+            s.serialize_str("-inf")
+        }
+    }
+
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Real {
+        Number(f64),
+        Text(String),
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        match Real::deserialize(d)? {
+            Real::Number(v) => Ok(v),
+            Real::Text(t) => match t.as_str() {
+                "NaN" => Ok(f64::NAN),
+                "inf" => Ok(f64::INFINITY),
+                "-inf" => Ok(f64::NEG_INFINITY),
+                other => Err(D::Error::custom(format!(
+                    "a number, \"NaN\", \"inf\" or \"-inf\", got {other:?}"
+                ))),
+            },
+        }
+    }
 }
 
 /// A shooting that did not give an orbit: at which parameter value, from which guess,
 /// and why.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OrbitFailure {
     /// The sweep value (`T`, in the parameter's unit).
+    #[serde(with = "real")]
     pub parameter: f64,
     /// The guess, as an offset from the equilibrium `x*` (state units).
     pub guess: Vec<f64>,
     /// Why: Newton did not converge, `M − I` was singular, the integration failed, or
-    /// the multipliers' error bar could not be computed. In JSON, the error's message.
-    #[serde(serialize_with = "as_message")]
-    pub cause: NumericsError,
+    /// the multipliers' error bar could not be computed (the error's kind and message).
+    pub cause: StudyError,
 }
 
 /// An orbit one guess converged to.
@@ -202,13 +313,17 @@ pub struct GuessOrbit {
     /// The orbit's state at the section `t0 = phase·T` (state units).
     pub x0: Vec<f64>,
     /// `‖x0 − x*‖₂` (state units).
+    #[serde(with = "real")]
     pub distance_from_equilibrium: f64,
     /// `sup_t ‖x_T(t) − x*‖₂` over the sampled period (state units).
+    #[serde(with = "real")]
     pub amplitude: f64,
     /// `max |μ|` of the orbit's monodromy.
+    #[serde(with = "real")]
     pub spectral_radius: f64,
     /// The error of `spectral_radius` (monodromy at two tolerances), estimated only for
     /// an orbit with `spectral_radius ≥ 1` (a candidate saddle); `None` otherwise.
+    #[serde(with = "real_opt")]
     pub spectral_radius_error: Option<f64>,
     /// Every Floquet multiplier, without error bars (those of the point's orbit are in
     /// [`OrbitReport::multipliers`]).
@@ -223,7 +338,7 @@ pub struct GuessOrbit {
 }
 
 /// What one guess gave.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum GuessOutcome {
     /// Newton converged to an orbit.
@@ -240,31 +355,38 @@ pub struct OrbitReport {
     /// The state at the section of the orbit from the first guess near `x*` (state units).
     pub x0: Vec<f64>,
     /// `‖x0 − x*‖₂` (state units).
+    #[serde(with = "real")]
     pub distance_from_equilibrium: f64,
     /// `sup_t ‖x_T(t) − x*‖₂` (state units), of the same orbit: bullet iii's size.
+    #[serde(with = "real")]
     pub amplitude: f64,
     /// `max |μ|` over the orbits near `x*` (the largest one's).
+    #[serde(with = "real")]
     pub spectral_radius: f64,
     /// The error of `spectral_radius` (monodromy at two tolerances,
     /// [`crate::numerics::periodic_orbit::spectral_radius_with_error`]).
+    #[serde(with = "real")]
     pub spectral_radius_error: f64,
     /// Every Floquet multiplier of that orbit (the one with the largest `ρ`), each with
     /// its error ([`crate::numerics::periodic_orbit::multipliers_with_error`]).
     pub multipliers: Vec<Multiplier>,
     /// `min |μ − 1|` over the multipliers (the orbit with the largest `ρ`): a multiplier
     /// at 1 within its error means a non-isolated orbit (a continuum of them).
+    #[serde(with = "real")]
     pub distance_from_one: f64,
     /// Largest distance between the orbits near `x*` found from the different guesses
     /// (state units).
+    #[serde(with = "real")]
     pub uniqueness_spread: f64,
     /// How far apart two converged shootings of one orbit can land:
     /// `2·tol·(1 + ‖x‖∞)·‖(M − I)⁻¹‖∞` (each fixed point is within its residual
     /// times `‖(M − I)⁻¹‖` of the true one). Infinite when `M − I` is singular.
+    #[serde(with = "real")]
     pub uniqueness_bound: f64,
 }
 
 /// The orbit of one sweep point.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum OrbitOutcome {
     /// At least one guess converged: the orbit near `x*`.
@@ -277,17 +399,21 @@ pub enum OrbitOutcome {
 }
 
 /// One point of the sweep.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StudyPoint {
     /// The sweep value (`T`, in the parameter's unit).
+    #[serde(with = "real")]
     pub parameter: f64,
     /// The field's period at this value (s).
+    #[serde(with = "real")]
     pub period: f64,
     /// `sup_{[0,b]} ‖x − x̄‖` (state units).
+    #[serde(with = "real")]
     pub finite_error: f64,
     /// `sup_{[0,∞)} ‖x − x̄‖` (state units): the sampled sup over the long horizon, and
     /// the orbit's size when the orbit was found (see `AveragingStudy::long_horizon`);
     /// the sampled sup alone when it was not.
+    #[serde(with = "real")]
     pub long_error: f64,
     /// The orbit of this point.
     pub orbit: OrbitOutcome,
@@ -322,18 +448,22 @@ impl StudyPoint {
     }
 }
 
-/// All points of a study. As JSON (`Serialize`); errors as their messages.
-#[derive(Debug, Clone, Serialize)]
+/// All points of a study. As JSON (`Serialize` and `Deserialize`: a result written reads
+/// back equal, non-finite numbers as `"NaN"`/`"inf"`/`"-inf"`); errors as
+/// [`StudyError`]s.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StudyResult {
     /// [`AveragingStudy::system`].
     pub system: String,
     /// [`AveragingStudy::parameter`].
     pub parameter: String,
     /// `max/min` of the sweep.
+    #[serde(with = "real")]
     pub span: f64,
     /// One per sweep value, in the sweep's order.
     pub points: Vec<StudyPoint>,
     /// [`AveragingStudy::expected_order`].
+    #[serde(with = "real")]
     pub expected_order: f64,
 }
 
@@ -415,6 +545,73 @@ pub fn check_periodic<const N: usize, F: PeriodicField<N>>(
     Ok(())
 }
 
+/// The hypothesis of Lemma 4.2.1 and Theorem 4.3.1 at one sweep value: is `x*` a zero of
+/// the averaged field `f̄` with the Jacobian `∂f̄/∂x(x*)` Hurwitz?
+#[derive(Debug, Clone, PartialEq)]
+pub struct EquilibriumTest {
+    /// `‖f̄(x*)‖∞` (state units per second).
+    pub residual: f64,
+    /// The tolerance of "a zero": `1e-8·(1 + ‖x*‖∞)` (state units per second).
+    pub tolerance: f64,
+    /// The eigenvalues of the central-difference Jacobian `∂f̄/∂x(x*)` (1/s).
+    pub eigenvalues: Vec<nalgebra::Complex<f64>>,
+    /// `‖∂f̄/∂x(x*)‖∞` (1/s): the scale of the eigenvalues' round-off.
+    pub jacobian_norm: f64,
+}
+
+impl EquilibriumTest {
+    /// Evaluates `f̄` and its Jacobian at `x*` (errors: non-finite Jacobian entries).
+    pub fn of<const N: usize, G: VectorField<N>>(
+        g: &G,
+        equilibrium: &SVector<f64, N>,
+    ) -> Result<Self, NumericsError> {
+        let residual = g.eval(0.0, equilibrium).amax();
+        let j = g.jacobian(0.0, equilibrium);
+        let eigenvalues = crate::numerics::linalg::eigenvalues(&j)?;
+        let jacobian_norm = (0..N)
+            .map(|i| (0..N).map(|k| j[(i, k)].abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        Ok(Self {
+            residual,
+            tolerance: 1e-8 * (1.0 + equilibrium.amax()),
+            eigenvalues,
+            jacobian_norm,
+        })
+    }
+
+    /// The largest real part of the eigenvalues (1/s; `−∞` for `N = 0`).
+    pub fn abscissa(&self) -> f64 {
+        self.eigenvalues
+            .iter()
+            .map(|l| l.re)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// A zero within the tolerance, every eigenvalue in the open left half-plane. A NaN
+    /// residual or eigenvalue is not stable.
+    pub fn stable(&self) -> bool {
+        // Negated on purpose: a NaN residual must be refused.
+        let is_zero = self.residual <= self.tolerance;
+        is_zero && self.eigenvalues.iter().all(|l| l.re < 0.0)
+    }
+
+    /// The eigenvalues as text, `a ± bj` each, comma-separated.
+    pub fn eigenvalues_text(&self) -> String {
+        self.eigenvalues
+            .iter()
+            .map(|l| {
+                format!(
+                    "{} {} {}j",
+                    crate::error::num(l.re),
+                    if l.im < 0.0 { "−" } else { "+" },
+                    crate::error::num(l.im.abs())
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
 /// Runs the study: for each `T`, the exact and averaged solutions from `x0` and the
 /// periodic orbit from each guess. `exact(T)` and `averaged(T)` build the fields.
 ///
@@ -474,32 +671,18 @@ where
     }
     // Lemma 4.2.1's hypothesis, checked before anything is integrated: the study's centre
     // is an exponentially stable equilibrium of the averaged field at every sweep value.
-    for &p in s.sweep.values() {
-        let g = averaged(p)?;
-        let r = g.eval(0.0, &s.equilibrium);
-        let residual = r.amax();
-        let eig = crate::numerics::linalg::eigenvalues(&g.jacobian(0.0, &s.equilibrium))?;
-        let hurwitz = eig.iter().all(|l| l.re < 0.0);
-        // Negated on purpose: a NaN residual must be refused.
-        let is_zero = residual <= 1e-8 * (1.0 + s.equilibrium.amax());
-        if !is_zero || !hurwitz {
-            let eigenvalues = eig
-                .iter()
-                .map(|l| {
-                    format!(
-                        "{} {} {}j",
-                        crate::error::num(l.re),
-                        if l.im < 0.0 { "−" } else { "+" },
-                        crate::error::num(l.im.abs())
-                    )
-                })
-                .collect::<Vec<_>>()
-                .join(", ");
+    let checked: &[f64] = match s.equilibrium_check {
+        EquilibriumCheck::Require => s.sweep.values(),
+        EquilibriumCheck::Measure => &[],
+    };
+    for &p in checked {
+        let test = EquilibriumTest::of(&averaged(p)?, &s.equilibrium)?;
+        if !test.stable() {
             return Err(NumericsError::NotStableEquilibrium {
                 parameter_name: s.parameter.clone(),
                 parameter: p,
-                residual,
-                eigenvalues,
+                residual: test.residual,
+                eigenvalues: test.eigenvalues_text(),
             }
             .into());
         }
@@ -563,6 +746,23 @@ where
     })
 }
 
+/// How far a converged shooting's fixed point can lie from the true one:
+/// `tol·(1 + ‖x0‖∞)·‖(M − I)⁻¹‖∞` (its residual, at most the tolerance scaled by the state,
+/// times the inverse of the fixed-point map's Jacobian), state units; infinite when
+/// `M − I` is singular. Half of [`OrbitReport::uniqueness_bound`]'s term, and the floor of
+/// the near rule ([`NEAR_FACTOR`]).
+pub fn shooting_resolution<const N: usize>(o: &PeriodicOrbit<N>, tol: f64) -> f64 {
+    let a = o.monodromy - nalgebra::SMatrix::<f64, N, N>::identity();
+    a.try_inverse()
+        .map(|inv| {
+            let norm = (0..N)
+                .map(|i| (0..N).map(|j| inv[(i, j)].abs()).sum::<f64>())
+                .fold(0.0, f64::max);
+            tol * (1.0 + o.x0.amax()) * norm
+        })
+        .unwrap_or(f64::INFINITY)
+}
+
 fn to_vec<const N: usize>(v: &SVector<f64, N>) -> Vec<f64> {
     v.iter().copied().collect()
 }
@@ -578,7 +778,7 @@ fn shoot_point<const N: usize, F: PeriodicField<N>>(
     let failure = |g0: &SVector<f64, N>, cause: NumericsError| OrbitFailure {
         parameter: p,
         guess: to_vec(g0),
-        cause,
+        cause: StudyError::from(cause),
     };
     let shot: Vec<Result<PeriodicOrbit<N>, NumericsError>> = s
         .guesses
@@ -594,7 +794,7 @@ fn shoot_point<const N: usize, F: PeriodicField<N>>(
         .copied()
         .filter(|a| !a.is_nan())
         .fold(f64::INFINITY, f64::min);
-    let scale = NEAR_FACTOR * smallest.max(NEAR_FLOOR * (1.0 + xs.amax()));
+    let floor = smallest.max(NEAR_FLOOR * (1.0 + xs.amax()));
     let mut outcomes = Vec::with_capacity(shot.len());
     // The orbits near x*, with their guesses, in the guesses' order.
     let mut near: Vec<(&SVector<f64, N>, &PeriodicOrbit<N>)> = Vec::new();
@@ -603,6 +803,9 @@ fn shoot_point<const N: usize, F: PeriodicField<N>>(
             Err(cause) => outcomes.push(GuessOutcome::Failed(failure(g0, cause.clone()))),
             Ok(orbit) => {
                 let distance = (orbit.x0 - xs).norm();
+                // The scale is floored by this shooting's own uncertainty: two shootings
+                // of one orbit land up to their resolutions apart.
+                let scale = NEAR_FACTOR * floor.max(shooting_resolution(orbit, s.shooting.tol));
                 // A NaN distance is kept near, where its figures show.
                 let near_equilibrium = distance.is_nan() || distance <= scale;
                 let rho = orbit.spectral_radius();
@@ -666,17 +869,7 @@ fn shoot_point<const N: usize, F: PeriodicField<N>>(
     };
     let uniqueness_bound = near
         .iter()
-        .map(|(_, o)| {
-            let a = o.monodromy - nalgebra::SMatrix::<f64, N, N>::identity();
-            a.try_inverse()
-                .map(|inv| {
-                    let norm = (0..N)
-                        .map(|i| (0..N).map(|j| inv[(i, j)].abs()).sum::<f64>())
-                        .fold(0.0, f64::max);
-                    2.0 * s.shooting.tol * (1.0 + o.x0.amax()) * norm
-                })
-                .unwrap_or(f64::INFINITY)
-        })
+        .map(|(_, o)| 2.0 * shooting_resolution(o, s.shooting.tol))
         .fold(0.0, f64::max);
     (
         OrbitOutcome::Found(OrbitReport {

@@ -10,13 +10,15 @@ use std::ops::{Add, Mul, Neg, Sub};
 ///
 /// `constant(c)` must enclose the real number `c` exactly (an `f64` is exact in every
 /// type here); constants that are not f64 numbers (π, 1/3) are passed to the field as
-/// enclosures instead (see [`super::field::Forcing`]).
+/// enclosures instead (through [`Ring::enclosure`], as the catalogue's fields pass `ω`).
 pub trait Ring:
     Clone + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
 {
+    /// An enclosure of the real number `c` (exact for every type here).
     fn constant(c: f64) -> Self;
     /// An enclosure of a real number given as an interval (the midpoint for `f64`).
     fn enclosure(c: Interval) -> Self;
+    /// The exact zero.
     fn zero() -> Self {
         Self::constant(0.0)
     }
@@ -59,7 +61,9 @@ impl Ring for Interval {
 /// `v + Σ dᵢ εᵢ` with `εᵢεⱼ = 0`: forward-mode derivatives along `N` directions.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dual<R, const N: usize> {
+    /// The value `v`.
     pub v: R,
+    /// The derivatives `dᵢ` along the `N` directions.
     pub d: [R; N],
 }
 
