@@ -14,7 +14,7 @@
 use super::{Figure, FigureData, MAX_LOG_SPAN, Panel, Series, Style, linspace, log_drawable};
 use crate::error::Error;
 use crate::evidence::{Evidence, SweepData, round_sig};
-use crate::model::catalogue::{Ex41, Ex421, Ex441, ex_4_3_1, ex_4_3_3};
+use crate::model::catalogue::{Ex41, Ex421, Ex441, ex_4_3_1};
 use crate::numerics::field::PeriodicField;
 use crate::numerics::periodic_orbit::{
     ShootingOptions, find_periodic_orbit, spectral_radius_with_error,
@@ -36,7 +36,11 @@ pub(super) fn figures() -> Vec<Figure> {
                    tolerances: the change of the matrix bounds every eigenvalue's for a normal \
                    monodromy), drawn to scale, so below about 1e-3 it is inside the marker; \
                    the unit circle. Stable: every marker inside the circle by more than its \
-                   bar. The blowfly's 12 multipliers are those of fig-5.5/hover-orbit at 150 Hz.",
+                   bar. The blowfly's 12 multipliers are those of fig-5.5/hover-orbit at 150 Hz. \
+                   Example 4.3.3's PWM loop is not drawn: its feedback is not Lipschitz at its \
+                   orbit, the origin (E15), so it has no monodromy (a finite-difference one \
+                   there depends on the step); ex-4.3.3/certified proves its contraction in a \
+                   homogeneous norm instead.",
             compute: multipliers,
         },
         Figure {
@@ -259,12 +263,6 @@ fn multipliers() -> Result<FigureData, Error> {
             orbit_panel(
                 "Ex. 4.3.1, T = 0.125",
                 &ex_4_3_1(0.125)?,
-                &SVector::zeros(),
-                &sh,
-            )?,
-            orbit_panel(
-                "Ex. 4.3.3 (PWM), T = 0.0625",
-                &ex_4_3_3(0.0625)?,
                 &SVector::zeros(),
                 &sh,
             )?,
