@@ -121,7 +121,8 @@ fn nearest_one(mu: &[Complex<f64>]) -> usize {
 
 /// Finds the limit cycle of the autonomous field `f` near the state `guess` and the
 /// period `period_guess` (> 0, the field's time units) by bordered Newton shooting
-/// (module doc). `f` is integrated from `t = 0` and must not depend on `t`.
+/// (module doc). `f` is integrated from `t = 0` and must not depend on `t` (spot-checked:
+/// a field that reads `t` is refused with `InvalidArgument` naming `f` and the time).
 ///
 /// `opts`: `tol` (converged when the residual is `≤ tol·(1 + ‖x0‖∞)`),
 /// `max_iterations`, `max_halvings` (damped steps as in
@@ -160,6 +161,7 @@ pub fn find_limit_cycle<const N: usize, F: VectorField<N>>(
             reason: "must be finite",
         });
     }
+    check_autonomous(f, guess, period_guess)?;
     let (normal, offset) = match phase {
         PhaseCondition::Orthogonal => {
             let v = f.eval(0.0, guess);
@@ -189,6 +191,39 @@ pub fn find_limit_cycle<const N: usize, F: VectorField<N>>(
         }
     };
     shoot(f, guess, period_guess, normal, offset, opts)
+}
+
+/// A cheap spot-check that `f` does not depend on `t` (shooting integrates from
+/// `t = 0` and a phase shift of a solution must be a solution): `f(t, x) = f(0, x)` to a
+/// relative 1e-9 at three times spread over the guessed period and beyond, at the guess
+/// and two nearby states. A field that reads `t` is refused, naming the time.
+fn check_autonomous<const N: usize, F: VectorField<N>>(
+    f: &F,
+    guess: &SVector<f64, N>,
+    period_guess: f64,
+) -> Result<(), NumericsError> {
+    let scale = 0.01 * (1.0 + guess.amax());
+    for (k, frac) in [0.381_966, 1.618_034, 7.236_068].into_iter().enumerate() {
+        let t = frac * period_guess;
+        let mut x = *guess;
+        if k > 0 {
+            for (j, c) in x.iter_mut().enumerate() {
+                *c += scale * if (j + k) % 2 == 0 { 1.0 } else { -0.5 };
+            }
+        }
+        let (a, b) = (f.eval(0.0, &x), f.eval(t, &x));
+        let diff = (a - b).amax();
+        // Negated on purpose: a NaN difference is a mismatch.
+        let same = diff <= 1e-9 * (1.0 + a.amax());
+        if !same && a.iter().chain(b.iter()).all(|v| v.is_finite()) {
+            return Err(NumericsError::InvalidArgument {
+                name: "f (must not depend on t: f(t, x) ≠ f(0, x) at this t)",
+                value: t,
+                reason: "a limit cycle is sought for an autonomous field; a periodically forced one has periodic orbits of the forcing's period (averaging::run_study)",
+            });
+        }
+    }
+    Ok(())
 }
 
 fn shoot<const N: usize, F: VectorField<N>>(
@@ -483,6 +518,35 @@ mod tests {
         assert!((r.spectral_radius - expected).abs() < 1e-7, "{r:?}");
         assert!(r.trivial_distance < 1e-7, "{r:?}");
         assert!(r.spectral_radius_error > 0.0 && r.spectral_radius_error < 1e-6);
+    }
+
+    /// The Hopf field forced by `0.1 sin t`: not autonomous, refused before shooting.
+    #[test]
+    fn a_forced_field_is_refused() {
+        struct Forced;
+        impl VectorField<2> for Forced {
+            fn eval(&self, t: f64, x: &Vector2<f64>) -> Vector2<f64> {
+                let r2 = x.norm_squared();
+                Vector2::new(
+                    x[0] * (1.0 - r2) - x[1] + 0.1 * t.sin(),
+                    x[1] * (1.0 - r2) + x[0],
+                )
+            }
+        }
+        let e = find_limit_cycle(
+            &Forced,
+            &Vector2::new(1.3, 0.1),
+            5.0,
+            PhaseCondition::Orthogonal,
+            &ShootingOptions::default(),
+        );
+        match e {
+            Err(NumericsError::InvalidArgument { name, value, .. }) => {
+                assert!(name.starts_with("f (must not depend on t"), "{name}");
+                assert!(value > 0.0);
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]
