@@ -193,7 +193,7 @@ fn tagged_entries_are_listed() {
 /// The errata whose quoted figures carry tags (the others quote none, or quote only
 /// closed forms, or are typographical).
 const TAGGED: &[&str] = &[
-    "E1", "E2", "E3", "E5", "E6", "E7", "E9", "E10", "E11", "E12", "E15", "E16", "E17", "E18",
-    "E19", "E21", "E22", "E23", "E24", "E25", "E26", "E27", "E28", "E29", "E30", "E31", "E32",
-    "E33", "E34", "E35",
+    "E1", "E2", "E3", "E4", "E5", "E6", "E7", "E8", "E9", "E10", "E11", "E12", "E13", "E14", "E15",
+    "E16", "E17", "E18", "E19", "E20", "E21", "E22", "E23", "E24", "E25", "E26", "E27", "E28",
+    "E29", "E30", "E31", "E32", "E33", "E34", "E35",
 ];
