@@ -9,7 +9,7 @@
 //! | file | ids |
 //! |---|---|
 //! | [`hover`] | `eq-5.21/…`, `eq-5.23/…`, `fig-5.5/…` |
-//! | [`steering`] | `sec-5.2/yaw-on-the-spot`, `sec-5.2/banked-turn` |
+//! | [`steering`] | `sec-5.2/yaw-on-the-spot`, `sec-5.2/banked-turn`, `sec-5.2/banked-turn-body-velocity` |
 //! | [`breaking_ratio`] | `sec-4.5/breaking-ratio` |
 //! | [`thorax`] | `lemma-4.4.1/thorax-…` |
 //! | [`cruise`] | `eq-5.24/…`, `eq-5.26/cruise`, `eq-5.26/cruise-body-velocity` |
@@ -61,6 +61,10 @@ pub const CHECKS: &[Check] = &[
     Check::new(&["eq-5.24/linearization"], Run::One(cruise::linearization)),
     Check::new(&["eq-5.26/cruise"], Run::One(cruise::cruise_loop)),
     Check::new(&["sec-5.2/banked-turn"], Run::One(steering::banked_turn)),
+    Check::new(
+        &["sec-5.2/banked-turn-body-velocity"],
+        Run::One(steering::banked_turn_body_velocity),
+    ),
     Check::new(
         &["eq-5.30/steady-state-reason"],
         Run::One(feedforward::steady_state_reason),

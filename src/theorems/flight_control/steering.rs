@@ -152,6 +152,94 @@ pub fn banked_turn() -> Result<Evidence, Error> {
         state_err / rate,
     )
     .error(state_err / rate, "the fixed point's error in speed, over Ω")
-    .not_established("the orbit's radius is 21 % short of V/Ω, like cruise's 20 % shortfall; attributed to the body-velocity term (3.10) missing from the design model, not yet tested (issue: second pass over the thesis)")
+    .not_established("the orbit's radius is 21 % short of V/Ω, like cruise's 20 % shortfall; the cause is measured: the body-velocity term (3.10), which the design model (the map fitted at hover) lacks; with (3.10) switched off the same loop flies 0.2505 m for 0.250 m (sec-5.2/banked-turn-body-velocity, E35); whether §5.2 claims the circle on the model with (3.10) or on its design model is a reading the thesis does not settle")
     .reading("errors in the frame turning at Ω (yaw symmetry makes the loop T-periodic there); v clipped to the unit box; Bryson weights of the cruise design"))
+}
+
+/// `sec-5.2/banked-turn-body-velocity` (erratum E35, on the turn): how much of the banked
+/// turn's radius shortfall the body-velocity term (3.10) explains. The loop of
+/// `sec-5.2/banked-turn` (LQR about the turn trim of the map fitted at hover), flown on the
+/// exact model with (3.10) and with the wings' airspeed of (3.9)
+/// ([`crate::mfi::turn::TurnLoopWithout310`]), at that record's turn and at half its rate.
+pub fn banked_turn_body_velocity() -> Result<Evidence, Error> {
+    use crate::mfi::control::design_cruise;
+    use crate::mfi::turn::{TurnLoop, TurnLoopWithout310, turn_linearization, turn_trim};
+    let s = HoverScenario::blowfly()?;
+    let (m, fit) = (s.morphology, &s.fit);
+    let mut e = Evidence::new(
+        "sec-5.2/banked-turn-body-velocity",
+        "the banked turn's radius shortfall is the body-velocity term (3.10), which the design model lacks: switching (3.10) off in the exact model removes more than half of the shortfall of the flown radius against V/Ω, at every turn tested",
+    )
+    .reading("the loop of sec-5.2/banked-turn, entered from straight flight at the same speed; 'without (3.10)' is the exact model with the wings' airspeed of (3.9) (mfi::body::flapping_rhs_without_body_velocity); radius = mean horizontal speed / Ω on the heading frame's periodic orbit; a share is (r_without − r_with)/(V/Ω − r_with); 'more than half' is what attributing a cause means here, as in eq-5.26/cruise-body-velocity");
+    let (mut least_share, mut err) = (f64::INFINITY, 0.0f64);
+    for (speed, rate) in [(0.5, 2.0), (0.5, 1.0)] {
+        let trim = turn_trim(&m, &fit.w0, &fit.w, speed, rate)?;
+        let (a, b) = turn_linearization(&m, &fit.w0, &fit.w, &trim);
+        let (k, _) = design_cruise(&a, &b, &HoverWeights::default())?;
+        let lp = TurnLoop {
+            morphology: m,
+            trim,
+            k,
+        };
+        let mut z0 = SVector::<f64, 9>::zeros();
+        z0[0] = speed;
+        let sh = flapping_shooting();
+        let (z, _) = lp.settle(&z0, 300, &flapping_integrator())?;
+        let with = find_periodic_orbit(&lp, &z, &sh)?;
+        let off = TurnLoopWithout310(lp);
+        let (z2, _) = off.settle(&z0, 300, &flapping_integrator())?;
+        let without = find_periodic_orbit(&off, &z2, &sh)?;
+        let radius = |mean: SVector<f64, 9>| mean[0].hypot(mean[1]) / rate;
+        let (r_with, r_without) = (radius(with.mean()), radius(without.mean()));
+        let r_cmd = trim.radius();
+        let fp_err = (with.fixed_point_error(sh.integrator.rtol)
+            + without.fixed_point_error(sh.integrator.rtol))
+            / rate;
+        let gap = r_cmd - r_with;
+        let share = (r_without - r_with) / gap;
+        least_share = least_share.min(share);
+        err = err.max(fp_err * (1.0 + share.abs()) / gap.abs());
+        let tag = format!("V={speed}, Ω={rate}");
+        e = e
+            .figure(format!("turn radius commanded V/Ω ({tag}), m"), r_cmd)
+            .figure(format!("turn radius flown with (3.10) ({tag}), m"), r_with)
+            .figure(
+                format!("turn radius flown without (3.10) ({tag}), m"),
+                r_without,
+            )
+            .figure(
+                format!("radius shortfall with (3.10) ({tag}), fraction of V/Ω"),
+                gap / r_cmd,
+            )
+            .figure(
+                format!("radius shortfall without (3.10) ({tag}), fraction of V/Ω"),
+                (r_cmd - r_without) / r_cmd,
+            )
+            .figure(
+                format!("share of the shortfall removed by switching (3.10) off ({tag})"),
+                share,
+            )
+            .figure(
+                format!("max |μ| without (3.10) ({tag})"),
+                without.spectral_radius(),
+            )
+            .figure(
+                format!("mean bank with (3.10) ({tag}), deg"),
+                with.mean()[3].to_degrees(),
+            )
+            .figure(
+                format!("mean bank without (3.10) ({tag}), deg"),
+                without.mean()[3].to_degrees(),
+            )
+            .figure(format!("trim bank ({tag}), deg"), trim.bank.to_degrees());
+    }
+    Ok(e
+        .above(
+            "the attribution: switching (3.10) off in the exact loop removes more than half of the radius shortfall, at every turn",
+            "sec-5.2/banked-turn attributes its 21 % shortfall to (3.10); 'more than half' is what attributing a cause means here",
+            least_share,
+            0.5,
+        )
+        .error(err, "the fixed points' errors (periodic_orbit::fixed_point_error) of both loops, over Ω and the shortfall")
+        .erratum("E35"))
 }
