@@ -275,28 +275,48 @@ fn e_enclosure(sg: Interval) -> Option<Interval> {
 /// The pieces of a κ-box by branch, with the rule that a fold's other side is met only
 /// if the box extends past it (a path at a fold for an instant contributes nothing to
 /// the integral); a point box at a fold takes `side`.
-fn pieces(k: Interval, side: Side) -> Vec<(Interval, Branch)> {
+fn pieces(k: Interval, side: Side) -> Pieces {
     let (lo, hi) = (k.inf(), k.sup());
-    let mut out = Vec::with_capacity(2);
+    let mut out = Pieces::default();
     if lo == hi && (lo == 1.0 || lo == 4.0) {
         let b = match (lo == 1.0, side) {
             (true, Side::Below) => Branch::C,
             (true, Side::Above) | (false, Side::Below) => Branch::B,
             (false, Side::Above) => Branch::A,
         };
-        out.push((k, b));
+        out.push(k, b);
         return out;
     }
     if lo < 1.0 {
-        out.push((iv(lo, hi.min(1.0)), Branch::C));
+        out.push(iv(lo, hi.min(1.0)), Branch::C);
     }
     if hi > 1.0 && lo < 4.0 {
-        out.push((iv(lo.max(1.0), hi.min(4.0)), Branch::B));
+        out.push(iv(lo.max(1.0), hi.min(4.0)), Branch::B);
     }
     if hi > 4.0 {
-        out.push((iv(lo.max(4.0), hi), Branch::A));
+        out.push(iv(lo.max(4.0), hi), Branch::A);
     }
     out
+}
+
+/// At most three pieces (one per branch), on the stack: `rates` runs several times per
+/// validated step and must not allocate.
+#[derive(Debug, Clone, Copy, Default)]
+struct Pieces {
+    items: [Option<(Interval, Branch)>; 3],
+    len: usize,
+}
+
+impl Pieces {
+    fn push(&mut self, k: Interval, b: Branch) {
+        if self.len < 3 {
+            self.items[self.len] = Some((k, b));
+            self.len += 1;
+        }
+    }
+    fn iter(&self) -> impl Iterator<Item = (Interval, Branch)> + '_ {
+        self.items.iter().flatten().copied()
+    }
 }
 
 /// The chart a shape is written in.
@@ -314,7 +334,7 @@ fn rates(chart: Chart, phase: Mode, b: Interval, side: Side) -> Option<(Interval
     match chart {
         Chart::Kappa => {
             let mut acc: Option<(Interval, Interval)> = None;
-            for (k, br) in pieces(b, side) {
+            for (k, br) in pieces(b, side).iter() {
                 let s = s_enclosure(k, br)?;
                 let c = point(phase.sign)
                     * match phase.phase {
@@ -359,10 +379,10 @@ fn derivatives(chart: Chart, phase: Mode, b: Interval) -> Option<(Interval, Inte
     let out = match chart {
         Chart::Kappa => {
             let p = pieces(b, Side::Below);
-            if p.len() != 1 {
-                return None;
-            }
-            let (k, br) = p[0];
+            let (k, br) = match p.items {
+                [Some(only), None, None] => only,
+                _ => return None,
+            };
             let s = s_enclosure(k, br)?;
             let gp = point(-18.0) * (s - one) * (s - point(2.0));
             if gp.contains(0.0) {
