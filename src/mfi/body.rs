@@ -180,9 +180,25 @@ pub fn flapping_rhs(
     t: f64,
     x: &SVector<f64, 12>,
 ) -> SVector<f64, 12> {
+    flapping_rhs_with(m, v, t, x, true)
+}
+
+/// The one body of [`flapping_rhs`] and [`flapping_rhs_without_body_velocity`]: the
+/// body's velocity in the wings' airspeed (3.10) or left out (3.9).
+fn flapping_rhs_with(
+    m: &Morphology,
+    v: &SVector<f64, 6>,
+    t: f64,
+    x: &SVector<f64, 12>,
+    body_velocity: bool,
+) -> SVector<f64, 12> {
     let trig = EulerTrig::new(&Vector3::new(x[6], x[7], x[8]));
     let r = trig.rotation();
-    let v_body = r.transpose() * Vector3::new(x[3], x[4], x[5]);
+    let v_body = if body_velocity {
+        r.transpose() * Vector3::new(x[3], x[4], x[5])
+    } else {
+        Vector3::zeros()
+    };
     let w = wrench_at(m, v, t, &v_body);
     rigid_body_rhs_with(m, x, &w, &trig, &r)
 }
@@ -197,10 +213,7 @@ pub fn flapping_rhs_without_body_velocity(
     t: f64,
     x: &SVector<f64, 12>,
 ) -> SVector<f64, 12> {
-    let trig = EulerTrig::new(&Vector3::new(x[6], x[7], x[8]));
-    let r = trig.rotation();
-    let w = wrench_at(m, v, t, &Vector3::zeros());
-    rigid_body_rhs_with(m, x, &w, &trig, &r)
+    flapping_rhs_with(m, v, t, x, false)
 }
 
 /// Integrator options for the exact flapping models (5.4), open or closed loop:
