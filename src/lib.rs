@@ -37,6 +37,7 @@ pub mod error;
 pub mod evidence;
 pub mod guide;
 pub mod insect;
+pub mod json;
 pub mod mfi;
 pub mod model;
 pub mod numerics;

@@ -10,6 +10,7 @@ use std::path::Path;
 const LAYERS: &[(&str, u32)] = &[
     ("error", 0),
     ("evidence", 0),
+    ("json", 0),
     ("output", 1),
     ("numerics", 1),
     ("certified", 1),

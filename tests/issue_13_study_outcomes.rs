@@ -445,6 +445,23 @@ fn non_finite_numbers_of_a_result_round_trip() {
     let back: flapping_flight::theorems::generic::StudyResult =
         serde_json::from_str(&text).unwrap();
     assert!(back.points[2].long_error.is_nan());
+    // Inside vectors too: the orbit's state, a guess, a multiplier (was: `null`, which
+    // did not read back).
+    let OrbitOutcome::Found(o) = &mut r.points[0].orbit else {
+        panic!("an orbit")
+    };
+    o.x0[0] = f64::NAN;
+    o.multipliers[0].re = f64::INFINITY;
+    o.multipliers[0].error = Some(f64::NAN);
+    let text = serde_json::to_string(&r).unwrap();
+    assert!(text.contains("\"x0\":[\"NaN\""), "{text}");
+    let back: flapping_flight::theorems::generic::StudyResult =
+        serde_json::from_str(&text).unwrap();
+    let OrbitOutcome::Found(b) = &back.points[0].orbit else {
+        panic!("an orbit")
+    };
+    assert!(b.x0[0].is_nan() && b.multipliers[0].re == f64::INFINITY);
+    assert!(b.multipliers[0].error.is_some_and(f64::is_nan));
     assert!(
         serde_json::from_str::<flapping_flight::theorems::generic::StudyResult>(
             &text.replace("\"NaN\"", "\"infinity\"")

@@ -129,15 +129,20 @@ pub enum Start {
 #[serde(deny_unknown_fields)]
 pub struct Design {
     /// Closed-loop bandwidth max|λ| of the averaged linear loop (5.21), rad/s.
+    #[serde(with = "crate::json::reals")]
     pub bandwidth: f64,
     /// Wingbeat 2πf over the bandwidth (§4.5's separation; the rule of thumb asks 3–5).
+    #[serde(with = "crate::json::reals")]
     pub ratio: f64,
     /// Slowest decay rate of the averaged loop, 1/s.
+    #[serde(with = "crate::json::reals")]
     pub slowest_rate: f64,
     /// The (balanced) wing area, m².
+    #[serde(with = "crate::json::reals")]
     pub wing_area: f64,
     /// The weight scale of the design (`scenario::faster_weights`): the grid's, or the
     /// one solved for a `bandwidth` axis's target.
+    #[serde(with = "crate::json::reals")]
     pub weight_scale: f64,
 }
 
@@ -161,25 +166,34 @@ pub struct PointRecord {
     pub newton_iterations: Option<usize>,
     /// Largest Floquet multiplier modulus, and its error
     /// (`spectral_radius_with_error`: monodromy at tolerances and at tolerances / 100).
+    #[serde(with = "crate::json::reals")]
     pub max_mu: Option<f64>,
     /// The error of `max_mu`.
+    #[serde(with = "crate::json::reals")]
     pub max_mu_error: Option<f64>,
     /// `min_i |μ_i − 1|`: how close a multiplier is to +1 (a fold has one there).
+    #[serde(with = "crate::json::reals")]
     pub distance_from_one: Option<f64>,
     /// `−ln(max|μ|)/T`, 1/s: the orbit's slowest decay rate (negative: unstable), to
     /// compare with the averaged design's `slowest_rate`.
+    #[serde(with = "crate::json::reals")]
     pub decay_rate: Option<f64>,
     /// The multiplier of largest modulus, `[re, im]`: how stability is lost (real
     /// positive: through +1, a fold or a branch point; real negative: through −1, period
     /// doubling; complex: a pair, a torus).
+    #[serde(with = "crate::json::reals")]
     pub dominant_multiplier: Option<[f64; 2]>,
     /// Largest unclipped ‖v‖∞ = ‖K x̃‖∞ on the orbit's samples (> 1: saturated).
+    #[serde(with = "crate::json::reals")]
     pub peak_unclipped_v: Option<f64>,
     /// The orbit's mean position's distance from hover |p̄|, m.
+    #[serde(with = "crate::json::reals")]
     pub offset: Option<f64>,
     /// The orbit's mean pitch θ̄, deg (positive nose-down, ZYX Euler).
+    #[serde(with = "crate::json::reals")]
     pub pitch_offset_deg: Option<f64>,
     /// Peak-to-peak pitch over the period, deg.
+    #[serde(with = "crate::json::reals")]
     pub pitch_ripple_deg: Option<f64>,
     /// `None`: the point holds hover (a stable orbit, ‖v‖∞ ≤ 1).
     pub cause: Option<Cause>,
@@ -187,6 +201,7 @@ pub struct PointRecord {
     pub message: Option<String>,
     /// The orbit's state at the section t = 0 (SI units, radians): the next point's
     /// Newton guess, and a resumed run's (so a resumed line equals an uninterrupted one).
+    #[serde(with = "crate::json::reals")]
     pub x0: Option<Vec<f64>>,
 }
 

@@ -31,12 +31,16 @@ pub struct Crossing {
     /// The other axes' values.
     pub at: BTreeMap<String, f64>,
     /// The axis value where the criterion holds, and where it does not.
+    #[serde(with = "crate::json::reals")]
     pub passing: f64,
     /// The axis value where it does not.
+    #[serde(with = "crate::json::reals")]
     pub failing: f64,
     /// Their wingbeat/bandwidth ratios (`None`: no design there).
+    #[serde(with = "crate::json::reals")]
     pub ratio_passing: Option<f64>,
     /// The failing point's ratio.
+    #[serde(with = "crate::json::reals")]
     pub ratio_failing: Option<f64>,
     /// Why the failing point fails.
     pub cause: Option<Cause>,
@@ -48,10 +52,13 @@ pub struct Crossing {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Spread {
     /// The smallest value.
+    #[serde(with = "crate::json::reals")]
     pub min: f64,
     /// The lower middle value.
+    #[serde(with = "crate::json::reals")]
     pub median: f64,
     /// The largest value.
+    #[serde(with = "crate::json::reals")]
     pub max: f64,
 }
 

@@ -89,7 +89,7 @@ pub struct AveragingStudy<const N: usize> {
     /// The values of the parameter (validated: finite, > 0, monotone).
     pub sweep: Sweep,
     /// `x(0) = x̄(0)`.
-    #[serde(with = "svector")]
+    #[serde(with = "crate::json::reals")]
     pub x0: SVector<f64, N>,
     /// `b` of bullet 1: the finite horizon `[0, b]`.
     pub finite_horizon: f64,
@@ -97,13 +97,13 @@ pub struct AveragingStudy<const N: usize> {
     /// averaged equilibrium, which is what `|x − x̄|` tends to as `t → ∞`.
     pub long_horizon: f64,
     /// The exponentially stable equilibrium of the averaged system.
-    #[serde(with = "svector")]
+    #[serde(with = "crate::json::reals")]
     pub equilibrium: SVector<f64, N>,
     /// Samples per period for sup norms (see `numerics::compare::sample_times`).
     pub samples_per_period: usize,
     /// Starting guesses for the orbit, offsets from `equilibrium`; all should reach one
     /// orbit (each guess's outcome is reported, [`StudyPoint::guesses`]).
-    #[serde(with = "svectors")]
+    #[serde(with = "crate::json::reals")]
     pub guesses: Vec<SVector<f64, N>>,
     /// The shooting's tolerances and limits.
     pub shooting: ShootingOptions,
@@ -148,76 +148,6 @@ impl<const N: usize> AveragingStudy<N> {
     }
 }
 
-/// `SVector<f64, N>` as a plain JSON array of `N` numbers (nalgebra's `serde` feature is
-/// off in this tree; a vector of another length is refused when read).
-mod svector {
-    use nalgebra::SVector;
-    use serde::{Deserialize, Deserializer, Serializer, de::Error as _};
-
-    pub fn serialize<S: Serializer, const N: usize>(
-        v: &SVector<f64, N>,
-        s: S,
-    ) -> Result<S::Ok, S::Error> {
-        s.collect_seq(v.iter())
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>, const N: usize>(
-        d: D,
-    ) -> Result<SVector<f64, N>, D::Error> {
-        let v = Vec::<f64>::deserialize(d)?;
-        from_vec(&v).map_err(D::Error::custom)
-    }
-
-    pub fn from_vec<const N: usize>(v: &[f64]) -> Result<SVector<f64, N>, String> {
-        if v.len() == N {
-            Ok(SVector::from_column_slice(v))
-        } else {
-            Err(format!("a vector of {N} numbers, got {}", v.len()))
-        }
-    }
-}
-
-/// `Option<f64>` as [`real`] (`null` for `None`).
-mod real_opt {
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    pub fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
-        match v {
-            Some(x) => super::real::serialize(x, s),
-            None => s.serialize_none(),
-        }
-    }
-
-    #[derive(Deserialize)]
-    struct Wrapped(#[serde(with = "super::real")] f64);
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
-        Ok(Option::<Wrapped>::deserialize(d)?.map(|w| w.0))
-    }
-}
-
-/// `Vec<SVector<f64, N>>` as an array of arrays (see [`svector`]).
-mod svectors {
-    use nalgebra::SVector;
-    use serde::{Deserialize, Deserializer, Serializer, de::Error as _};
-
-    pub fn serialize<S: Serializer, const N: usize>(
-        v: &[SVector<f64, N>],
-        s: S,
-    ) -> Result<S::Ok, S::Error> {
-        s.collect_seq(v.iter().map(|x| x.iter().copied().collect::<Vec<f64>>()))
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>, const N: usize>(
-        d: D,
-    ) -> Result<Vec<SVector<f64, N>>, D::Error> {
-        Vec::<Vec<f64>>::deserialize(d)?
-            .iter()
-            .map(|v| super::svector::from_vec(v).map_err(D::Error::custom))
-            .collect()
-    }
-}
-
 /// Why a shooting failed, as owned data: the [`NumericsError`]'s variant name and its
 /// message. As JSON `{"kind": …, "message": …}`, read back equal.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -250,55 +180,15 @@ impl std::fmt::Display for StudyError {
     }
 }
 
-/// `f64` fields that may be non-finite (an infinite uniqueness bound, a NaN distance): a
-/// finite value as a JSON number, NaN and ±∞ as the strings `"NaN"`, `"inf"`, `"-inf"`
-/// (JSON has no such numbers, and `serde_json` would write `null`, which reads back as
-/// nothing). Either form is read.
-mod real {
-    use serde::{Deserialize, Deserializer, Serializer, de::Error as _};
-
-    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
-        if v.is_finite() {
-            s.serialize_f64(*v)
-        } else if v.is_nan() {
-            s.serialize_str("NaN")
-        } else if *v > 0.0 {
-            s.serialize_str("inf")
-        } else {
-            s.serialize_str("-inf")
-        }
-    }
-
-    #[derive(Deserialize)]
-    #[serde(untagged)]
-    enum Real {
-        Number(f64),
-        Text(String),
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-        match Real::deserialize(d)? {
-            Real::Number(v) => Ok(v),
-            Real::Text(t) => match t.as_str() {
-                "NaN" => Ok(f64::NAN),
-                "inf" => Ok(f64::INFINITY),
-                "-inf" => Ok(f64::NEG_INFINITY),
-                other => Err(D::Error::custom(format!(
-                    "a number, \"NaN\", \"inf\" or \"-inf\", got {other:?}"
-                ))),
-            },
-        }
-    }
-}
-
 /// A shooting that did not give an orbit: at which parameter value, from which guess,
 /// and why.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OrbitFailure {
     /// The sweep value (`T`, in the parameter's unit).
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub parameter: f64,
     /// The guess, as an offset from the equilibrium `x*` (state units).
+    #[serde(with = "crate::json::reals")]
     pub guess: Vec<f64>,
     /// Why: Newton did not converge, `M − I` was singular, the integration failed, or
     /// the multipliers' error bar could not be computed (the error's kind and message).
@@ -309,21 +199,23 @@ pub struct OrbitFailure {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GuessOrbit {
     /// The guess, as an offset from `x*` (state units).
+    #[serde(with = "crate::json::reals")]
     pub guess: Vec<f64>,
     /// The orbit's state at the section `t0 = phase·T` (state units).
+    #[serde(with = "crate::json::reals")]
     pub x0: Vec<f64>,
     /// `‖x0 − x*‖₂` (state units).
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub distance_from_equilibrium: f64,
     /// `sup_t ‖x_T(t) − x*‖₂` over the sampled period (state units).
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub amplitude: f64,
     /// `max |μ|` of the orbit's monodromy.
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub spectral_radius: f64,
     /// The error of `spectral_radius` (monodromy at two tolerances), estimated only for
     /// an orbit with `spectral_radius ≥ 1` (a candidate saddle); `None` otherwise.
-    #[serde(with = "real_opt")]
+    #[serde(with = "crate::json::reals")]
     pub spectral_radius_error: Option<f64>,
     /// Every Floquet multiplier, without error bars (those of the point's orbit are in
     /// [`OrbitReport::multipliers`]).
@@ -353,35 +245,36 @@ pub enum GuessOutcome {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OrbitReport {
     /// The state at the section of the orbit from the first guess near `x*` (state units).
+    #[serde(with = "crate::json::reals")]
     pub x0: Vec<f64>,
     /// `‖x0 − x*‖₂` (state units).
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub distance_from_equilibrium: f64,
     /// `sup_t ‖x_T(t) − x*‖₂` (state units), of the same orbit: bullet iii's size.
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub amplitude: f64,
     /// `max |μ|` over the orbits near `x*` (the largest one's).
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub spectral_radius: f64,
     /// The error of `spectral_radius` (monodromy at two tolerances,
     /// [`crate::numerics::periodic_orbit::spectral_radius_with_error`]).
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub spectral_radius_error: f64,
     /// Every Floquet multiplier of that orbit (the one with the largest `ρ`), each with
     /// its error ([`crate::numerics::periodic_orbit::multipliers_with_error`]).
     pub multipliers: Vec<Multiplier>,
     /// `min |μ − 1|` over the multipliers (the orbit with the largest `ρ`): a multiplier
     /// at 1 within its error means a non-isolated orbit (a continuum of them).
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub distance_from_one: f64,
     /// Largest distance between the orbits near `x*` found from the different guesses
     /// (state units).
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub uniqueness_spread: f64,
     /// How far apart two converged shootings of one orbit can land:
     /// `2·tol·(1 + ‖x‖∞)·‖(M − I)⁻¹‖∞` (each fixed point is within its residual
     /// times `‖(M − I)⁻¹‖` of the true one). Infinite when `M − I` is singular.
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub uniqueness_bound: f64,
 }
 
@@ -402,18 +295,18 @@ pub enum OrbitOutcome {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StudyPoint {
     /// The sweep value (`T`, in the parameter's unit).
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub parameter: f64,
     /// The field's period at this value (s).
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub period: f64,
     /// `sup_{[0,b]} ‖x − x̄‖` (state units).
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub finite_error: f64,
     /// `sup_{[0,∞)} ‖x − x̄‖` (state units): the sampled sup over the long horizon, and
     /// the orbit's size when the orbit was found (see `AveragingStudy::long_horizon`);
     /// the sampled sup alone when it was not.
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub long_error: f64,
     /// The orbit of this point.
     pub orbit: OrbitOutcome,
@@ -458,12 +351,12 @@ pub struct StudyResult {
     /// [`AveragingStudy::parameter`].
     pub parameter: String,
     /// `max/min` of the sweep.
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub span: f64,
     /// One per sweep value, in the sweep's order.
     pub points: Vec<StudyPoint>,
     /// [`AveragingStudy::expected_order`].
-    #[serde(with = "real")]
+    #[serde(with = "crate::json::reals")]
     pub expected_order: f64,
 }
 
@@ -557,7 +450,21 @@ pub struct EquilibriumTest {
     pub eigenvalues: Vec<nalgebra::Complex<f64>>,
     /// `‖∂f̄/∂x(x*)‖∞` (1/s): the scale of the eigenvalues' round-off.
     pub jacobian_norm: f64,
+    /// The error of [`Self::abscissa`] (1/s): the larger of the round-off floor
+    /// `1e-9·max(1, ‖J‖∞)` (the balanced difference's ≈ 4e-11 relative, with a factor 25)
+    /// and the abscissa's change when the Jacobian is taken again by central differences
+    /// with [`JACOBIAN_CHECK_FACTOR`] times the step. That change sees what the floor
+    /// cannot: an `f̄` that is itself computed (a shot steady state, a quadrature) carries
+    /// noise `δ`, and its Jacobian `δ/h`. Infinite when the second Jacobian's eigenvalues
+    /// cannot be computed.
+    pub abscissa_error: f64,
 }
+
+/// The step factor of [`EquilibriumTest::abscissa_error`]'s second Jacobian: 8× the
+/// balanced step. Its truncation is 64× the first's (64·4e-11 relative, still below the
+/// hypothesis's margins), and its noise 1/8 of the first's, so the change between the
+/// two estimates the larger of the first's errors within a factor of about 1.
+pub const JACOBIAN_CHECK_FACTOR: f64 = 8.0;
 
 impl EquilibriumTest {
     /// Evaluates `f̄` and its Jacobian at `x*` (errors: non-finite Jacobian entries).
@@ -571,20 +478,28 @@ impl EquilibriumTest {
         let jacobian_norm = (0..N)
             .map(|i| (0..N).map(|k| j[(i, k)].abs()).sum::<f64>())
             .fold(0.0, f64::max);
+        let check = crate::numerics::differences::central_jacobian_balanced_times(
+            |y| g.eval(0.0, y),
+            equilibrium,
+            JACOBIAN_CHECK_FACTOR,
+        );
+        let floor = 1e-9 * jacobian_norm.max(1.0);
+        let abscissa_error = match crate::numerics::linalg::eigenvalues(&check) {
+            Ok(l) => floor.max((max_re(&l) - max_re(&eigenvalues)).abs()),
+            Err(_) => f64::INFINITY,
+        };
         Ok(Self {
             residual,
             tolerance: 1e-8 * (1.0 + equilibrium.amax()),
             eigenvalues,
             jacobian_norm,
+            abscissa_error,
         })
     }
 
     /// The largest real part of the eigenvalues (1/s; `−∞` for `N = 0`).
     pub fn abscissa(&self) -> f64 {
-        self.eigenvalues
-            .iter()
-            .map(|l| l.re)
-            .fold(f64::NEG_INFINITY, f64::max)
+        max_re(&self.eigenvalues)
     }
 
     /// A zero within the tolerance, every eigenvalue in the open left half-plane. A NaN
@@ -610,6 +525,17 @@ impl EquilibriumTest {
             .collect::<Vec<_>>()
             .join(", ")
     }
+}
+
+/// `max Re λ` (`−∞` for none; NaN kept).
+fn max_re(l: &[nalgebra::Complex<f64>]) -> f64 {
+    l.iter().map(|l| l.re).fold(f64::NEG_INFINITY, |a, b| {
+        if a.is_nan() || b.is_nan() {
+            f64::NAN
+        } else {
+            a.max(b)
+        }
+    })
 }
 
 /// Runs the study: for each `T`, the exact and averaged solutions from `x0` and the

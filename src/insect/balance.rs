@@ -27,16 +27,21 @@ pub struct Balance {
     /// The file asked for the area to be solved for.
     pub balanced: bool,
     /// The area in the file (or the blowfly's, if absent), m².
+    #[serde(with = "crate::json::reals")]
     pub given_wing_area: f64,
     /// The area flown, m².
+    #[serde(with = "crate::json::reals")]
     pub wing_area: f64,
     /// Mean lift at v = 0 over mg with the area flown.
+    #[serde(with = "crate::json::reals")]
     pub lift_over_weight: f64,
     /// The whole mean wrench at v = 0 in units of f₀ = mg (forces) and τ₀ = mgR
     /// (torques): hover is a trim only if all but the third are ≈ 0 (a tilted stroke
     /// plane or offset hinges leave a forward force or a pitch torque).
+    #[serde(with = "crate::json::reals")]
     pub mean_wrench_at_zero: [f64; 6],
     /// One wing's aspect ratio R²/A_w.
+    #[serde(with = "crate::json::reals")]
     pub aspect_ratio: f64,
 }
 

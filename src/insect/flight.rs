@@ -22,14 +22,19 @@ pub struct ControlReport {
     /// Rank of the controllability matrix of (5.21) (12: controllable).
     pub controllability_rank: usize,
     /// Relative residual of the Riccati solution.
+    #[serde(with = "crate::json::reals")]
     pub lqr_residual: f64,
     /// Closed-loop bandwidth max|λ| of the averaged linear loop, rad/s.
+    #[serde(with = "crate::json::reals")]
     pub bandwidth: f64,
     /// Slowest closed-loop decay rate, 1/s.
+    #[serde(with = "crate::json::reals")]
     pub slowest_rate: f64,
     /// Wingbeat 2πf over the bandwidth (§4.5: 3–5× suffices by the rule of thumb).
+    #[serde(with = "crate::json::reals")]
     pub wingbeat_over_bandwidth: f64,
     /// Largest |entry| of `K_h`.
+    #[serde(with = "crate::json::reals")]
     pub max_gain: f64,
 }
 
@@ -44,25 +49,34 @@ pub struct OrbitReport {
     /// Newton iterations.
     pub newton_iterations: Option<usize>,
     /// Every Floquet multiplier, `[re, im]`, by decreasing modulus.
+    #[serde(with = "crate::json::reals")]
     pub multipliers: Vec<[f64; 2]>,
     /// max |μ| and its error bar (the monodromy again at tolerances / 100).
+    #[serde(with = "crate::json::reals")]
     pub max_mu: Option<f64>,
     /// The error bar of `max_mu`.
+    #[serde(with = "crate::json::reals")]
     pub max_mu_error: Option<f64>,
     /// `true`: max|μ| + error < 1; `false`: max|μ| − error > 1; `None`: within the bar.
     pub stable: Option<bool>,
     /// Decay rate −ln(max|μ|)/T, 1/s.
+    #[serde(with = "crate::json::reals")]
     pub decay_rate: Option<f64>,
     /// Pitch ripple peak to peak on the orbit's samples, and its upper end between
     /// samples, degrees (§5.2: below 1°).
+    #[serde(with = "crate::json::reals")]
     pub pitch_ripple_deg: Option<f64>,
     /// The ripple's upper end between samples (degrees).
+    #[serde(with = "crate::json::reals")]
     pub pitch_ripple_upper_deg: Option<f64>,
     /// Mean position offset |p̄|, m, and mean pitch θ̄, degrees.
+    #[serde(with = "crate::json::reals")]
     pub mean_offset: Option<f64>,
     /// The mean pitch θ̄ (degrees).
+    #[serde(with = "crate::json::reals")]
     pub mean_pitch_deg: Option<f64>,
     /// Largest unclipped ‖v‖∞ on the orbit (> 1: the command saturates).
+    #[serde(with = "crate::json::reals")]
     pub peak_unclipped_v: Option<f64>,
 }
 
@@ -71,17 +85,23 @@ pub struct OrbitReport {
 #[serde(deny_unknown_fields)]
 pub struct BreakingReport {
     /// Lowest wingbeat frequency found with a stable orbit, Hz.
+    #[serde(with = "crate::json::reals")]
     pub lowest_stable_hz: f64,
     /// Wingbeat/bandwidth there (the breaking ratio, §4.5).
+    #[serde(with = "crate::json::reals")]
     pub ratio: f64,
     /// max |μ| there.
+    #[serde(with = "crate::json::reals")]
     pub max_mu: f64,
     /// Peak unclipped ‖v‖∞ there.
+    #[serde(with = "crate::json::reals")]
     pub peak_unclipped_v: f64,
     /// The highest frequency with an unstable or no orbit, Hz (`None`: every frequency
     /// scanned was stable, down to `scanned_down_to_hz`).
+    #[serde(with = "crate::json::reals")]
     pub highest_unstable_hz: Option<f64>,
     /// The lowest frequency scanned (Hz).
+    #[serde(with = "crate::json::reals")]
     pub scanned_down_to_hz: f64,
     /// How the map is refitted at each frequency.
     pub method: String,
@@ -94,6 +114,7 @@ pub struct SensitivityRow {
     /// The assumption varied, in words.
     pub variant: String,
     /// The entries of [`SENSITIVITY_ENTRIES`] (units f₀, τ₀), or why the variant fails.
+    #[serde(with = "crate::json::reals")]
     pub entries: Option<[f64; 6]>,
     /// Why the variant fails, when it does.
     pub message: Option<String>,
@@ -108,6 +129,7 @@ pub struct SensitivityReport {
     /// One row per variant.
     pub variants: Vec<SensitivityRow>,
     /// Largest relative change of an entry from the baseline over the variants.
+    #[serde(with = "crate::json::reals")]
     pub max_relative_change: f64,
     /// Every entry keeps its baseline sign in every variant.
     pub signs_kept: bool,

@@ -36,18 +36,23 @@ pub struct MapReport {
     /// Where the map came from.
     pub source: MapSource,
     /// `w₀` in units of f₀, τ₀.
+    #[serde(with = "crate::json::reals")]
     pub w0: [f64; 6],
     /// `W` in units of f₀ (rows f_x, f_y, f_z), τ₀ (rows τ_x, τ_y, τ_z); columns
     /// γ_r, γ_l, β_r, β_l, ρ_r, ρ_l.
+    #[serde(with = "crate::json::reals")]
     pub w: [[f64; 6]; 6],
     /// R² of the fit per wrench component.
+    #[serde(with = "crate::json::reals")]
     pub r_squared: [f64; 6],
     /// Singular values of the normalized `W`, descending.
+    #[serde(with = "crate::json::reals")]
     pub singular_values: [f64; 6],
     /// Singular values above [`RANK_LEVEL`] times the largest.
     pub rank: usize,
     /// `‖W T − E‖∞` on the five controlled rows (5.18): ≈ 0 when the five degrees of
     /// freedom are independently controllable.
+    #[serde(with = "crate::json::reals")]
     pub decoupling_residual: Option<f64>,
     /// Why the decoupling does not exist, if it does not.
     pub decoupling_error: Option<String>,

@@ -115,18 +115,24 @@ impl Sweep {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PowerLawFit {
     /// The fitted order `p`.
+    #[serde(with = "crate::json::reals")]
     pub order: f64,
     /// The fitted constant `k`.
+    #[serde(with = "crate::json::reals")]
     pub constant: f64,
     /// RMS of the residuals of `ln e` about the line (0 for an exact power law).
+    #[serde(with = "crate::json::reals")]
     pub rms_log_residual: f64,
     /// Standard error of the fitted order from the regression,
     /// `√(Σ r_i²/(n − 2) / Σ (ln T_i − mean)²)`: how far the scatter of the points lets
     /// the slope move. 0 for an exact power law (the points' own errors then decide).
+    #[serde(with = "crate::json::reals")]
     pub order_std_error: f64,
     /// `ln(e_{i+1}/e_i) / ln(T_{i+1}/T_i)` between successive points.
+    #[serde(with = "crate::json::reals")]
     pub local_slopes: Vec<f64>,
     /// `max_i e_i / T_i^p`: the constant that bounds every point.
+    #[serde(with = "crate::json::reals")]
     pub max_constant: f64,
 }
 

@@ -32,7 +32,18 @@ pub fn central_jacobian_balanced<const M: usize, const N: usize>(
     f: impl Fn(&SVector<f64, N>) -> SVector<f64, M>,
     x: &SVector<f64, N>,
 ) -> SMatrix<f64, M, N> {
-    let base = f64::EPSILON.cbrt();
+    central_jacobian_balanced_times(f, x, 1.0)
+}
+
+/// [`central_jacobian_balanced`] with every step multiplied by `factor` (> 0): the same
+/// Jacobian again at another step, whose difference from the first estimates the error
+/// (truncation grows as `factor²`; a noisy `f`'s noise/h shrinks as `1/factor`).
+pub fn central_jacobian_balanced_times<const M: usize, const N: usize>(
+    f: impl Fn(&SVector<f64, N>) -> SVector<f64, M>,
+    x: &SVector<f64, N>,
+    factor: f64,
+) -> SMatrix<f64, M, N> {
+    let base = factor * f64::EPSILON.cbrt();
     let steps = with_steps(
         |y| Ok::<_, std::convert::Infallible>(f(y)),
         x,

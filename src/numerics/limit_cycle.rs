@@ -339,12 +339,16 @@ fn shoot<const N: usize, F: VectorField<N>>(
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LimitCycleReport {
     /// The period `T` (the field's time units).
+    #[serde(with = "crate::json::reals")]
     pub period: f64,
     /// `|T_t − T|`, `T_t` the period shot again at the tighter tolerances.
+    #[serde(with = "crate::json::reals")]
     pub period_error: f64,
     /// The orbit's state on the phase condition's hyperplane.
+    #[serde(with = "crate::json::reals")]
     pub x0: Vec<f64>,
     /// `sup_t |x_i(t)|` per component over one period (the state's units).
+    #[serde(with = "crate::json::reals")]
     pub max_abs: Vec<f64>,
     /// Every multiplier, by decreasing modulus, with its error (the trivial one's error
     /// is its observed change between the two tolerances plus round-off).
@@ -352,17 +356,22 @@ pub struct LimitCycleReport {
     /// Index in `multipliers` of the trivial multiplier (the one nearest 1).
     pub trivial_index: usize,
     /// `|μ_trivial − 1|`: the monodromy's accuracy (0 exactly).
+    #[serde(with = "crate::json::reals")]
     pub trivial_distance: f64,
     /// `max |μ|` over the nontrivial multipliers.
+    #[serde(with = "crate::json::reals")]
     pub spectral_radius: f64,
     /// Its error (see [`limit_cycle_with_error`]).
+    #[serde(with = "crate::json::reals")]
     pub spectral_radius_error: f64,
     /// `min |μ − 1|` over the nontrivial multipliers: how well the trivial one is
     /// told apart (it should be far above `trivial_distance`).
+    #[serde(with = "crate::json::reals")]
     pub nontrivial_gap: f64,
     /// Newton iterations of the first shooting.
     pub iterations: usize,
     /// Final residual of the first shooting.
+    #[serde(with = "crate::json::reals")]
     pub residual: f64,
 }
 

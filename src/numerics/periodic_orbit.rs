@@ -504,11 +504,14 @@ fn radius_against<const N: usize>(
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Multiplier {
     /// `Re μ`.
+    #[serde(with = "crate::json::reals")]
     pub re: f64,
     /// `Im μ`.
+    #[serde(with = "crate::json::reals")]
     pub im: f64,
     /// The error of `μ` as a complex number (a bound on `|Δμ|`, see
     /// [`multipliers_with_error`]); `None` when not estimated.
+    #[serde(with = "crate::json::reals")]
     pub error: Option<f64>,
 }
 

@@ -116,7 +116,7 @@ pub fn equilibrium_evidence_at(
         .iter()
         .map(EquilibriumTest::abscissa)
         .fold(f64::NEG_INFINITY, nan_max);
-    let norm = tests.iter().map(|t| t.jacobian_norm).fold(0.0, nan_max);
+    let abscissa_error = tests.iter().map(|t| t.abscissa_error).fold(0.0, nan_max);
     let mut e = Evidence::new(
         id,
         format!(
@@ -142,8 +142,8 @@ pub fn equilibrium_evidence_at(
         0.0,
     )
     .error(
-        1e-9 * norm.max(1.0),
-        "eigenvalues of the central-difference Jacobian: ≈ 4e-11 relative × ‖J‖∞, with a factor 25",
+        abscissa_error,
+        "the larger of round-off (1e-9·‖J‖∞) and the change of max Re λ with the Jacobian taken again at 8× the difference step (EquilibriumTest::abscissa_error)",
     )
 }
 
