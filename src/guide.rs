@@ -158,7 +158,10 @@
 //! 4.4.1), is studied the same way with
 //! [`crate::theorems::generic::check_two_timescale_study`]: the actuator's periodic
 //! steady state `h_T` is shot, the averaged slow field checked, and the orbit's slow and
-//! fast sizes held to `O(T)` at each `ε`.
+//! fast sizes held to `O(T)` at each `ε`. An autonomous one, `x' = f(x, y)`,
+//! `εy' = A_y y + ε p(x, y)` (Theorem 4.4.1), with
+//! [`crate::theorems::generic::check_singular_study`]: its equilibrium at each `ε` by
+//! Newton, its size against `O(ε)` and its stability.
 //!
 //! ## 4. Reading the records
 //!

@@ -146,3 +146,147 @@ fn a_wrong_full_dimension_and_an_empty_eps_grid_are_typed_errors() {
         e.map(|_| ())
     );
 }
+
+/// The hypothesis record's error bar on max Re λ covers its real error. `f̄` here is
+/// computed (the fast steady state shot at every evaluation), so its Jacobian carries
+/// the shooting's noise over the difference step; the bar is the larger of the round-off
+/// floor 1e-9·‖J‖∞ and the abscissa's change at 8× the step, and the exact value −1 (the
+/// hand Jacobian's) must lie within it. Measured: error 6e-15, bar 2e-9 (the floor: this
+/// fast system is linear, and its steady state is shot to round-off).
+#[test]
+fn the_hypothesis_error_bar_covers_the_computed_fields_error() {
+    let s = TwoTimescaleStudy::<2>::new(
+        "user/actuated-bar",
+        vec![0.05],
+        Sweep::dyadic(4, 6).unwrap(),
+    );
+    let ev =
+        check_two_timescale_study::<2, 1, 1, 3, _, _, _>(&s, |e, t| system(e, t, -1.0)).unwrap();
+    let r = ev
+        .hypothesis
+        .requirements
+        .iter()
+        .find(|r| r.bound.contains("Re λ < 0"))
+        .unwrap();
+    let (bar, _) = r.error.clone().unwrap();
+    let abscissa = ev
+        .hypothesis
+        .get("max Re λ of ∂f̄/∂x(x*) over the sweep")
+        .unwrap();
+    assert!(
+        (abscissa + 1.0).abs() <= bar,
+        "max Re λ = {abscissa}, bar {bar}: the bar misses the error {}",
+        (abscissa + 1.0).abs()
+    );
+    assert!(bar < 1e-2, "a bar of {bar} hides nothing useful");
+    eprintln!(
+        "hypothesis: max Re λ = {abscissa}, error {} , bar {bar}",
+        (abscissa + 1.0).abs()
+    );
+}
+
+// Theorem 4.4.1 on a user's system (not in the thesis): x' = −2x + y,
+// εy' = −y + ε(c + x²). The equilibrium is y = 2x with εx² − 2x + εc = 0, so
+// x* = (1 − √(1 − ε²c))/ε = εc/2 + O(ε³) and ‖(x*, y*)‖ = √5·x* ≈ (√5/2)·c·ε: O(ε), and
+// (0, 0) for c = 0. The Jacobian [[−2, 1], [2x*, −1/ε]] has trace < 0 and determinant
+// 2/ε − 2x* > 0: stable. For ε²c > 1 there is no equilibrium at all (ε beyond ε*).
+mod singular {
+    use super::*;
+    use flapping_flight::theorems::generic::{Perturbed, SingularStudy, check_singular_study};
+
+    #[allow(clippy::type_complexity)]
+    fn perturbed(
+        a: f64,
+        c: f64,
+    ) -> Perturbed<1, 1, impl Fn(&V1, &V1) -> V1, impl Fn(&V1, &V1) -> V1> {
+        Perturbed {
+            slow: move |x: &V1, y: &V1| V1::new(a * x[0] + y[0]),
+            fast_matrix: SMatrix::<f64, 1, 1>::new(-1.0),
+            perturbation: move |x: &V1, _y: &V1| V1::new(c + x[0] * x[0]),
+        }
+    }
+
+    #[test]
+    fn the_equilibrium_moves_by_o_eps_and_is_stable() {
+        let s = SingularStudy::<2>::new("user/singular", Sweep::dyadic(3, 10).unwrap());
+        let ev = check_singular_study::<1, 1, 2, _, _>(&s, &perturbed(-2.0, 1.0)).unwrap();
+        for r in ev.records() {
+            assert_eq!(r.verdict(), Verdict::Pass, "{r:?}");
+            assert!(r.id.starts_with("user/singular/"), "{}", r.id);
+            assert!(r.erratum.is_none() && r.reading.is_none());
+        }
+        for p in &ev.points {
+            let x = (1.0 - (1.0f64 - p.eps * p.eps).sqrt()) / p.eps;
+            let closed = 5f64.sqrt() * x;
+            assert!(
+                (p.size - closed).abs() < 1e-12,
+                "ε = {}: {} vs {closed}",
+                p.eps,
+                p.size
+            );
+            assert!(p.guesses.iter().all(|g| g.is_ok()));
+        }
+        let order = ev.size.get("fitted order").unwrap();
+        assert!((order - 1.0).abs() < 0.01, "{order}");
+    }
+
+    #[test]
+    fn with_p_zero_at_the_origin_the_equilibrium_is_the_origin() {
+        let s = SingularStudy::<2>::new("user/singular-zero", Sweep::dyadic(3, 10).unwrap());
+        let ev = check_singular_study::<1, 1, 2, _, _>(&s, &perturbed(-2.0, 0.0)).unwrap();
+        assert_eq!(ev.size.verdict(), Verdict::Pass, "{:?}", ev.size);
+        // The origin is an equilibrium by construction: its size test is a demonstration.
+        assert_eq!(
+            ev.size.requirements[0].kind,
+            flapping_flight::evidence::Kind::Demonstration
+        );
+        assert_eq!(ev.stability.verdict(), Verdict::Pass, "{:?}", ev.stability);
+        // Newton from 0.05 came back to the origin.
+        for p in &ev.points {
+            assert!(p.size < 1e-10, "{}", p.size);
+        }
+    }
+
+    #[test]
+    fn an_unstable_slow_system_fails_the_hypothesis_and_the_stability() {
+        // x' = +x + y: A_x = 1. The equilibrium y = −x, −y + ε(1 + x²) = 0 exists, and the
+        // Jacobian [[1, 1], [2x, −1/ε]] has determinant −1/ε − 2x < 0: a saddle.
+        let s = SingularStudy::<2>::new("user/singular-unstable", Sweep::dyadic(3, 10).unwrap());
+        let ev = check_singular_study::<1, 1, 2, _, _>(&s, &perturbed(1.0, 1.0)).unwrap();
+        assert_eq!(
+            ev.hypotheses.verdict(),
+            Verdict::Fail,
+            "{:?}",
+            ev.hypotheses
+        );
+        assert_eq!(ev.stability.verdict(), Verdict::Fail, "{:?}", ev.stability);
+    }
+
+    #[test]
+    fn beyond_eps_star_no_equilibrium_is_a_points_failure_not_an_error() {
+        // c = 2: no equilibrium for ε > 1/√2; the sweep starts at ε = 1.
+        let s = SingularStudy::<2>::new("user/singular-far", Sweep::dyadic(0, 8).unwrap());
+        let ev = check_singular_study::<1, 1, 2, _, _>(&s, &perturbed(-2.0, 2.0)).unwrap();
+        let first = &ev.points[0];
+        assert!(first.equilibrium.is_none() && first.size.is_nan());
+        assert!(first.guesses.iter().all(|g| g.is_err()));
+        assert!(ev.points[1..].iter().all(|p| p.equilibrium.is_some()));
+        assert_eq!(ev.stability.verdict(), Verdict::Fail, "{:?}", ev.stability);
+    }
+
+    #[test]
+    fn bad_studies_are_typed_errors() {
+        let mut s = SingularStudy::<2>::new("user/singular-bad", Sweep::dyadic(3, 6).unwrap());
+        s.guesses.clear();
+        assert!(check_singular_study::<1, 1, 2, _, _>(&s, &perturbed(-2.0, 1.0)).is_err());
+        let mut s = SingularStudy::<2>::new("user/singular-bad", Sweep::dyadic(3, 6).unwrap());
+        s.guesses[0][1] = f64::NAN;
+        assert!(check_singular_study::<1, 1, 2, _, _>(&s, &perturbed(-2.0, 1.0)).is_err());
+        let mut s = SingularStudy::<2>::new("user/singular-bad", Sweep::dyadic(3, 6).unwrap());
+        s.newton_tolerance = 0.0;
+        assert!(check_singular_study::<1, 1, 2, _, _>(&s, &perturbed(-2.0, 1.0)).is_err());
+        // D ≠ N + K.
+        let s = SingularStudy::<3>::new("user/singular-bad", Sweep::dyadic(3, 6).unwrap());
+        assert!(check_singular_study::<1, 1, 3, _, _>(&s, &perturbed(-2.0, 1.0)).is_err());
+    }
+}

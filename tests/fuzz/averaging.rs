@@ -25,14 +25,15 @@ use flapping_flight::numerics::periodic_orbit::{Multiplier, ShootingOptions, fin
 use flapping_flight::theorems::brockett::{directions, distance_bounds, search};
 use flapping_flight::theorems::generic::{
     AveragingStudy, BulletIds, EquilibriumCheck, FastSlow, GuessOrbit, GuessOutcome, OrbitFailure,
-    OrbitOutcome, OrbitReport, StudyPoint, StudyResult, TwoTimescaleStudy, check_control_study,
-    check_two_timescale_study, order_evidence, require_order, run_study, with_sweep_figures,
+    OrbitOutcome, OrbitReport, Perturbed, SingularStudy, StudyPoint, StudyResult,
+    TwoTimescaleStudy, check_control_study, check_singular_study, check_two_timescale_study,
+    order_evidence, require_order, run_study, with_sweep_figures,
 };
 use nalgebra::{SMatrix, SVector, Vector1, Vector2, Vector3};
 use std::f64::consts::PI;
 
 /// Cases in this module (asserted).
-const CASES: u32 = 2300;
+const CASES: u32 = 2320;
 
 const LAWS: [Ex433Law; 3] = [
     Ex433Law::Stabilize,
@@ -739,6 +740,57 @@ fn fuzz_averaging() {
                                 p.fast_spectral_radius,
                             ],
                         )?;
+                    }
+                    for e in ev.records() {
+                        check(e.erratum.is_none(), || format!("{}: an erratum", e.id))?;
+                        let _ = e.verdict();
+                        serde_json::to_string(&e).map_err(|e| Bad::Post(e.to_string()))?;
+                    }
+                    Ok(Out::Accepted)
+                }
+                Err(e) => rejected(&e),
+            }
+        },
+    );
+    m.fuzz(
+        "check_singular_study, Perturbed::at (hostile ε sweep, A_x, A_y, p, guesses, tolerance)",
+        20,
+        (
+            (mostly(6, -3.0f64..1.0), mostly(6, -3.0f64..1.0)),
+            (mostly(6, -2.0f64..2.0), mostly(6, decades(-14.0, -6.0))),
+            prop_oneof![3 => (2i32..4).prop_map(|k| (k, k + 6)), 1 => (-3i32..3, -3i32..3)],
+            (mostly(6, -1.0f64..1.0), any::<bool>()),
+        ),
+        |((ax, ay), (c, tol), (k0, k1), (g, empty))| {
+            let sweep = match Sweep::dyadic(k0, k1) {
+                Ok(s) => s,
+                Err(e) => return rejected(&e),
+            };
+            let mut s = SingularStudy::<2>::new("user/fuzz-singular", sweep);
+            s.newton_tolerance = tol;
+            s.guesses = if empty {
+                Vec::new()
+            } else {
+                vec![Vector2::new(g, -g)]
+            };
+            let sys = Perturbed {
+                slow: move |x: &Vector1<f64>, y: &Vector1<f64>| Vector1::new(ax * x[0] + y[0]),
+                fast_matrix: SMatrix::<f64, 1, 1>::new(ay),
+                perturbation: move |x: &Vector1<f64>, _y: &Vector1<f64>| {
+                    Vector1::new(c + x[0] * x[0])
+                },
+            };
+            match check_singular_study::<1, 1, 2, _, _>(&s, &sys) {
+                Ok(ev) => {
+                    check(!empty, || "no guesses ran".into())?;
+                    check(g.is_finite(), || "a non-finite guess ran".into())?;
+                    check(ev.points.len() == s.sweep.values().len(), || {
+                        "a point per ε".into()
+                    })?;
+                    for p in &ev.points {
+                        check(p.equilibrium.is_some() == p.size.is_finite(), || {
+                            format!("ε = {}: size {} without an equilibrium", p.eps, p.size)
+                        })?;
                     }
                     for e in ev.records() {
                         check(e.erratum.is_none(), || format!("{}: an erratum", e.id))?;

@@ -74,7 +74,9 @@
 //! `model::from_fn::control_loop` with hostile linear loops;
 //! `theorems::generic::{check_two_timescale_study, TwoTimescaleStudy::new,
 //! TwoTimescaleEvidence::records}`, `two_timescale::{FastSlow::{new, steady_state_at,
-//! full}, AveragedSlow}` with hostile ε, T, A_z and gains; `theorems::generic::{order_evidence,
+//! full}, AveragedSlow}` with hostile ε, T, A_z and gains; `theorems::generic::{check_singular_study,
+//! SingularStudy::new, SingularEvidence::records}`, `singular::Perturbed::at` with hostile
+//! ε sweeps, matrices, perturbations, guesses and tolerances; `theorems::generic::{order_evidence,
 //! require_order, with_sweep_figures, StudyResult::{finite_horizon, long_horizon,
 //! orbit}}`; `averaging::two_timescale::{spectral_abscissa, steady_state}`;
 //! `theorems::brockett::{distance_bounds, directions, search}`;

@@ -20,6 +20,7 @@ pub const MIN_SPAN: f64 = 50.0;
 mod bullets;
 pub mod control;
 pub mod limit_cycle;
+pub mod singular;
 pub mod two_timescale;
 
 pub use crate::averaging::study::{
@@ -33,6 +34,9 @@ pub use control::{
     equilibrium_evidence, equilibrium_evidence_at,
 };
 pub use limit_cycle::{check_limit_cycle, limit_cycle_evidence};
+pub use singular::{
+    Perturbed, SingularEvidence, SingularPoint, SingularStudy, check_singular_study,
+};
 pub use two_timescale::{
     FastSlow, TwoTimescaleEvidence, TwoTimescalePoint, TwoTimescaleStudy, check_two_timescale_study,
 };
