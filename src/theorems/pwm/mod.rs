@@ -2,6 +2,7 @@
 //! three ways, the empirical map (5.52) with the scatter of Figure 5.9, and hover with
 //! PWM inputs (5.53) on the exact model with actuator dynamics.
 
+mod authority;
 mod pitch_offset;
 mod steady_state;
 
@@ -14,6 +15,7 @@ use crate::mfi::scenario::{MAP_SAMPLES, PwmHoverScenario};
 use crate::numerics::integrate::IntegratorOptions;
 use crate::numerics::linalg::eigenvalues;
 use crate::numerics::newton::fixed_point;
+pub use authority::{Reach, two_dof_reach};
 use nalgebra::{SMatrix, SVector};
 pub use steady_state::steady_state;
 
@@ -242,6 +244,11 @@ pub const CHECKS: &[Check] = &[
         Run::One(mean_wrench_convergence),
     ),
     Check::new(&["eq-5.52/pwm-map"], Run::One(map)),
+    Check::new(&["eq-5.52/five-dof"], Run::One(authority::five_dof)),
+    Check::new(
+        &["sec-5.5/pwm-authority"],
+        Run::One(authority::pwm_authority),
+    ),
     Check::new(&["eq-5.53/pwm-hover"], Run::One(hover)),
     Check::new(
         &["sec-5.4.2/pitch-offset"],
