@@ -3,6 +3,7 @@
 //! PWM inputs (5.53) on the exact model with actuator dynamics.
 
 mod authority;
+mod linearity;
 mod pitch_offset;
 mod steady_state;
 
@@ -249,6 +250,7 @@ pub const CHECKS: &[Check] = &[
         &["sec-5.5/pwm-authority"],
         Run::One(authority::pwm_authority),
     ),
+    Check::new(&["fig-5.9/linearity"], Run::One(linearity::linearity)),
     Check::new(&["eq-5.53/pwm-hover"], Run::One(hover)),
     Check::new(
         &["sec-5.4.2/pitch-offset"],
