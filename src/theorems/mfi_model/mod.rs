@@ -50,6 +50,10 @@ pub const CHECKS: &[Check] = &[
     ),
     Check::new(&["eq-5.17/sensitivity"], Run::One(wrench_map::sensitivity)),
     Check::new(
+        &["eq-5.17/sensitivity-cmax"],
+        Run::One(wrench_map::sensitivity_cmax),
+    ),
+    Check::new(
         &["sec-1.2/accelerations"],
         Run::One(mean_wrench::accelerations),
     ),

@@ -270,3 +270,138 @@ pub fn sensitivity() -> Result<Evidence, Error> {
     .error(entry_err, "the fit's sampling error of the entries: baseline fit vs another 200 samples (seed 518)")
     .reading("wing area re-balanced (w̄(0) = mg ẑ) for each variant; forces in f₀ do not depend on r̂₂ once balanced (U ∝ r̂₂ and A_w absorbs it), torques in τ₀ scale with r̂₂"))
 }
+
+/// The maximum-chord variants of [`sensitivity_cmax`]: `c_max/(A_w/R)` at 1.0 (a
+/// rectangular wing, the least the ratio can be), 4/π (an elliptic planform) and 1.5
+/// (the parabolic chord `6x(1 − x)`, the ratio of a beta-shaped chord with its peak at
+/// mid-span), and the products `ĉ·c_max` at both ends of the thesis's ĉ = 0.5–0.75 (§3.3.1)
+/// combined with the ratio's ends. (3.8) uses only `ĉ·c_max`, so these span it from
+/// 0.667× to 1.5× the baseline's `0.6 × 1.25`.
+pub fn cmax_variants(base: &Morphology) -> [(&'static str, Morphology); 6] {
+    let base = *base;
+    let with = |c_hat: f64, ratio: f64| Morphology {
+        c_hat,
+        max_chord_ratio: ratio,
+        ..base
+    };
+    [
+        ("baseline", base),
+        ("c_max = 1.0 A_w/R", with(base.c_hat, 1.0)),
+        (
+            "c_max = 4/π A_w/R",
+            with(base.c_hat, 4.0 / std::f64::consts::PI),
+        ),
+        ("c_max = 1.5 A_w/R", with(base.c_hat, 1.5)),
+        ("ĉ = 0.5, c_max = 1.0 A_w/R", with(0.5, 1.0)),
+        ("ĉ = 0.75, c_max = 1.5 A_w/R", with(0.75, 1.5)),
+    ]
+}
+
+/// `eq-5.17/sensitivity-cmax`: the map (5.16)–(5.17) and the hover design (5.21)–(5.23)
+/// against the unstated maximum chord `c_max` (the rotational force (3.8) scales with
+/// `ĉ·c_max`). Entries in `f₀ = mg`, `τ₀ = mgR`; rates in 1/s; multipliers per wingbeat.
+pub fn sensitivity_cmax() -> Result<Evidence, Error> {
+    use crate::mfi::body::flapping_shooting;
+    use crate::mfi::control::HoverWeights;
+    use crate::mfi::scenario::HoverScenario;
+    use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
+    let base = Morphology::blowfly()?;
+    let mut e = Evidence::new(
+        "eq-5.17/sensitivity-cmax",
+        "the map (5.17) and the hover design (5.21)–(5.23) against the unstated maximum chord: over c_max = 1.0–1.5 A_w/R and ĉ·c_max from 0.67× to 1.5× the baseline, every dominant entry keeps its sign, and the hover orbit of the exact loop stays exponentially stable",
+    )
+    .reading("wing area re-balanced (w̄(0) = mg ẑ) for each variant, map refitted (200 samples, seed 517), K_h redesigned with the default Bryson weights; entries of W in f₀, τ₀ = mgR; the exact loop's periodic orbit by shooting from the origin and its Floquet multipliers with their error (as fig-5.5/hover-orbit); relative changes against the baseline");
+    let mut base_w = None;
+    let mut base_k = None;
+    let (mut least_signed, mut largest_dominant, mut largest_any) = (f64::INFINITY, 0.0f64, 0.0f64);
+    let (mut worst_rho, mut worst_rho_err) = (0.0f64, 0.0f64);
+    for (name, m) in cmax_variants(&base) {
+        let m = m.balanced()?;
+        let s = HoverScenario::new(m, HoverWeights::default())?;
+        let w = normalized(&m, &s.fit.w);
+        let (w_ref, k_ref) = match (base_w, base_k) {
+            (Some(w0), Some(k0)) => (w0, k0),
+            _ => {
+                base_w = Some(w);
+                base_k = Some(s.design.k);
+                (w, s.design.k)
+            }
+        };
+        for (r, c, label) in SENSITIVITY_ENTRIES {
+            e = e.figure(format!("{label} ({name})"), w[(r, c)]);
+        }
+        // Over the printed non-zero entries: signs against the print, relative change.
+        let mut dominant = 0.0f64;
+        for i in [0usize, 2, 3, 4, 5] {
+            let row_max = (0..6).map(|j| w_ref[(i, j)].abs()).fold(0.0, f64::max);
+            for j in 0..6 {
+                if w_ref[(i, j)].abs() >= 0.2 * row_max {
+                    least_signed = least_signed.min(w_ref[(i, j)].signum() * w[(i, j)]);
+                    dominant = dominant.max((w[(i, j)] / w_ref[(i, j)] - 1.0).abs());
+                }
+            }
+        }
+        let any = (w - w_ref).amax();
+        largest_dominant = largest_dominant.max(dominant);
+        largest_any = largest_any.max(any);
+        let lp = s.hover_loop();
+        let sh = flapping_shooting();
+        let orbit = find_periodic_orbit(&lp, &nalgebra::SVector::<f64, 12>::zeros(), &sh)?;
+        let rho = spectral_radius_with_error(&lp, &orbit, &sh, 100.0)?;
+        worst_rho = worst_rho.max(rho.value);
+        worst_rho_err = worst_rho_err.max(rho.error);
+        let mean = orbit.mean();
+        e = e
+            .figure(format!("wing area A_w, mm² ({name})"), m.wing_area * 1e6)
+            .figure(
+                format!("largest relative change of a dominant entry ({name})"),
+                dominant,
+            )
+            .figure(format!("max |ΔW| over all 36 entries ({name})"), any)
+            .figure(
+                format!("closed-loop bandwidth, rad/s ({name})"),
+                s.design.bandwidth(),
+            )
+            .figure(
+                format!("slowest closed-loop rate, 1/s ({name})"),
+                s.design.slowest_rate(),
+            )
+            .figure(
+                format!("‖ΔK_h‖∞/‖K_h‖∞ against the baseline ({name})"),
+                (s.design.k - k_ref).amax() / k_ref.amax(),
+            )
+            .figure(
+                format!("max |μ| of the exact hover orbit ({name})"),
+                rho.value,
+            )
+            .figure(
+                format!("mean position offset of the orbit, m ({name})"),
+                nalgebra::Vector3::new(mean[0], mean[1], mean[2]).norm(),
+            )
+            .diagnostic(format!("error of max |μ| ({name})"), rho.error);
+    }
+    // The sampling error of an entry: the baseline fit against another 200 samples.
+    let b = base.balanced()?;
+    let w1 = normalized(&b, &fitted_map(&b)?.w);
+    let w2 = normalized(&b, &fit_map(&b, MAP_SAMPLES, SEED + 1)?.w);
+    let entry_err = (w1 - w2).amax();
+    Ok(e
+        .figure("least dominant entry × its baseline sign over the variants", least_signed)
+        .figure("largest relative change of a dominant entry over the variants", largest_dominant)
+        .figure("max |ΔW| over all entries and variants", largest_any)
+        .figure("largest max |μ| over the variants", worst_rho)
+        .above(
+            "every dominant entry of W (≥ 0.2 × its row's largest, as eq-5.17/W) keeps its sign in every c_max variant",
+            "§5.5 ¶2: the method 'is not critically bound to the aerodynamic model'; the reading of (5.17) must not hang on an unstated parameter",
+            least_signed,
+            0.0,
+        )
+        .error(entry_err, "the fit's sampling error of an entry: baseline fit vs another 200 samples (seed 518), largest over the 36 entries")
+        .below(
+            "max |μ| < 1 for the exact hover orbit in every c_max variant",
+            "Theorem 4.3.1 with the redesigned K_h (as fig-5.5/hover-orbit)",
+            worst_rho,
+            1.0,
+        )
+        .error(worst_rho_err, crate::theorems::flight_control::hover::RHO_ERROR))
+}
