@@ -104,3 +104,65 @@ pub fn accelerations() -> Result<Evidence, Error> {
     .regression()
     .reading("accelerations at the vertices of the unit box: the map is affine to R² ≥ 0.98, so its extremes are there"))
 }
+
+/// How far "on the order of" stretches in [`magnitudes`]: a factor 2 either way of the printed range.
+const ORDER_FACTOR: f64 = 2.0;
+
+/// §5.1's magnitudes (`sec-5.1/magnitudes`): "the insect can generate forward or vertical
+/// thrust on the order of 0.2–0.4 mg, and angular torques of order 0.1–0.2 mRg". Each
+/// component's reach `max |w̄_i(v) − w̄_i(0)|` over the unit box `‖v‖∞ ≤ 1` (where §5.1 uses
+/// (5.17)), measured on the exact mean wrench (5.7) at the 64 vertices and the 200 fit samples
+/// ([`crate::theorems::pwm::two_dof_reach`]); forces in `mg`, torques in `mgR`. "On the order
+/// of [a, b]" is read as within a factor 2 of the range, `[a/2, 2b]` (a chosen reading: the
+/// printed ranges are themselves a factor 2 wide); the strict reading `[a, b]` is reported.
+pub fn magnitudes() -> Result<Evidence, Error> {
+    let m = Morphology::blowfly()?;
+    let r = crate::theorems::pwm::two_dof_reach(&m)?;
+    let (meas, lin, lin_other) = (r.measured, r.fitted, r.fitted_other);
+    let names = ["f_x", "f_y", "f_z", "τ_x", "τ_y", "τ_z"];
+    let mut e = Evidence::new(
+        "sec-5.1/magnitudes",
+        "§5.1: over ‖v‖∞ ≤ 1 the map (5.17) gives forward and vertical thrust on the order of 0.2–0.4 mg and torques of order 0.1–0.2 mgR, 'on the order of' read as within a factor 2 of the printed range",
+    )
+    .reading("reach = max |w̄_i(v) − w̄_i(0)| over the exact mean wrench at the 64 vertices and 200 fit samples of ‖v‖∞ ≤ 1; the fitted map's b·Σ_k|W_ik| beside it; forces in mg, torques in mgR; 'on the order of [a, b]' = within [a/2, 2b] (chosen), the strict [a, b] a figure; compared on log₂ scale");
+    let mut strict = Vec::new();
+    for (i, (lo, hi)) in [
+        (0usize, (0.2f64, 0.4f64)),
+        (2, (0.2, 0.4)),
+        (3, (0.1, 0.2)),
+        (4, (0.1, 0.2)),
+        (5, (0.1, 0.2)),
+    ] {
+        let n = names[i];
+        let err = (meas[i] - lin[i]).abs() + (lin[i] - lin_other[i]).abs();
+        if (lo..=hi).contains(&meas[i]) {
+            strict.push(n);
+        }
+        let centre = 0.5 * (lo * hi).log2();
+        let half = 0.5 * (hi / lo).log2() + ORDER_FACTOR.log2();
+        e = e
+            .figure(format!("{n} reach, measured"), meas[i])
+            .figure(format!("{n} reach, fitted map"), lin[i])
+            .diagnostic(format!("{n} reach, error"), err)
+            .within(
+                format!("{n}: reach within a factor 2 of {lo}–{hi}"),
+                "§5.1's magnitudes, 'on the order of' read as a factor 2 (chosen)",
+                meas[i].log2(),
+                centre,
+                half,
+            )
+            .error(err / meas[i] / std::f64::consts::LN_2, "|measured − fitted-map reach| + |fit seed 517 − 518| (the vertices stand for the box, and the fit's sampling), on log₂ scale");
+    }
+    Ok(e.figure(
+        "components inside the printed range itself",
+        strict.len() as f64,
+    )
+    .reading(format!(
+        "inside the printed range itself: {}",
+        if strict.is_empty() {
+            "none".to_string()
+        } else {
+            strict.join(", ")
+        }
+    )))
+}

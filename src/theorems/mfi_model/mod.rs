@@ -10,7 +10,7 @@
 //! |---|---|
 //! | [`aerodynamics`] | `eq-3.11/lift-drag`, `eq-3.17/torque` |
 //! | [`rigid_body`] | `eq-5.2/…`, `eq-3.18/newton-euler` |
-//! | [`mean_wrench`] | `eq-5.7/convergence`, `sec-1.2/accelerations` |
+//! | [`mean_wrench`] | `eq-5.7/convergence`, `sec-1.2/accelerations`, `sec-5.1/magnitudes` |
 //! | [`wrench_map`] | `eq-5.16/fit`, `eq-5.17/…`, `eq-5.18/five-dof` |
 //! | [`open_loop`] | `open-loop/hover`, `eq-5.4/integrator-plateau` |
 //! | [`parameter_roles`] | `sec-5.1/parameter-roles` |
@@ -57,6 +57,7 @@ pub const CHECKS: &[Check] = &[
         &["sec-1.2/accelerations"],
         Run::One(mean_wrench::accelerations),
     ),
+    Check::new(&["sec-5.1/magnitudes"], Run::One(mean_wrench::magnitudes)),
     Check::new(&["open-loop/hover"], Run::One(open_loop::open_loop)),
     Check::new(
         &["eq-5.4/integrator-plateau"],
