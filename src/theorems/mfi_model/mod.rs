@@ -14,7 +14,7 @@
 //! | [`wrench_map`] | `eq-5.16/fit`, `eq-5.17/…`, `eq-5.18/five-dof` |
 //! | [`open_loop`] | `open-loop/hover`, `eq-5.4/integrator-plateau` |
 //! | [`parameter_roles`] | `sec-5.1/parameter-roles` |
-//! | [`second_pass`] | `eq-3.6/r2-definition`, `sec-5.1/stroke-convention` |
+//! | [`second_pass`] | `eq-3.6/r2-definition`, `sec-5.1/stroke-convention`, `eq-3.17/moment-arm` |
 
 pub mod aerodynamics;
 pub mod mean_wrench;
@@ -32,6 +32,7 @@ use crate::evidence::Evidence;
 pub const CHECKS: &[Check] = &[
     Check::new(&["eq-3.11/lift-drag"], Run::One(aerodynamics::lift_drag)),
     Check::new(&["eq-3.17/torque"], Run::One(aerodynamics::torque)),
+    Check::new(&["eq-3.17/moment-arm"], Run::One(second_pass::moment_arm)),
     Check::new(
         &["eq-5.2/rotation", "eq-5.2/W"],
         Run::Many(rigid_body::euler_kinematics),

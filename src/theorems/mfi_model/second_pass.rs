@@ -258,3 +258,99 @@ pub fn stroke_convention() -> Result<Evidence, Error> {
         .demonstration()
         .erratum("E32"))
 }
+
+/// `∫₀ᴿ c(r)ᵖ rⁿ dr` of a chord `c` by 64-point Gauss–Legendre (exact for a polynomial chord
+/// of degree ≤ (127 − n)/p), m^{p+n+1}.
+fn chord_moment(c: impl Fn(f64) -> f64, r: f64, p: i32, n: i32, gl: &GaussLegendre) -> f64 {
+    gl.nodes
+        .iter()
+        .zip(&gl.weights)
+        .map(|(x, w)| w * r * c(x * r).powi(p) * (x * r).powi(n))
+        .sum()
+}
+
+/// `eq-3.17/moment-arm` (E46): the arm of (3.17) against the arm (3.5) gives.
+///
+/// (3.5) puts `dF = ½C ρ c(r)(φ̇r)² dr` on the blade at radius `r`, so the moment of the
+/// translational force about the hinge is `½Cρφ̇² ∫c r³ dr = F_tr · ∫c r³ dr/∫c r² dr`:
+/// the arm is `(r̂₃³/r̂₂²)R` with Ellington's `r̂ₖᵏ = ∫c rᵏ dr/(A_w Rᵏ)`, not the `r̂₂R` that
+/// (3.17) and the positions printed under it use (and the crate, `aero::wing_force_at_rest`'s
+/// `cop`). The rotational force `dF_rot ∝ c² r dr` has the arm `∫c² r² dr/∫c² r dr`. By
+/// Lyapunov's inequality on the area-weighted moments of `r`, `(E r²)^{1/2} ≤ (E r³)^{1/3}`,
+/// so `r̂₃³/r̂₂² ≥ r̂₂` for every chord: (3.17)'s arm is never long enough, and is right only
+/// if the whole area sat at one radius. Lengths in `R`.
+pub fn moment_arm() -> Result<Evidence, Error> {
+    use crate::mfi::aero::{Side, wing_force_at_rest};
+    let gl = GaussLegendre::cached(64)?;
+    let mut e = Evidence::new(
+        "eq-3.17/moment-arm",
+        "(3.17) takes the moment arm of the wing's force as r̂₂R; integrating (3.5) along the span gives (r̂₃³/r̂₂²)R for the translational force, longer than r̂₂R for every chord",
+    )
+    .reading("the polynomial chords of eq-3.6/r2-definition (beta-shape mixtures with the morphology's A_w and Ellington's r̂₂; the thesis gives no chord), and a rectangular chord (r̂₂ = 1/√3); 64-point Gauss–Legendre along the span, exact for these polynomials; the crate's arm is |cop|/R of aero::wing_force_at_rest at mid-stroke");
+    let (mut least_excess, mut worst_quad) = (f64::INFINITY, 0.0f64);
+    let mut blowfly_ratio = f64::NAN;
+    for (name, m) in [
+        ("blowfly", Morphology::blowfly()?),
+        ("fruit fly", Morphology::fruit_fly()?),
+    ] {
+        let ch = Chord::of(&m);
+        let rr = m.wing_length;
+        let c = |r: f64| ch.at(r);
+        let (a, i2, i3) = (
+            chord_moment(c, rr, 1, 0, &gl),
+            chord_moment(c, rr, 1, 2, &gl),
+            chord_moment(c, rr, 1, 3, &gl),
+        );
+        let r2 = (i2 / (a * rr * rr)).sqrt();
+        let arm = i3 / (i2 * rr);
+        let rot_arm = chord_moment(c, rr, 2, 2, &gl) / (chord_moment(c, rr, 2, 1, &gl) * rr);
+        // The crate's arm: |cop|/R of one wing at mid-stroke of the symmetric stroke.
+        let w = wing_state(0.25 * m.period(), m.period(), &WingParams::default());
+        let (_, cop) = wing_force_at_rest(&m, Side::Left, &w);
+        let crate_arm = cop.norm() / rr;
+        worst_quad = worst_quad
+            .max((a / m.wing_area - 1.0).abs())
+            .max((r2 / m.r2_hat - 1.0).abs())
+            .max((crate_arm / m.r2_hat - 1.0).abs());
+        least_excess = least_excess.min(arm / r2 - 1.0);
+        if name == "blowfly" {
+            blowfly_ratio = arm / r2;
+        }
+        e = e
+            .figure(format!("r̂₂, the arm (3.17) prints ({name}), R"), r2)
+            .figure(format!("the crate's arm |cop| ({name}), R"), crate_arm)
+            .figure(
+                format!("translational arm ∫c r³/∫c r² = r̂₃³/r̂₂² ({name}), R"),
+                arm,
+            )
+            .figure(format!("rotational arm ∫c² r²/∫c² r ({name}), R"), rot_arm)
+            .figure(format!("translational arm / r̂₂R ({name})"), arm / r2)
+            .figure(format!("rotational arm / r̂₂R ({name})"), rot_arm / r2);
+    }
+    // The rectangle: c constant, r̂₂ = 1/√3, arm 3/4.
+    let rect_ratio = 0.75 * 3f64.sqrt();
+    least_excess = least_excess.min(rect_ratio - 1.0);
+    Ok(e
+        .figure("translational arm / r̂₂R (rectangular chord)", rect_ratio)
+        .figure_with_floor(
+            "max |quadrature − closed form| (area, r̂₂, crate's arm), relative",
+            worst_quad,
+            1e-12,
+        )
+        .at_most(
+            "the chords have the morphology's A_w and r̂₂, and the crate's arm is r̂₂R, to 1e-12 relative",
+            "construction (eq-3.6/r2-definition's chord) and aero::wing_force_at_rest",
+            worst_quad,
+            1e-12,
+        )
+        .demonstration()
+        .above(
+            "(3.5)'s translational arm exceeds (3.17)'s r̂₂R by more than 5 % on every chord tested; an erratum must be seen",
+            "∫r dF / ∫dF with dF ∝ c r² (3.5); ≥ r̂₂R for every chord by Lyapunov's inequality",
+            least_excess,
+            0.05,
+        )
+        .demonstration()
+        .figure("blowfly: factor on (3.17)'s translational torques", blowfly_ratio)
+        .erratum("E46"))
+}
