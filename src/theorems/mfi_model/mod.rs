@@ -10,11 +10,11 @@
 //! |---|---|
 //! | [`aerodynamics`] | `eq-3.11/lift-drag`, `eq-3.17/torque` |
 //! | [`rigid_body`] | `eq-5.2/…`, `eq-3.18/newton-euler` |
-//! | [`mean_wrench`] | `eq-5.7/convergence`, `sec-1.2/accelerations` |
+//! | [`mean_wrench`] | `eq-5.7/convergence`, `sec-1.2/accelerations`, `sec-5.1/magnitudes` |
 //! | [`wrench_map`] | `eq-5.16/fit`, `eq-5.17/…`, `eq-5.18/five-dof` |
 //! | [`open_loop`] | `open-loop/hover`, `eq-5.4/integrator-plateau` |
 //! | [`parameter_roles`] | `sec-5.1/parameter-roles` |
-//! | [`second_pass`] | `eq-3.6/r2-definition`, `sec-5.1/stroke-convention` |
+//! | [`second_pass`] | `eq-3.6/r2-definition`, `sec-5.1/stroke-convention`, `eq-3.17/moment-arm` |
 
 pub mod aerodynamics;
 pub mod mean_wrench;
@@ -32,6 +32,7 @@ use crate::evidence::Evidence;
 pub const CHECKS: &[Check] = &[
     Check::new(&["eq-3.11/lift-drag"], Run::One(aerodynamics::lift_drag)),
     Check::new(&["eq-3.17/torque"], Run::One(aerodynamics::torque)),
+    Check::new(&["eq-3.17/moment-arm"], Run::One(second_pass::moment_arm)),
     Check::new(
         &["eq-5.2/rotation", "eq-5.2/W"],
         Run::Many(rigid_body::euler_kinematics),
@@ -50,9 +51,14 @@ pub const CHECKS: &[Check] = &[
     ),
     Check::new(&["eq-5.17/sensitivity"], Run::One(wrench_map::sensitivity)),
     Check::new(
+        &["eq-5.17/sensitivity-cmax"],
+        Run::One(wrench_map::sensitivity_cmax),
+    ),
+    Check::new(
         &["sec-1.2/accelerations"],
         Run::One(mean_wrench::accelerations),
     ),
+    Check::new(&["sec-5.1/magnitudes"], Run::One(mean_wrench::magnitudes)),
     Check::new(&["open-loop/hover"], Run::One(open_loop::open_loop)),
     Check::new(
         &["eq-5.4/integrator-plateau"],
