@@ -181,10 +181,14 @@ fn verify_only_an_id_prefix_runs_only_those_checks() {
         .collect();
     assert_eq!(
         ids,
-        ["eq-5.24/cruise-trim", "eq-5.24/linearization"],
+        [
+            "eq-5.24/unstable-but-controllable",
+            "eq-5.24/cruise-trim",
+            "eq-5.24/linearization"
+        ],
         "{table}"
     );
-    assert!(table.contains("2 passed, 0 failed"), "{table}");
+    assert!(table.contains("3 passed, 0 failed"), "{table}");
 }
 
 #[test]

@@ -64,7 +64,17 @@ fn an_id_prefix_selects_only_its_checks() {
         .iter()
         .flat_map(|(_, c)| c.ids.iter().copied())
         .collect();
-    assert_eq!(ids, ["eq-5.24/cruise-trim", "eq-5.24/linearization"]);
+    // A check is selected whole: the one of eq-5.24/unstable-but-controllable also
+    // produces eq-5.21's record, which the id filter then leaves out of the output.
+    assert_eq!(
+        ids,
+        [
+            "eq-5.21/unstable-but-controllable",
+            "eq-5.24/unstable-but-controllable",
+            "eq-5.24/cruise-trim",
+            "eq-5.24/linearization"
+        ]
+    );
     assert_eq!(sel.id_filter.as_deref(), Some("eq-5.24"));
     // A prefix ends at a '/': eq-5.2 is not a prefix of eq-5.24/….
     assert!(id_matches("eq-5.2/W", "eq-5.2"));

@@ -150,6 +150,18 @@ pub fn turn_linearization(
     w: &SMatrix<f64, 6, 6>,
     trim: &TurnTrim,
 ) -> (SMatrix<f64, 9, 9>, SMatrix<f64, 9, 6>) {
+    turn_linearization_with_step(m, w0, w, trim, 1e-7)
+}
+
+/// [`turn_linearization`] with central differences of step `h` (state units: m/s, rad,
+/// rad/s; and per unit of `v`): a second step gives the differences' error.
+pub fn turn_linearization_with_step(
+    m: &Morphology,
+    w0: &SVector<f64, 6>,
+    w: &SMatrix<f64, 6, 6>,
+    trim: &TurnTrim,
+    h: f64,
+) -> (SMatrix<f64, 9, 9>, SMatrix<f64, 9, 6>) {
     let f = |dz: &SVector<f64, 9>, v: &SVector<f64, 6>| {
         let z = trim.state() + dz;
         let x = body_state(&z);
@@ -158,8 +170,8 @@ pub fn turn_linearization(
     use crate::numerics::differences::central_jacobian_of;
     let z0 = SVector::<f64, 9>::zeros();
     (
-        central_jacobian_of(|dz| f(dz, &trim.v), &z0, 1e-7),
-        central_jacobian_of(|v| f(&z0, v), &trim.v, 1e-7),
+        central_jacobian_of(|dz| f(dz, &trim.v), &z0, h),
+        central_jacobian_of(|v| f(&z0, v), &trim.v, h),
     )
 }
 

@@ -17,7 +17,9 @@ use nalgebra::{SVector, Vector3};
 /// How every stability verdict's error is estimated here.
 pub const RHO_ERROR: &str = "monodromy at rtol and rtol/100: |Δρ| + rtol‖M‖∞ + Nε‖M‖∞ (periodic_orbit::spectral_radius_with_error)";
 
-/// (5.21) is controllable.
+/// (5.21) is controllable (the rank of the column-block-scaled Kalman matrix, SI units);
+/// `eq-5.21/unstable-but-controllable` measures "unstable" and repeats the rank test in
+/// two scalings.
 pub fn controllability() -> Result<Evidence, Error> {
     let s = HoverScenario::blowfly()?;
     let (a, b) = hover_linearization(&s.morphology, &s.fit.w);
@@ -33,7 +35,7 @@ pub fn controllability() -> Result<Evidence, Error> {
     let gap_err = (controllability_gap(&a2, &b2)? - gap).abs();
     Ok(Evidence::new(
         "eq-5.21/controllability",
-        "the linearized averaged hover model (5.21) is controllable (rank 12) though unstable",
+        "the linearized averaged hover model (5.21) is controllable (rank 12); its instability is measured by eq-5.21/unstable-but-controllable",
     )
     .figure("rank of [B, AB, …, A¹¹B]", rank as f64)
     .figure("σ₁₂/σ₁ of the block-scaled controllability matrix", gap)

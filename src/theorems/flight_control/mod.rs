@@ -8,7 +8,8 @@
 //!
 //! | file | ids |
 //! |---|---|
-//! | [`hover`] | `eq-5.21/…`, `eq-5.23/…`, `fig-5.5/…` |
+//! | [`hover`] | `eq-5.21/controllability`, `eq-5.21/a-matrix`, `eq-5.23/…`, `fig-5.5/…` |
+//! | [`linear_stability`] | `eq-5.21/unstable-but-controllable`, `eq-5.24/unstable-but-controllable` |
 //! | [`steering`] | `sec-5.2/yaw-on-the-spot`, `sec-5.2/banked-turn`, `sec-5.2/banked-turn-body-velocity` |
 //! | [`breaking_ratio`] | `sec-4.5/breaking-ratio` |
 //! | [`thorax`] | `lemma-4.4.1/thorax-…` |
@@ -19,6 +20,7 @@ pub mod breaking_ratio;
 pub mod cruise;
 pub mod feedforward;
 pub mod hover;
+pub mod linear_stability;
 pub mod steering;
 pub mod thorax;
 
@@ -33,6 +35,13 @@ pub const CHECKS: &[Check] = &[
         Run::One(hover::controllability),
     ),
     Check::new(&["eq-5.21/a-matrix"], Run::One(hover::a_matrix)),
+    Check::new(
+        &[
+            "eq-5.21/unstable-but-controllable",
+            "eq-5.24/unstable-but-controllable",
+        ],
+        Run::Many(linear_stability::unstable_but_controllable),
+    ),
     Check::new(
         &["eq-5.23/hover-design", "fig-5.5/hover-orbit"],
         Run::Many(hover::design_and_orbit),
