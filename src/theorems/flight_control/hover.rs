@@ -369,3 +369,142 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
         .error(rho_err, RHO_ERROR)
         .reading("span 10 in T; at 50 Hz the orbit saturates the command and leaves the O(T) line (figures), and below 41 Hz the orbit is lost (sec-4.5/breaking-ratio); map refitted and K_h redesigned per frequency"))
 }
+
+/// `eq-5.20/blocks`: (5.20)'s `A` and `B` as the crate writes them by hand
+/// ([`hover_linearization`]) against central differences of the averaged model (5.19),
+/// `x' = s(x) + S(x)w̄(v)` with the affine map `w̄(v) = w₀ + Wv`, `w₀ = mg ẑ` (the
+/// assumption `f₀ = mg` under (5.20)) and the fitted `W` of (5.17), at hover `x = 0`,
+/// `v = 0`. Body state order `(p, ṗ, Θ, Θ̇)` (m, m/s, rad, rad/s), so `A`'s blocks are
+/// 1/s or 1/s² and `B`'s m/s² or rad/s² per unit of `v`. Two steps (1e-4 and 1e-6) give the
+/// differences' error (their difference: the coarse step's truncation `h²f‴/6` dominates).
+/// Beside it, the same `A` and `B` with the exact mean wrench (5.7) in place of the map: its
+/// `A` needs `w̄(0) = mg ẑ`, which the balanced wing gives only in `f_z`, and its `B` is
+/// the tangent `∂w̄/∂v(0)`, not the fitted `W` (figures, not (5.20)'s claim).
+pub fn blocks_5_20() -> Result<Evidence, Error> {
+    use crate::mfi::body::rigid_body_rhs;
+    use crate::numerics::differences::central_jacobian_of;
+    use nalgebra::SMatrix;
+    let s = HoverScenario::blowfly()?;
+    let m = s.morphology;
+    let mut w0 = SVector::<f64, 6>::zeros();
+    w0[2] = m.mass * m.gravity;
+    let w = s.fit.w;
+    let (a, b) = hover_linearization(&m, &w);
+    let x0 = SVector::<f64, 12>::zeros();
+    let v0 = SVector::<f64, 6>::zeros();
+    let jac = |h: f64| {
+        (
+            central_jacobian_of(|x| rigid_body_rhs(&m, x, &(w0 + w * v0)), &x0, h),
+            central_jacobian_of(|v| rigid_body_rhs(&m, &x0, &(w0 + w * v)), &v0, h),
+        )
+    };
+    let (a1, b1) = jac(1e-6);
+    let (a2, b2) = jac(1e-4);
+    // Block (r, c) of a matrix with 3-row blocks and `cw`-column blocks.
+    fn block_max<const C: usize>(d: &SMatrix<f64, 12, C>, r: usize, c: usize, cw: usize) -> f64 {
+        let mut x = 0.0f64;
+        for i in 0..3 {
+            for k in 0..cw {
+                x = x.max(d[(3 * r + i, cw * c + k)].abs());
+            }
+        }
+        x
+    }
+    let da = a1 - a;
+    let db = b1 - b;
+    let (ea, eb) = ((a1 - a2).amax(), (b1 - b2).amax());
+    let names = ["p", "ṗ", "Θ", "Θ̇"];
+    // The structurally non-zero blocks of (5.20): A (row, column), B rows.
+    let a_blocks = [
+        (0, 1, "ṗ/ṗ = I"),
+        (1, 1, "p̈/ṗ = −(c/m)I"),
+        (1, 2, "p̈/Θ = M (g θ, −g φ)"),
+        (2, 3, "Θ̇/Θ̇ = I"),
+    ];
+    let b_blocks = [(1, "p̈ = W_f/m"), (3, "Θ̈ = I⁻¹W_τ")];
+    let mut others_a = 0.0f64;
+    for r in 0..4 {
+        for c in 0..4 {
+            if !a_blocks.iter().any(|&(br, bc, _)| (br, bc) == (r, c)) {
+                others_a = others_a.max(block_max(&da, r, c, 3));
+            }
+        }
+    }
+    let others_b = block_max(&db, 0, 0, 6).max(block_max(&db, 2, 0, 6));
+    // Signs: every entry larger than 1e-6 of its matrix's largest, in A_crate and in J.
+    let sign_flips = |x: &[f64], y: &[f64], scale: f64| {
+        x.iter()
+            .zip(y)
+            .filter(|(p, q)| {
+                (p.abs() > 1e-6 * scale || q.abs() > 1e-6 * scale) && p.signum() != q.signum()
+            })
+            .count()
+    };
+    let flips = sign_flips(a.as_slice(), a1.as_slice(), a.amax())
+        + sign_flips(b.as_slice(), b1.as_slice(), b.amax());
+    let rel_a = da.amax() / a.amax();
+    let rel_b = db.amax() / b.amax();
+    let err_a = (ea + 16.0 * f64::EPSILON * a.amax() / 1e-6) / a.amax();
+    let err_b = (eb + 16.0 * f64::EPSILON * b.amax() / 1e-6) / b.amax();
+    // The exact mean wrench (5.7) in place of the map.
+    let exact0 = crate::mfi::wrench::mean_wrench(&m, &v0)?.wrench;
+    let (_, tangent) = crate::mfi::map::jacobian_at_zero(&m)?;
+    let (_, b_exact) = hover_linearization(&m, &tangent);
+    let tau0 = m.tau0();
+    let mut e = Evidence::new(
+        "eq-5.20/blocks",
+        "(5.20)'s A and B, the linearization of (5.19) at hover with w̄ = mg ẑ + Wv, are the crate's hand-written blocks, entry by entry and sign by sign",
+    )
+    .reading("(5.19) with the affine map of (5.17) and w₀ = mg ẑ, as (5.20) assumes; central differences at x = 0, v = 0 with steps 1e-6 (compared) and 1e-4 (the error); blocks in the body order (p, ṗ, Θ, Θ̇)");
+    for &(r, c, what) in &a_blocks {
+        e = e.figure_with_floor(
+            format!(
+                "A block {}/{} ({what}): max |J − A_crate|",
+                names[r], names[c]
+            ),
+            block_max(&da, r, c, 3),
+            1e-7,
+        );
+    }
+    for &(r, what) in &b_blocks {
+        let scale = block_max(&b, r, 0, 6);
+        e = e.figure_with_floor(
+            format!(
+                "B block {} ({what}): max |J_v − B_crate| / max |B block|",
+                names[r],
+            ),
+            block_max(&db, r, 0, 6) / scale,
+            1e-7,
+        );
+    }
+    Ok(e.figure_with_floor("A's other 12 blocks (zero in (5.20)): max |J|, 1/s or 1/s²", others_a, 1e-7)
+        .figure_with_floor("B's p and Θ rows (zero in (5.20)): max |J_v| / max |B|", others_b / b.amax(), 1e-7)
+        .figure("sign disagreements (entries above 1e-6 of the largest)", flips as f64)
+        .figure("exact (5.7) at v = 0: f_z/mg", exact0[2] / m.f0())
+        .figure_with_floor("exact (5.7) at v = 0: max(|f_x|, |f_y|)/mg", exact0[0].abs().max(exact0[1].abs()) / m.f0(), 1e-9)
+        .figure_with_floor("exact (5.7) at v = 0: max |τ|/τ₀", exact0.fixed_rows::<3>(3).amax() / tau0, 1e-9)
+        .figure("B with the tangent ∂w̄/∂v(0) of (5.7) against B_crate (fitted W): max |ΔB| / max |B|", (b_exact - b).amax() / b.amax())
+        .diagnostic("error of max |J − A_crate| / max |A|", err_a)
+        .diagnostic("error of max |J_v − B_crate| / max |B|", err_b)
+        .at_most(
+            "A: max |J − A_crate| ≤ 1e-6 max |A|",
+            "(5.20): p̈ = −(c/m)ṗ + W_f v/m + g(θ, −φ, 0), Θ̈ = I⁻¹W_τ v; 1e-6 chosen, far above the differences' error",
+            rel_a,
+            1e-6,
+        )
+        .error(err_a, "steps 1e-6 against 1e-4 (their difference), plus round-off 16ε max|A|/h")
+        .at_most(
+            "B: max |J_v − B_crate| ≤ 1e-6 max |B|",
+            "(5.20), as above",
+            rel_b,
+            1e-6,
+        )
+        .error(err_b, "steps 1e-6 against 1e-4 (their difference), plus round-off 16ε max|B|/h")
+        .at_most(
+            "no sign differs between J and the crate's A, B (entries above 1e-6 of the largest)",
+            "(5.20)'s signs, g(θ, −φ, 0) among them",
+            flips as f64,
+            0.0,
+        )
+        .demonstration())
+}

@@ -8,7 +8,7 @@
 //!
 //! | file | ids |
 //! |---|---|
-//! | [`hover`] | `eq-5.21/controllability`, `eq-5.21/a-matrix`, `eq-5.23/…`, `fig-5.5/…` |
+//! | [`hover`] | `eq-5.20/blocks`, `eq-5.21/controllability`, `eq-5.21/a-matrix`, `eq-5.23/…`, `fig-5.5/…` |
 //! | [`linear_stability`] | `eq-5.21/unstable-but-controllable`, `eq-5.24/unstable-but-controllable` |
 //! | [`steering`] | `sec-5.2/yaw-on-the-spot`, `sec-5.2/banked-turn`, `sec-5.2/banked-turn-body-velocity` |
 //! | [`breaking_ratio`] | `sec-4.5/breaking-ratio` |
@@ -35,6 +35,7 @@ pub const CHECKS: &[Check] = &[
         Run::One(hover::controllability),
     ),
     Check::new(&["eq-5.21/a-matrix"], Run::One(hover::a_matrix)),
+    Check::new(&["eq-5.20/blocks"], Run::One(hover::blocks_5_20)),
     Check::new(
         &[
             "eq-5.21/unstable-but-controllable",
