@@ -355,3 +355,59 @@ pub fn design_cruise(
     )?;
     Ok((SMatrix::<f64, 6, 9>::from_fn(|i, j| sol.k[(i, j)]), sol))
 }
+
+/// A design about a steady flight of the averaged model (a cruise trim (5.24) or a banked
+/// turn): the trim on an affine map `w₀ + Wv`, the linearization in the heading frame, the
+/// LQR gain on it ([`design_cruise`]) and the exact loop (5.26) that flies it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrimDesign {
+    /// The trim the loop holds.
+    pub trim: super::turn::TurnTrim,
+    /// `A` of the linearization about the trim, state `z − z*` (heading frame).
+    pub a: SMatrix<f64, 9, 9>,
+    /// `B` of the linearization, per unit of `v`.
+    pub b: SMatrix<f64, 9, 6>,
+    /// The LQR solution behind the gain.
+    pub lqr: Lqr,
+    /// The exact flapping loop `v = v_trim − K(z − z*)` about the trim.
+    pub lp: super::turn::TurnLoop,
+}
+
+/// The design about `trim` on the affine map `(w0, w)`: linearization
+/// ([`super::turn::turn_linearization`]), LQR with `weights`, the exact loop.
+pub fn design_about_trim(
+    m: &Morphology,
+    w0: &SVector<f64, 6>,
+    w: &SMatrix<f64, 6, 6>,
+    trim: super::turn::TurnTrim,
+    weights: &HoverWeights,
+) -> Result<TrimDesign, NumericsError> {
+    let (a, b) = super::turn::turn_linearization(m, w0, w, &trim);
+    let (k, lqr) = design_cruise(&a, &b, weights)?;
+    Ok(TrimDesign {
+        trim,
+        a,
+        b,
+        lqr,
+        lp: super::turn::TurnLoop {
+            morphology: *m,
+            trim,
+            k,
+        },
+    })
+}
+
+/// The cruise design at `v* = (v_x, 0, v_z)` (m/s) on the affine map `(w0, w)`: the trim
+/// of (5.24) ([`cruise_trim`]; an infeasible one is an error), then [`design_about_trim`].
+pub fn cruise_design_at(
+    m: &Morphology,
+    w0: &SVector<f64, 6>,
+    w: &SMatrix<f64, 6, 6>,
+    vx: f64,
+    vz: f64,
+    weights: &HoverWeights,
+) -> Result<(CruiseTrim, TrimDesign), crate::error::Error> {
+    let trim = cruise_trim(m, w0, w, vx, vz)?;
+    let d = design_about_trim(m, w0, w, super::turn::TurnTrim::from_cruise(&trim), weights)?;
+    Ok((trim, d))
+}

@@ -5,7 +5,7 @@ use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::mfi::body::{flapping_integrator, flapping_shooting};
 use crate::mfi::control::{
-    CruiseLoop, HoverWeights, cruise_linearization, cruise_trim, design_cruise,
+    CruiseLoop, HoverWeights, cruise_design_at, cruise_linearization, cruise_trim,
 };
 use crate::mfi::scenario::HoverScenario;
 use crate::mfi::trim::printed_cruise_blocks;
@@ -90,14 +90,9 @@ pub fn cruise_loop() -> Result<Evidence, Error> {
     )
     .reading("v clipped to the unit box; the map is fitted at hover, without the body-velocity term (3.10) the exact model has");
     for (vx, vz) in [(1.0, 0.0), (1.0, 0.3)] {
-        let trim = cruise_trim(&m, &fit.w0, &fit.w, vx, vz)?;
-        let (a, b) = cruise_linearization(&m, &fit.w0, &fit.w, &trim);
-        let (k, _) = design_cruise(&a, &b, &HoverWeights::default())?;
-        let lp = CruiseLoop {
-            morphology: m,
-            trim: crate::mfi::turn::TurnTrim::from_cruise(&trim),
-            k,
-        };
+        let (trim, design) =
+            cruise_design_at(&m, &fit.w0, &fit.w, vx, vz, &HoverWeights::default())?;
+        let lp = design.lp;
         let (z, peak) = lp.settle(&SVector::zeros(), 300, &flapping_integrator())?;
         let orbit = find_periodic_orbit(&lp, &z, &flapping_shooting())?;
         let rho = spectral_radius_with_error(&lp, &orbit, &flapping_shooting(), 100.0)?;
@@ -207,14 +202,9 @@ pub fn cruise_body_velocity() -> Result<Evidence, Error> {
         (f64::INFINITY, f64::INFINITY, 0.0f64);
     let (mut err_exact, mut err_avg) = (0.0f64, 0.0f64);
     for (vx, vz) in [(1.0, 0.0), (0.5, 0.0), (1.0, 0.3)] {
-        let trim = cruise_trim(&m, &fit.w0, &fit.w, vx, vz)?;
-        let (a, b) = cruise_linearization(&m, &fit.w0, &fit.w, &trim);
-        let (k, _) = design_cruise(&a, &b, &HoverWeights::default())?;
-        let lp = CruiseLoop {
-            morphology: m,
-            trim: crate::mfi::turn::TurnTrim::from_cruise(&trim),
-            k,
-        };
+        let (trim, design) =
+            cruise_design_at(&m, &fit.w0, &fit.w, vx, vz, &HoverWeights::default())?;
+        let lp = design.lp;
         let tag = format!("v*=({vx}, {vz})");
         // The mean wrench at the trim: at rest (5.7) and moving at v* (3.10).
         let r = crate::mfi::body::rotation(&Vector3::new(0.0, trim.pitch, 0.0));
@@ -302,5 +292,280 @@ pub fn cruise_body_velocity() -> Result<Evidence, Error> {
             0.5,
         )
         .error(err_avg, "8192 against 4096 midpoints per wingbeat, and the exact loop's fixed-point error, over the shortfall")
+        .erratum("E35"))
+}
+
+/// Midpoints per wingbeat of each mean wrench with (3.10) in [`trim_with_3_10`] and
+/// [`map_at_trim`] (the kinks move with `v^b`, so the rule's error is `O(n⁻²)`).
+pub const TRIM_MIDPOINTS: usize = 2048;
+
+/// Radius of the box, in kinematic parameters, about which [`map_at_trim`] samples: the
+/// closed loops' steady commands stay within it of their trims.
+pub const TRIM_MAP_RADIUS: f64 = 0.25;
+
+/// The body-frame velocity (m/s) of the world velocity `v*` at pitch `θ` (rad), level wings.
+fn body_velocity(pitch: f64, v_star: &Vector3<f64>) -> Vector3<f64> {
+    crate::mfi::body::rotation(&Vector3::new(0.0, pitch, 0.0)).transpose() * v_star
+}
+
+/// The body-frame force (N) the wings must give at pitch `θ` to balance the body damping
+/// and the weight at `v*`: `R(θ)ᵀ(c v* + mg ẑ)`.
+fn balancing_force(
+    m: &crate::mfi::morphology::Morphology,
+    pitch: f64,
+    v_star: &Vector3<f64>,
+) -> Vector3<f64> {
+    crate::mfi::body::rotation(&Vector3::new(0.0, pitch, 0.0)).transpose()
+        * (v_star * m.body_damping + Vector3::new(0.0, 0.0, m.f0()))
+}
+
+/// The cruise trim of the model with (3.10): pitch `θ` (rad) and kinematic parameters `v`
+/// such that the mean wrench with the body moving at `R(θ)ᵀv*` (the wings' airspeed of
+/// (3.10)) is the balancing force of [`balancing_force`] in `f_x`, `f_z` with zero torque
+/// (the lateral force is not controllable, (5.18)). Gauss–Newton with minimum-norm steps
+/// in `(v, θ in rad)` (a radian of pitch moves the balance by about `f₀`, a unit of `v` by
+/// 0.1–0.3 `f₀`, so the pitch takes most of the change) from
+/// the hover map's trim, central differences of step 1e-4; forces in `f₀`, torques in `τ₀`.
+/// The pitch is free: (5.24)'s `θ₀ = atan(cv_x/(cv_z + mg))` assumes the wing force along
+/// the body's `z` axis, which (3.10)'s drag on the wings no longer allows in the unit box.
+fn trim_with_3_10(
+    m: &crate::mfi::morphology::Morphology,
+    start: &crate::mfi::control::CruiseTrim,
+) -> Result<(f64, SVector<f64, 6>), Error> {
+    const PITCH_SCALE: f64 = 1.0;
+    let v_star = start.velocity;
+    let residual = |u: &SVector<f64, 7>| -> SVector<f64, 5> {
+        let pitch = u[6] * PITCH_SCALE;
+        let v = SVector::<f64, 6>::from_fn(|i, _| u[i]);
+        let w = mean_wrench_moving(m, &v, &body_velocity(pitch, &v_star), TRIM_MIDPOINTS);
+        let f = balancing_force(m, pitch, &v_star);
+        SVector::<f64, 5>::new(
+            (w[0] - f[0]) / m.f0(),
+            (w[2] - f[2]) / m.f0(),
+            w[3] / m.tau0(),
+            w[4] / m.tau0(),
+            w[5] / m.tau0(),
+        )
+    };
+    let mut u = SVector::<f64, 7>::zeros();
+    u.fixed_rows_mut::<6>(0).copy_from(&start.v);
+    u[6] = start.pitch / PITCH_SCALE;
+    for _ in 0..30 {
+        let r = residual(&u);
+        if r.amax() < 1e-8 {
+            let v = SVector::<f64, 6>::from_fn(|i, _| u[i]);
+            return Ok((u[6] * PITCH_SCALE, v));
+        }
+        let j = crate::numerics::differences::central_jacobian_of(residual, &u, 1e-4);
+        let jd = nalgebra::DMatrix::from_column_slice(5, 7, j.as_slice());
+        let pinv = crate::numerics::linalg::pseudo_inverse(&jd, 1e-12)?;
+        let du = pinv * nalgebra::DVector::from_column_slice(r.as_slice());
+        for i in 0..7 {
+            u[i] -= du[i];
+        }
+    }
+    Err(crate::error::NumericsError::InvalidArgument {
+        name: "cruise trim with (3.10)",
+        value: residual(&u).amax(),
+        reason: "Gauss–Newton did not reach a residual below 1e-8 (f₀, τ₀) in 30 steps",
+    }
+    .into())
+}
+
+/// The map (5.16) fitted about the kinematic parameters `centre` with the body moving at
+/// `v_body` (body frame, m/s) in the wing forces (3.10): [`crate::mfi::scenario::MAP_SAMPLES`]
+/// samples `centre + r·u`, `u` uniform in the unit box (seed `seed`), `r` =
+/// [`TRIM_MAP_RADIUS`], each mean wrench (N, N·m, body frame) by [`TRIM_MIDPOINTS`]
+/// midpoints. The affine fit `w̄ ≈ w₀ + Wv` is in the absolute `v`, so a trim solved on it
+/// is the trim of the map re-centred there.
+fn map_at_trim(
+    m: &crate::mfi::morphology::Morphology,
+    centre: &SVector<f64, 6>,
+    v_body: &Vector3<f64>,
+    seed: u64,
+) -> Result<crate::mfi::map::MapFit, Error> {
+    let us = crate::mfi::map::unit_box_samples(crate::mfi::scenario::MAP_SAMPLES, seed)?;
+    let vs: Vec<SVector<f64, 6>> = us.iter().map(|u| centre + u * TRIM_MAP_RADIUS).collect();
+    let ws = crate::numerics::parallel::par_map_ordered(&vs, |v| {
+        Ok::<_, Error>(mean_wrench_moving(m, v, v_body, TRIM_MIDPOINTS))
+    })?;
+    crate::mfi::map::fit_pairs(&vs, &ws)
+}
+
+/// The minimum-norm kinematic parameters with `(f_x, f_z, τ) = target` on the map `fit`
+/// (N, N·m), without the unit box's limit: how far outside it a trim lies.
+fn unconstrained_trim(
+    fit: &crate::mfi::map::MapFit,
+    target: [f64; 5],
+) -> Result<SVector<f64, 6>, Error> {
+    let rows = [0usize, 2, 3, 4, 5];
+    let a = nalgebra::DMatrix::from_fn(5, 6, |i, j| fit.w[(rows[i], j)]);
+    let rhs = nalgebra::DVector::from_fn(5, |i, _| target[i] - fit.w0[rows[i]]);
+    let v = crate::numerics::linalg::pseudo_inverse(&a, 1e-12)? * rhs;
+    Ok(SVector::<f64, 6>::from_iterator(v.iter().copied()))
+}
+
+/// The tolerance of "flies v*" when the design model has (3.10) at the trim, relative to
+/// `v*`: ten times the 0.1 % by which the same machinery (trim, LQR, exact loop) misses v*
+/// where its design model is right, the loops without (3.10) of
+/// `eq-5.26/cruise-body-velocity` (1.001, 0.501, 1.002 m/s for 1, 0.5, 1).
+pub const FLIES_V_STAR_TOL: f64 = 0.01;
+
+/// One design on the map fitted at the (3.10) trim, flown: `(mean v_x m/s, fixed-point
+/// error, max |μ|, ‖v_trim‖∞ on the map)`.
+fn fly_map_at_trim(
+    m: &crate::mfi::morphology::Morphology,
+    v_star: &Vector3<f64>,
+    pitch: f64,
+    centre: &SVector<f64, 6>,
+    seed: u64,
+) -> Result<(f64, f64, f64, f64), Error> {
+    let fit = map_at_trim(m, centre, &body_velocity(pitch, v_star), seed)?;
+    let f = balancing_force(m, pitch, v_star);
+    let v = crate::mfi::trim::trim_parameters(
+        &fit.w0,
+        &fit.w,
+        [f[0], f[2], 0.0, 0.0, 0.0],
+        "commanded velocity",
+        v_star.norm(),
+    )?;
+    let trim = crate::mfi::turn::TurnTrim {
+        speed: v_star[0],
+        climb: v_star[2],
+        rate: 0.0,
+        bank: 0.0,
+        pitch,
+        thrust: f.norm(),
+        v,
+    };
+    let d =
+        crate::mfi::control::design_about_trim(m, &fit.w0, &fit.w, trim, &HoverWeights::default())?;
+    let sh = flapping_shooting();
+    let (z, _) =
+        d.lp.settle(&SVector::zeros(), 300, &flapping_integrator())?;
+    let orbit = find_periodic_orbit(&d.lp, &z, &sh)?;
+    Ok((
+        orbit.mean()[0],
+        orbit.fixed_point_error(sh.integrator.rtol),
+        orbit.spectral_radius(),
+        v.amax(),
+    ))
+}
+
+/// `eq-5.26/cruise-map-at-trim` (E35's attribution, a second way): the trim of the model
+/// with (3.10) ([`trim_with_3_10`]), the map fitted there with (3.10) at the trim's body
+/// velocity ([`map_at_trim`]), the LQR redesigned on it
+/// ([`crate::mfi::control::design_about_trim`]), flown on the exact model with (3.10) at
+/// the cruise records' three velocities. Velocities m/s, angles deg in the figures.
+pub fn cruise_map_at_trim() -> Result<Evidence, Error> {
+    use crate::mfi::map::SEED;
+    let s = HoverScenario::blowfly()?;
+    let (m, fit) = (s.morphology, &s.fit);
+    let mut e = Evidence::new(
+        "eq-5.26/cruise-map-at-trim",
+        "the cruise shortfall is (3.10) missing from the design model, shown a second way: with the trim and the map fitted at it on the model with (3.10), the redesigned loop flies v* on the exact model with (3.10), at every v*",
+    )
+    .reading("the trim of the model with (3.10): pitch free, the wing force balancing c v* + mg with zero torque, minimum-norm kinematics (the thesis's θ₀ keeps the wing force on the body's z axis, which (3.10) makes infeasible in the unit box: figures); the map (5.16) refitted on 200 samples in a box of radius 0.25 about that trim, each mean wrench with (3.10) at the body velocity R(θ)ᵀv* by 2048 midpoints; LQR (Bryson weights) as eq-5.26/cruise; the exact loop from hover at rest, its periodic orbit's mean forward speed; a share is (v_refit − v_hover map)/(v* − v_hover map)");
+    let (mut least_share, mut worst_miss) = (f64::INFINITY, 0.0f64);
+    let (mut err_share, mut err_miss, mut least_theta0_need) = (0.0f64, 0.0f64, f64::INFINITY);
+    for (vx, vz) in [(1.0, 0.0), (0.5, 0.0), (1.0, 0.3)] {
+        let tag = format!("v*=({vx}, {vz})");
+        let (trim_old, d_old) =
+            cruise_design_at(&m, &fit.w0, &fit.w, vx, vz, &HoverWeights::default())?;
+        let sh = flapping_shooting();
+        let (z, _) = d_old
+            .lp
+            .settle(&SVector::zeros(), 300, &flapping_integrator())?;
+        let old = find_periodic_orbit(&d_old.lp, &z, &sh)?;
+        let (v_old, fp_old) = (old.mean()[0], old.fixed_point_error(sh.integrator.rtol));
+        // At the thesis's θ₀ (wing force on the body z axis): the kinematics the map with
+        // (3.10) needs there, box or not.
+        let at0 = map_at_trim(
+            &m,
+            &trim_old.v,
+            &body_velocity(trim_old.pitch, &trim_old.velocity),
+            SEED,
+        )?;
+        let need0 = unconstrained_trim(&at0, [0.0, trim_old.thrust, 0.0, 0.0, 0.0])?;
+        least_theta0_need = least_theta0_need.min(need0.amax());
+        // The trim with (3.10), pitch free.
+        let (pitch, v_trim) = trim_with_3_10(&m, &trim_old)?;
+        let (v_new, fp_new, mu, v_map) =
+            fly_map_at_trim(&m, &trim_old.velocity, pitch, &v_trim, SEED)?;
+        let (v_new2, fp_new2, _, _) =
+            fly_map_at_trim(&m, &trim_old.velocity, pitch, &v_trim, SEED + 1)?;
+        let sampling = (v_new - v_new2).abs();
+        let gap = vx - v_old;
+        let share = (v_new - v_old) / gap;
+        let miss = (v_new - vx).abs() / vx;
+        let e_new = sampling + fp_new + fp_new2;
+        least_share = least_share.min(share);
+        worst_miss = worst_miss.max(miss);
+        err_share = err_share.max((e_new + fp_old * (1.0 + share.abs())) / gap.abs());
+        err_miss = err_miss.max(e_new / vx);
+        e = e
+            .figure(
+                format!("θ₀ of (5.24) ({tag}), deg"),
+                trim_old.pitch.to_degrees(),
+            )
+            .figure(
+                format!("‖v_trim‖∞ the map with (3.10) needs at θ₀ ({tag})"),
+                need0.amax(),
+            )
+            .figure(
+                format!("pitch of the trim with (3.10) ({tag}), deg"),
+                pitch.to_degrees(),
+            )
+            .figure(
+                format!("‖v_trim‖∞ of the trim with (3.10) ({tag})"),
+                v_trim.amax(),
+            )
+            .figure(format!("‖v_trim‖∞ on the map at that trim ({tag})"), v_map)
+            .figure(format!("hover map: mean v_x flown ({tag}), m/s"), v_old)
+            .figure(
+                format!("map at the trim: mean v_x flown ({tag}), m/s"),
+                v_new,
+            )
+            .figure(
+                format!("map at the trim, other samples: mean v_x flown ({tag}), m/s"),
+                v_new2,
+            )
+            .figure(
+                format!("|v_x − v*|/v* with the map at the trim ({tag})"),
+                miss,
+            )
+            .figure(
+                format!("share of the shortfall removed by the map at the trim ({tag})"),
+                share,
+            )
+            .figure(format!("max |μ| with the map at the trim ({tag})"), mu)
+            .diagnostic(
+                format!("sampling error of v_x with the map at the trim ({tag}), m/s"),
+                sampling,
+            );
+    }
+    Ok(e
+        .above(
+            "at (5.24)'s θ₀ the trim with (3.10) lies outside the unit box: ‖v_trim‖∞ > 1 at every v* (smallest over the three)",
+            "(5.24)'s configuration 'is feasible for the averaged system' holds for (5.6) without (3.10) (eq-5.24/cruise-trim); with it the wings' drag must be cancelled by the kinematics; an effect of E35 shown",
+            least_theta0_need,
+            1.0,
+        )
+        .demonstration()
+        .above(
+            "the attribution, a second way: the design on the map at the trim with (3.10) removes more than half of the forward-speed shortfall, at every v*",
+            "eq-5.26/cruise attributes the shortfall to (3.10); 'more than half' as in eq-5.26/cruise-body-velocity",
+            least_share,
+            0.5,
+        )
+        .error(err_share, "the refit's sampling error (another 200 samples) and the orbits' fixed-point errors, over the shortfall")
+        .at_most(
+            "flies v*: |v_x − v*| ≤ 1 % of v* at every v* (largest over the three)",
+            "§5.2: (5.26) stabilizes straight flight at v*; 1 % stated: ten times the 0.1 % the same design misses v* by where its design model is right (without (3.10), eq-5.26/cruise-body-velocity)",
+            worst_miss,
+            FLIES_V_STAR_TOL,
+        )
+        .error(err_miss, "the refit's sampling error (another 200 samples) and the orbits' fixed-point errors, over v*")
+        .not_established("the loop on the map at the (3.10) trim flies 1.1–1.5 % short of v* (0.989, 0.493, 0.989 m/s), above the stated 1 %, though it removes 93–94 % of the hover map's shortfall; what is left is not measured: a candidate is the wingbeat ripple of the body velocity through (3.10), which a map at the mean velocity leaves out")
         .erratum("E35"))
 }

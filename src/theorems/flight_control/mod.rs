@@ -13,7 +13,7 @@
 //! | [`steering`] | `sec-5.2/yaw-on-the-spot`, `sec-5.2/banked-turn`, `sec-5.2/banked-turn-body-velocity` |
 //! | [`breaking_ratio`] | `sec-4.5/breaking-ratio` |
 //! | [`thorax`] | `lemma-4.4.1/thorax-…` |
-//! | [`cruise`] | `eq-5.24/…`, `eq-5.26/cruise`, `eq-5.26/cruise-body-velocity` |
+//! | [`cruise`] | `eq-5.24/cruise-trim`, `eq-5.24/linearization`, `eq-5.26/cruise`, `eq-5.26/cruise-body-velocity`, `eq-5.26/cruise-map-at-trim` |
 //! | [`feedforward`] | `eq-5.30/steady-state-reason` |
 
 pub mod breaking_ratio;
@@ -82,6 +82,10 @@ pub const CHECKS: &[Check] = &[
     Check::new(
         &["eq-5.26/cruise-body-velocity"],
         Run::One(cruise::cruise_body_velocity),
+    ),
+    Check::new(
+        &["eq-5.26/cruise-map-at-trim"],
+        Run::One(cruise::cruise_map_at_trim),
     ),
 ];
 

@@ -61,8 +61,8 @@ pub fn yaw_on_the_spot() -> Result<Evidence, Error> {
 
 /// The banked turn (§5.2): trim, LQR about it in the heading frame, the exact loop.
 pub fn banked_turn() -> Result<Evidence, Error> {
-    use crate::mfi::control::design_cruise;
-    use crate::mfi::turn::{TurnLoop, turn_linearization, turn_residual, turn_trim};
+    use crate::mfi::control::design_about_trim;
+    use crate::mfi::turn::{turn_residual, turn_trim};
     let s = HoverScenario::blowfly()?;
     let (m, fit) = (s.morphology, &s.fit);
     let (speed, rate) = (0.5, 2.0);
@@ -71,13 +71,8 @@ pub fn banked_turn() -> Result<Evidence, Error> {
     // lateral force f_y(v_trim) (not controllable): |dz/dt(z*)| ≤ |f_y|/m + round-off.
     let residual = turn_residual(&m, &fit.w0, &fit.w, &trim).amax();
     let fy = (fit.w0 + fit.w * trim.v)[1].abs() / m.mass;
-    let (a, b) = turn_linearization(&m, &fit.w0, &fit.w, &trim);
-    let (k, lqr) = design_cruise(&a, &b, &HoverWeights::default())?;
-    let lp = TurnLoop {
-        morphology: m,
-        trim,
-        k,
-    };
+    let design = design_about_trim(&m, &fit.w0, &fit.w, trim, &HoverWeights::default())?;
+    let (lqr, lp) = (design.lqr, design.lp);
     // Enter the turn from straight, level flight at the same speed.
     let mut z0 = SVector::<f64, 9>::zeros();
     z0[0] = speed;
@@ -162,8 +157,8 @@ pub fn banked_turn() -> Result<Evidence, Error> {
 /// exact model with (3.10) and with the wings' airspeed of (3.9)
 /// ([`crate::mfi::turn::TurnLoopWithout310`]), at that record's turn and at half its rate.
 pub fn banked_turn_body_velocity() -> Result<Evidence, Error> {
-    use crate::mfi::control::design_cruise;
-    use crate::mfi::turn::{TurnLoop, TurnLoopWithout310, turn_linearization, turn_trim};
+    use crate::mfi::control::design_about_trim;
+    use crate::mfi::turn::{TurnLoopWithout310, turn_trim};
     let s = HoverScenario::blowfly()?;
     let (m, fit) = (s.morphology, &s.fit);
     let mut e = Evidence::new(
@@ -174,13 +169,7 @@ pub fn banked_turn_body_velocity() -> Result<Evidence, Error> {
     let (mut least_share, mut err) = (f64::INFINITY, 0.0f64);
     for (speed, rate) in [(0.5, 2.0), (0.5, 1.0)] {
         let trim = turn_trim(&m, &fit.w0, &fit.w, speed, rate)?;
-        let (a, b) = turn_linearization(&m, &fit.w0, &fit.w, &trim);
-        let (k, _) = design_cruise(&a, &b, &HoverWeights::default())?;
-        let lp = TurnLoop {
-            morphology: m,
-            trim,
-            k,
-        };
+        let lp = design_about_trim(&m, &fit.w0, &fit.w, trim, &HoverWeights::default())?.lp;
         let mut z0 = SVector::<f64, 9>::zeros();
         z0[0] = speed;
         let sh = flapping_shooting();
