@@ -15,6 +15,7 @@
 //! | [`open_loop`] | `open-loop/hover`, `eq-5.4/integrator-plateau` |
 //! | [`parameter_roles`] | `sec-5.1/parameter-roles` |
 //! | [`second_pass`] | `eq-3.6/r2-definition`, `sec-5.1/stroke-convention` |
+//! | [`thorax_3_21`] | `eq-3.21/thorax`, `sec-3.3.3/harmonics` |
 
 pub mod aerodynamics;
 pub mod mean_wrench;
@@ -22,6 +23,7 @@ pub mod open_loop;
 pub mod parameter_roles;
 pub mod rigid_body;
 pub mod second_pass;
+pub mod thorax_3_21;
 pub mod wrench_map;
 
 use super::registry::{Check, Run};
@@ -69,6 +71,11 @@ pub const CHECKS: &[Check] = &[
     Check::new(
         &["sec-5.1/stroke-convention"],
         Run::One(second_pass::stroke_convention),
+    ),
+    Check::new(&["eq-3.21/thorax"], Run::One(thorax_3_21::thorax_model)),
+    Check::new(
+        &["sec-3.3.3/harmonics"],
+        Run::One(thorax_3_21::harmonics_against_q),
     ),
 ];
 
