@@ -8,17 +8,19 @@
 //!
 //! | file | ids |
 //! |---|---|
-//! | [`hover`] | `eq-5.21/…`, `eq-5.23/…`, `fig-5.5/…` |
+//! | [`hover`] | `eq-5.20/blocks`, `eq-5.21/controllability`, `eq-5.21/a-matrix`, `eq-5.23/…`, `fig-5.5/…` |
+//! | [`linear_stability`] | `eq-5.21/unstable-but-controllable`, `eq-5.24/unstable-but-controllable` |
 //! | [`steering`] | `sec-5.2/yaw-on-the-spot`, `sec-5.2/banked-turn`, `sec-5.2/banked-turn-body-velocity` |
 //! | [`breaking_ratio`] | `sec-4.5/breaking-ratio` |
 //! | [`thorax`] | `lemma-4.4.1/thorax-…` |
-//! | [`cruise`] | `eq-5.24/…`, `eq-5.26/cruise`, `eq-5.26/cruise-body-velocity` |
+//! | [`cruise`] | `eq-5.24/cruise-trim`, `eq-5.24/linearization`, `eq-5.26/cruise`, `eq-5.26/cruise-body-velocity`, `eq-5.26/cruise-map-at-trim` |
 //! | [`feedforward`] | `eq-5.30/steady-state-reason` |
 
 pub mod breaking_ratio;
 pub mod cruise;
 pub mod feedforward;
 pub mod hover;
+pub mod linear_stability;
 pub mod steering;
 pub mod thorax;
 
@@ -33,6 +35,14 @@ pub const CHECKS: &[Check] = &[
         Run::One(hover::controllability),
     ),
     Check::new(&["eq-5.21/a-matrix"], Run::One(hover::a_matrix)),
+    Check::new(&["eq-5.20/blocks"], Run::One(hover::blocks_5_20)),
+    Check::new(
+        &[
+            "eq-5.21/unstable-but-controllable",
+            "eq-5.24/unstable-but-controllable",
+        ],
+        Run::Many(linear_stability::unstable_but_controllable),
+    ),
     Check::new(
         &["eq-5.23/hover-design", "fig-5.5/hover-orbit"],
         Run::Many(hover::design_and_orbit),
@@ -72,6 +82,10 @@ pub const CHECKS: &[Check] = &[
     Check::new(
         &["eq-5.26/cruise-body-velocity"],
         Run::One(cruise::cruise_body_velocity),
+    ),
+    Check::new(
+        &["eq-5.26/cruise-map-at-trim"],
+        Run::One(cruise::cruise_map_at_trim),
     ),
 ];
 
