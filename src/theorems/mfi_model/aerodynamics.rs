@@ -1,4 +1,5 @@
-//! Chapter 3, the wing: lift and drag (3.3)–(3.12) against the printed (3.11)–(3.12),
+//! Chapter 3, the wing: the coefficients (3.2)–(3.3) and their maxima, lift and drag
+//! (3.3)–(3.12) against the printed (3.11)–(3.12),
 //! and the stroke-plane torque `Σ p × F` against the printed (3.17).
 
 use crate::error::Error;
@@ -124,4 +125,102 @@ pub fn torque() -> Result<Evidence, Error> {
     .demonstration()
     .reading("p = r̂₂R(σ_φ sin φ, ±cos φ, 0), σ_φ = stroke_sign")
     .erratum("E7"))
+}
+
+/// Grid points of [`coefficients`] on `α ∈ [0, 90°]`: step `h = (π/2)/GRID` ≈ 1.7e-4 rad.
+const GRID: usize = 9000;
+
+/// A bound on `|dC_L/dα|` over `[0, 90°]` (per radian): with (3.2)–(3.3),
+/// `C_L = 1.7 sin 2α − 0.4 cos²2α sin α` below 45° and `1.7 sin 2α` above, so
+/// `|C_L′| ≤ 3.4 + 0.4·(4 + 1) = 5.4`. Between grid points a Lipschitz function exceeds the
+/// larger neighbour by at most `L·h/2`: the upper ends below are sampled maxima plus that.
+const LIFT_SLOPE_BOUND: f64 = 5.4;
+
+/// A bound on `|d(C_T/C_N)/dα|` over `[30°, 45°]` (per radian):
+/// `C_T/C_N = 0.4 cos²2α/(3.4 sin α)`, whose derivative is at most
+/// `0.8·|sin 4α|/(3.4 sin α) + 0.4 cos²2α cos α/(3.4 sin²α) ≤ 0.8/1.7 + 0.1/0.85 < 0.6`.
+const RATIO_SLOPE_BOUND: f64 = 0.6;
+
+/// §3.3.1's sentences on the coefficients (3.2)–(3.3), and §5.4.1's choice of 45°:
+/// - "the maximum lift coefficient is achieved for angles of attack of approximately 45°";
+/// - "for high angles of attack, the tangential component … gives only a minor
+///   contribution", read as: `C_T ≤ C_N/10` for every `α ≥ 30°` (a chosen reading of
+///   "high" and "minor"), with where it fails (`C_T > C_N` below 6.8°);
+/// - §5.4.1: "fixed at 45°, because it is the angle that generates maximum vertical thrust",
+///   with (5.33)'s normal force alone: vertical thrust `∝ sin α cos α`.
+///
+/// Each "maximum at 45°" is the statement that the function's upper end outside
+/// `|α − 45°| < 1°` ("approximately": a chosen width) is below its value at 45°: sampled on
+/// the grid, plus the Lipschitz allowance `L·h/2`.
+pub fn coefficients() -> Result<Evidence, Error> {
+    use crate::mfi::aero::{c_n, c_t};
+    use std::f64::consts::FRAC_PI_4;
+    let h = std::f64::consts::FRAC_PI_2 / GRID as f64;
+    let width = 1f64.to_radians();
+    let lift = |a: f64| crate::mfi::aero::lift_drag_coefficients(a).0;
+    let thrust = |a: f64| a.sin() * a.cos();
+    let (mut lift_max, mut lift_arg, mut lift_out, mut thrust_out) =
+        (f64::NEG_INFINITY, 0.0, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    let (mut ratio_high, mut crossing) = (0.0f64, f64::NAN);
+    let mut prev_above: Option<bool> = None;
+    for k in 0..=GRID {
+        let a = k as f64 * h;
+        let cl = lift(a);
+        if cl > lift_max {
+            (lift_max, lift_arg) = (cl, a);
+        }
+        if (a - FRAC_PI_4).abs() >= width {
+            lift_out = lift_out.max(cl);
+            thrust_out = thrust_out.max(thrust(a));
+        }
+        if a >= 30f64.to_radians() {
+            ratio_high = ratio_high.max(c_t(a) / c_n(a));
+        }
+        // The angle below which the tangential coefficient exceeds the normal one.
+        let above = c_t(a) > c_n(a);
+        if prev_above == Some(true) && !above && crossing.is_nan() {
+            crossing = a;
+        }
+        prev_above = Some(above);
+    }
+    let lift_45 = lift(FRAC_PI_4);
+    let thrust_45 = thrust(FRAC_PI_4);
+    // Upper ends between grid points (sin α cos α = sin 2α/2 has slope ≤ 1).
+    let lift_out_upper = lift_out + LIFT_SLOPE_BOUND * h / 2.0;
+    let thrust_out_upper = thrust_out + h / 2.0;
+    // C_T = 0 above 45° (3.2), so the sup over [30°, 90°] is over [30°, 45°].
+    let ratio_upper = ratio_high + RATIO_SLOPE_BOUND * h / 2.0;
+    Ok(Evidence::new(
+        "sec-3.3.1/coefficients",
+        "with (3.2)–(3.3) the lift coefficient is largest at α ≈ 45°, and the tangential coefficient is minor at high α; with (5.33) the vertical thrust is largest at α = 45° (§5.4.1)",
+    )
+    .reading("\"approximately 45°\": within 1°; \"high angles\": α ≥ 30°; \"minor\": C_T ≤ C_N/10 (chosen readings)")
+    .figure("max C_L on the grid", lift_max)
+    .figure("α of the max C_L on the grid, deg", lift_arg.to_degrees())
+    .figure("C_L(45°)", lift_45)
+    .figure("upper end of C_L for |α − 45°| ≥ 1°", lift_out_upper)
+    .figure("upper end of sin α cos α for |α − 45°| ≥ 1°", thrust_out_upper)
+    .figure("upper end of C_T/C_N for α ≥ 30°", ratio_upper)
+    .figure("α below which C_T > C_N, deg", crossing.to_degrees())
+    .below(
+        "C_L's upper end outside 45° ± 1° is below C_L(45°)",
+        "§3.3.1: the maximum lift coefficient is at approximately 45° (the upper end: sampled max + L·h/2, L = 5.4)",
+        lift_out_upper,
+        lift_45,
+    )
+    .error(1e-14, ROUND_OFF)
+    .at_most(
+        "C_T/C_N ≤ 0.1 for every α ≥ 30°",
+        "§3.3.1: at high angles of attack the tangential component is a minor contribution (the upper end: sampled max + L·h/2, L = 0.6)",
+        ratio_upper,
+        0.1,
+    )
+    .error(1e-14, ROUND_OFF)
+    .below(
+        "sin α cos α's upper end outside 45° ± 1° is below its value at 45°",
+        "§5.4.1 with (5.33): 45° generates the maximum vertical thrust (the upper end: sampled max + h/2)",
+        thrust_out_upper,
+        thrust_45,
+    )
+    .error(1e-14, ROUND_OFF))
 }

@@ -8,7 +8,7 @@
 //!
 //! | file | ids |
 //! |---|---|
-//! | [`aerodynamics`] | `eq-3.11/lift-drag`, `eq-3.17/torque` |
+//! | [`aerodynamics`] | `eq-3.11/lift-drag`, `eq-3.17/torque`, `sec-3.3.1/coefficients` |
 //! | [`rigid_body`] | `eq-5.2/…`, `eq-3.18/newton-euler` |
 //! | [`mean_wrench`] | `eq-5.7/convergence`, `sec-1.2/accelerations`, `sec-5.1/magnitudes` |
 //! | [`wrench_map`] | `eq-5.16/fit`, `eq-5.17/…`, `eq-5.18/five-dof` |
@@ -34,6 +34,10 @@ use crate::evidence::Evidence;
 pub const CHECKS: &[Check] = &[
     Check::new(&["eq-3.11/lift-drag"], Run::One(aerodynamics::lift_drag)),
     Check::new(&["eq-3.17/torque"], Run::One(aerodynamics::torque)),
+    Check::new(
+        &["sec-3.3.1/coefficients"],
+        Run::One(aerodynamics::coefficients),
+    ),
     Check::new(&["eq-3.17/moment-arm"], Run::One(second_pass::moment_arm)),
     Check::new(
         &["eq-5.2/rotation", "eq-5.2/W"],
