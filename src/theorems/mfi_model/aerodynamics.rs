@@ -183,6 +183,14 @@ pub fn coefficients() -> Result<Evidence, Error> {
         }
         prev_above = Some(above);
     }
+    // The regions' own ends, so that every gap between samples is at most h wide and
+    // each point of it within h/2 of a sample (what the allowance L·h/2 covers).
+    for a in [FRAC_PI_4 - width, FRAC_PI_4 + width] {
+        lift_out = lift_out.max(lift(a));
+        thrust_out = thrust_out.max(thrust(a));
+    }
+    let thirty = 30f64.to_radians();
+    ratio_high = ratio_high.max(c_t(thirty) / c_n(thirty));
     let lift_45 = lift(FRAC_PI_4);
     let thrust_45 = thrust(FRAC_PI_4);
     // Upper ends between grid points (sin α cos α = sin 2α/2 has slope ≤ 1).
