@@ -148,7 +148,7 @@ pub fn equilibrium_evidence_at(
 }
 
 /// `max` that keeps a NaN (so a NaN figure shows and fails its requirement).
-fn nan_max(a: f64, b: f64) -> f64 {
+pub(super) fn nan_max(a: f64, b: f64) -> f64 {
     if a.is_nan() || b.is_nan() {
         f64::NAN
     } else {

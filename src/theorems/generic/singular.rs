@@ -23,6 +23,7 @@
 //! a failure (it names `ε`, the guess and the cause) and fails the stability record: for
 //! `ε` beyond `ε*` there may be no equilibrium at all, which the theorem allows.
 
+use super::control::nan_max;
 use super::order_evidence;
 use crate::averaging::study::{EquilibriumTest, StudyError};
 use crate::error::{Error, NumericsError};
@@ -431,13 +432,4 @@ where
         ax.abscissa_error,
         "central-difference Jacobian at two steps (EquilibriumTest::abscissa_error)",
     ))
-}
-
-/// `max` that keeps a NaN (so a NaN shows and fails its requirement).
-fn nan_max(a: f64, b: f64) -> f64 {
-    if a.is_nan() || b.is_nan() {
-        f64::NAN
-    } else {
-        a.max(b)
-    }
 }
