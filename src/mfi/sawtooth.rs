@@ -31,6 +31,24 @@ pub struct SawParams {
     pub gamma: f64,
 }
 
+impl SawParams {
+    /// `v = (ρ_l, ρ_r, κ_l, κ_r, γ_l, γ_r)` (the order of (5.41)) to (left, right).
+    pub fn split(v: &SVector<f64, 6>) -> (Self, Self) {
+        (
+            Self {
+                rho: v[0],
+                kappa: v[2],
+                gamma: v[4],
+            },
+            Self {
+                rho: v[1],
+                kappa: v[3],
+                gamma: v[5],
+            },
+        )
+    }
+}
+
 /// The sawtooth insect: force constant `A`, stroke range `A₀`, period `T`, arm `r̂₂R`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sawtooth {
@@ -168,6 +186,26 @@ impl Sawtooth {
             );
         }
         out
+    }
+
+    /// (5.41) as printed: the Jacobian of the mean wrench at `v₀ = (½, ½, 0, 0, 0, 0)`, N and
+    /// N·m per unit parameter, columns `(ρ_l, ρ_r, κ_l, κ_r, γ_l, γ_r)`, with the printed
+    /// `f₀ = 32AA₀²/T²`, `τ₀ = 32A r̂₂R A₀³/T²` and `sinc(A₀/4)` (erratum E12).
+    pub fn printed_linearization(&self) -> nalgebra::SMatrix<f64, 6, 6> {
+        let (a0, t, fa) = (self.a0, self.period, self.force_constant);
+        let f0 = 32.0 * fa * a0 * a0 / (t * t);
+        let tau0 = 32.0 * fa * self.arm * a0.powi(3) / (t * t);
+        let a = sinc(a0 / 4.0);
+        #[rustfmt::skip]
+        let p = nalgebra::SMatrix::<f64, 6, 6>::from_row_slice(&[
+            -a * f0, -a * f0, 0.0,        0.0,       0.0,        0.0,
+            0.0,     0.0,     0.0,        0.0,       0.0,        0.0,
+            0.0,     0.0,     f0,         f0,        0.0,        0.0,
+            0.0,     0.0,     -a * tau0,  a * tau0,  0.0,        0.0,
+            0.0,     0.0,     0.0,        0.0,       -a * tau0,  -a * tau0,
+            tau0,    -tau0,   0.0,        0.0,       0.0,        0.0,
+        ]);
+        p
     }
 
     /// (5.38)–(5.39) exactly as printed (`F = A`, `L = r̂₂R`, `sinc(A₀/4)`, the `A₀³` torque factor).

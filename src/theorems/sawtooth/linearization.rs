@@ -19,7 +19,7 @@ const SAW_FD_SOURCE: &str =
 /// (5.40)–(5.41) against central differences of the quadrature mean, and (5.42)'s
 /// right inverse `B†` with `BB† = I`.
 pub fn linearization() -> Result<Vec<Evidence>, Error> {
-    use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+    use nalgebra::{DMatrix, DVector, SVector};
     let m = Morphology::blowfly()?;
     let s = Sawtooth::balanced(&m)?;
     let v0 = SVector::<f64, 6>::from([0.5, 0.5, 0.0, 0.0, 0.0, 0.0]);
@@ -34,16 +34,7 @@ pub fn linearization() -> Result<Vec<Evidence>, Error> {
     let (a0, t, fa) = (s.a0, s.period, s.force_constant);
     let f0 = 32.0 * fa * a0 * a0 / (t * t);
     let tau0 = 32.0 * fa * s.arm * a0.powi(3) / (t * t);
-    let a = crate::mfi::sawtooth::sinc(a0 / 4.0);
-    #[rustfmt::skip]
-    let p = SMatrix::<f64, 6, 6>::from_row_slice(&[
-        -a * f0, -a * f0, 0.0,        0.0,       0.0,        0.0,
-        0.0,     0.0,     0.0,        0.0,       0.0,        0.0,
-        0.0,     0.0,     f0,         f0,        0.0,        0.0,
-        0.0,     0.0,     -a * tau0,  a * tau0,  0.0,        0.0,
-        0.0,     0.0,     0.0,        0.0,       -a * tau0,  -a * tau0,
-        tau0,    -tau0,   0.0,        0.0,       0.0,        0.0,
-    ]);
+    let p = s.printed_linearization();
     // Sparsity: entries above 1e-9 of their row's scale.
     let unit = |i: usize| if i < 3 { m.f0() } else { m.f0() * s.arm };
     let (mut zeros_max, mut nonzeros_min, mut worst_rel) = (0.0f64, f64::INFINITY, 0.0f64);

@@ -16,18 +16,7 @@ use rand_chacha::ChaCha8Rng;
 
 /// `v = (ρ_l, ρ_r, κ_l, κ_r, γ_l, γ_r)` (the order of (5.41)) to the two wings.
 pub(crate) fn wings(v: &nalgebra::SVector<f64, 6>) -> (SawParams, SawParams) {
-    (
-        SawParams {
-            rho: v[0],
-            kappa: v[2],
-            gamma: v[4],
-        },
-        SawParams {
-            rho: v[1],
-            kappa: v[3],
-            gamma: v[5],
-        },
-    )
+    SawParams::split(v)
 }
 
 /// (5.38)–(5.39): the mean wrench by quadrature, the derived closed form and the print.
