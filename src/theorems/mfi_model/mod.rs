@@ -9,15 +9,17 @@
 //! | file | ids |
 //! |---|---|
 //! | [`aerodynamics`] | `eq-3.11/lift-drag`, `eq-3.17/torque`, `sec-3.3.1/coefficients` |
-//! | [`rigid_body`] | `eq-5.2/…`, `eq-3.18/newton-euler` |
+//! | [`rigid_body`] | `eq-5.2/…`, `eq-3.18/newton-euler`, `eq-3.17/body-transform` |
 //! | [`mean_wrench`] | `eq-5.7/convergence`, `sec-1.2/accelerations`, `sec-5.1/magnitudes` |
 //! | [`wrench_map`] | `eq-5.16/fit`, `eq-5.17/…`, `eq-5.18/five-dof` |
 //! | [`open_loop`] | `open-loop/hover`, `eq-5.4/integrator-plateau` |
-//! | [`parameter_roles`] | `sec-5.1/parameter-roles` |
+//! | [`parameter_roles`] | `sec-5.1/parameter-roles`, `sec-5.1/base-kinematics` |
+//! | [`conventions`] | `sec-5.4/stroke-convention-maps` |
 //! | [`second_pass`] | `eq-3.6/r2-definition`, `sec-5.1/stroke-convention`, `eq-3.17/moment-arm` |
 //! | [`thorax_3_21`] | `eq-3.21/thorax`, `sec-3.3.3/harmonics` |
 
 pub mod aerodynamics;
+pub mod conventions;
 pub mod mean_wrench;
 pub mod open_loop;
 pub mod parameter_roles;
@@ -48,6 +50,10 @@ pub const CHECKS: &[Check] = &[
         Run::One(rigid_body::newton_euler),
     ),
     Check::new(
+        &["eq-3.17/body-transform"],
+        Run::One(rigid_body::body_transform),
+    ),
+    Check::new(
         &["eq-5.7/convergence"],
         Run::One(mean_wrench::mean_wrench_convergence),
     ),
@@ -75,12 +81,20 @@ pub const CHECKS: &[Check] = &[
         Run::One(parameter_roles::parameter_roles),
     ),
     Check::new(
+        &["sec-5.1/base-kinematics"],
+        Run::One(parameter_roles::base_kinematics),
+    ),
+    Check::new(
         &["eq-3.6/r2-definition"],
         Run::One(second_pass::r2_definition),
     ),
     Check::new(
         &["sec-5.1/stroke-convention"],
         Run::One(second_pass::stroke_convention),
+    ),
+    Check::new(
+        &["sec-5.4/stroke-convention-maps"],
+        Run::One(conventions::stroke_convention_maps),
     ),
     Check::new(&["eq-3.21/thorax"], Run::One(thorax_3_21::thorax_model)),
     Check::new(

@@ -101,3 +101,91 @@ pub fn newton_euler() -> Result<Evidence, Error> {
     .at_most("Ẇ matches central differences to 1e-8", "h = 1e-6: truncation h² plus round-off ε/h", wdot_dev, 1e-8)
     .error(1e-9, "the finite difference's own error: ε‖W‖‖Θ̇‖/h ≈ 1e-10, with a factor 10"))
 }
+
+/// §3.3.2's fixed transform from the stroke-plane wrench to the body wrench,
+/// `[f^b; τ^b] = [R_cbᵀ 0; −R_cbᵀ p̂_cb R_cbᵀ] [f^c; τ^c]` (row R3-32), against the crate's
+/// [`wrench_at`](crate::mfi::wrench::wrench_at) and against first principles.
+///
+/// Reading: `R_cb` is the body frame's orientation relative to the stroke plane (so `R_cbᵀ`
+/// maps stroke-plane coordinates to body coordinates) and `p_cb` is the body origin (the
+/// centre of mass) in stroke-plane coordinates, i.e. `p_cb = −R_cb h` with `h` the hinge
+/// origin in body coordinates (`Morphology::stroke_plane_origin`). Then
+/// `τ^b = R_cbᵀ(τ^c − p_cb × f^c) = h × f^b + R_cbᵀ τ^c`. The other reading, `p_cb = h`, is
+/// measured beside it. First principles: each wing's force `f_i` acts at its centre of
+/// pressure `c_i` (stroke-plane frame, about the hinge), so about the centre of mass
+/// `τ^b = Σ (h + R_cbᵀ c_i) × R_cbᵀ f_i`. Both are identities of the same numbers: a
+/// demonstration, at round-off.
+pub fn body_transform() -> Result<Evidence, Error> {
+    use crate::mfi::aero::{Side, wing_force_vector};
+    use crate::mfi::kinematics::{split, wing_state};
+    use crate::mfi::wrench::{stroke_plane_rotation, wrench_at};
+    let base = Morphology::blowfly()?;
+    let r = base.wing_length;
+    // Tilts and hinge offsets of the order the sensitivity check uses (±15°, ±0.2 R).
+    let cases = [
+        (0.0, [0.0, 0.0, 0.0]),
+        (0.26, [0.1 * r, 0.0, 0.2 * r]),
+        (-0.2, [-0.15 * r, 0.02 * r, 0.1 * r]),
+    ];
+    let (mut printed_dev, mut principle_dev, mut other_reading) = (0.0f64, 0.0f64, 0.0f64);
+    let mut samples = 0usize;
+    for (k, (tilt, origin)) in cases.iter().enumerate() {
+        let m = Morphology {
+            stroke_plane_tilt: *tilt,
+            stroke_plane_origin: *origin,
+            ..base
+        };
+        m.validate()?;
+        let rt = stroke_plane_rotation(&m); // R_cbᵀ
+        let rcb = rt.transpose();
+        let h = Vector3::from(m.stroke_plane_origin);
+        let p_cb = -(rcb * h);
+        let kf = k as f64;
+        let v = SVector::<f64, 6>::from_fn(|i, _| 0.6 * (1.1 * kf + 0.9 * i as f64).sin());
+        let v_body = Vector3::new(0.3 * kf, -0.1, 0.2 * (kf - 1.0));
+        let (pr, pl) = split(&v);
+        for j in 0..32 {
+            let t = (j as f64 + 0.37) / 32.0 * m.period();
+            let crate_w = wrench_at(&m, &v, t, &v_body);
+            let v_sp = rcb * v_body;
+            let wings = [
+                wing_force_vector(&m, Side::Right, &wing_state(t, m.period(), &pr), &v_sp),
+                wing_force_vector(&m, Side::Left, &wing_state(t, m.period(), &pl), &v_sp),
+            ];
+            let (mut fc, mut tc, mut tau_principle) =
+                (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+            for (f, cop) in wings {
+                fc += f;
+                tc += cop.cross(&f);
+                tau_principle += (h + rt * cop).cross(&(rt * f));
+            }
+            let fb = rt * fc;
+            let tau_printed = rt * (tc - p_cb.cross(&fc));
+            let tau_other = rt * (tc - h.cross(&fc));
+            let got_f = Vector3::new(crate_w[0], crate_w[1], crate_w[2]);
+            let got_t = Vector3::new(crate_w[3], crate_w[4], crate_w[5]);
+            let (f0, t0) = (m.f0(), m.tau0());
+            printed_dev = printed_dev
+                .max((got_f - fb).amax() / f0)
+                .max((got_t - tau_printed).amax() / t0);
+            principle_dev = principle_dev.max((got_t - tau_principle).amax() / t0);
+            other_reading = other_reading.max((got_t - tau_other).amax() / t0);
+            samples += 1;
+        }
+    }
+    Ok(Evidence::new(
+        "eq-3.17/body-transform",
+        "§3.3.2's transform [f^b; τ^b] = [R_cbᵀ 0; −R_cbᵀp̂_cb R_cbᵀ][f^c; τ^c] is the body wrench about the centre of mass, with p_cb the centre of mass in stroke-plane coordinates: it equals the crate's wrench and the sum of r × f over the wings' centres of pressure",
+    )
+    .reading("R_cb: the body's orientation relative to the stroke plane (R_cbᵀ takes stroke-plane coordinates to body ones); p_cb: the body origin in stroke-plane coordinates, p_cb = −R_cb h with h the hinge in body coordinates; three stroke planes (tilt 0, 0.26, −0.2 rad; hinge offsets up to 0.2 R), 32 instants each, kinematics and body velocity varied")
+    .figure("samples", samples as f64)
+    .figure_with_floor("max |crate − printed transform|, f₀ and τ₀", printed_dev, 1e-14)
+    .figure_with_floor("max |crate τ − Σ (h + R_cbᵀc_i) × R_cbᵀf_i|, τ₀", principle_dev, 1e-14)
+    .figure("max |crate τ − printed transform with p_cb read as h|, τ₀", other_reading)
+    .at_most("the printed transform is the crate's body wrench to 1e-12", "an identity (the same products, reordered): round-off", printed_dev, 1e-12)
+    .demonstration()
+    .at_most("the torque is Σ r_i × f_i about the centre of mass to 1e-12", "first principles (point forces at the centres of pressure): an identity, round-off", principle_dev, 1e-12)
+    .demonstration()
+    .above("reading p_cb as the hinge in body coordinates differs by > 1e-3 τ₀", "the sign of p_cb matters once the hinge is off the centre of mass: the reading is not free", other_reading, 1e-3)
+    .demonstration())
+}
