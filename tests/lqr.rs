@@ -111,6 +111,55 @@ proptest! {
 
 /// The double integrator `ẋ₁ = x₂, ẋ₂ = u` with `Q = diag(q₁, q₂)`, `R = r`:
 /// `K = [√(q₁/r), √(q₂/r + 2√(q₁/r))]`.
+#[test]
+fn a_decoupled_design_with_structural_zeros_is_accepted() {
+    // The sawtooth wing's hover (sec-5.4.1/sawtooth-hover): its map (5.41) has exact zeros,
+    // so X has structural zeros that come out at round-off. The componentwise residual used
+    // to divide round-off by round-off there and refuse the design at input weights 0.02,
+    // 0.1 and 1 (it passed only at 0.5). Each must now solve, with a closed loop that is
+    // Hurwitz and a normwise residual at round-off, recomputed here from X.
+    use flapping_flight::mfi::control::{HoverWeights, design_hover};
+    use flapping_flight::mfi::morphology::Morphology;
+    use flapping_flight::mfi::sawtooth::{SawParams, Sawtooth, v0};
+    let m = Morphology::blowfly().unwrap();
+    let saw = Sawtooth::balanced(&m).unwrap();
+    let mean = |v: &nalgebra::SVector<f64, 6>| {
+        let (l, r) = SawParams::split(v);
+        saw.mean_closed_form(&l, &r)
+    };
+    let j = flapping_flight::numerics::differences::central_jacobian_of(mean, &v0(), 1e-5);
+    for input in [0.02, 0.1, 0.5, 1.0] {
+        let w = HoverWeights {
+            input,
+            ..HoverWeights::default()
+        };
+        let d = design_hover(&m, &j, &w).unwrap_or_else(|e| panic!("input {input}: {e}"));
+        assert!(
+            d.lqr.closed_loop.iter().all(|l| l.re < 0.0),
+            "input {input}"
+        );
+        // AᵀX + XA − XBR⁻¹BᵀX + Q with R = I/input², Q the Bryson weights.
+        let a = DMatrix::from_column_slice(12, 12, d.a.as_slice());
+        let b = DMatrix::from_column_slice(12, 6, d.b.as_slice());
+        let mut q = DMatrix::<f64>::zeros(12, 12);
+        for i in 0..3 {
+            q[(i, i)] = w.position.powi(-2);
+            q[(3 + i, 3 + i)] = w.velocity.powi(-2);
+            q[(6 + i, 6 + i)] = w.angle.powi(-2);
+            q[(9 + i, 9 + i)] = w.rate.powi(-2);
+        }
+        let x = &d.lqr.x;
+        let xbrbx = x * &b * b.transpose() * x * input.powi(2);
+        let res = a.transpose() * x + x * &a - &xbrbx + &q;
+        let scale = q.norm() + 2.0 * (a.transpose() * x).norm() + xbrbx.norm();
+        assert!(
+            res.norm() / scale < 1e-10,
+            "input {input}: residual {}",
+            res.norm() / scale
+        );
+    }
+}
+
 fn double_integrator_gain(q1: f64, q2: f64, r: f64) -> [f64; 2] {
     let k1 = (q1 / r).sqrt();
     [k1, (q2 / r + 2.0 * k1).sqrt()]

@@ -234,3 +234,100 @@ impl Sawtooth {
         )
     }
 }
+
+/// `v₀ = (½, ½, 0, 0, 0, 0)`: symmetric strokes (ρ = ½), nominal amplitude and no offset,
+/// where the balanced sawtooth insect's mean wrench is `(0, 0, mg, 0, 0, 0)` and (5.41) is
+/// taken.
+pub fn v0() -> SVector<f64, 6> {
+    SVector::<f64, 6>::from([0.5, 0.5, 0.0, 0.0, 0.0, 0.0])
+}
+
+/// Half-width of the box `‖v − v₀‖∞ ≤ 0.2` the hover command is clipped to: keeps the
+/// downstroke fraction in `[0.3, 0.7]`, away from the degenerate `ρ(1 − ρ) → 0` of (5.38).
+pub const HOVER_BOX: f64 = 0.2;
+
+/// The rigid body (5.1) driven by the sawtooth wings' instantaneous wrench (5.36)–(5.37),
+/// parameters `v = (ρ_l, ρ_r, κ_l, κ_r, γ_l, γ_r)` held over the wingbeat; the stroke plane
+/// is the body frame (§5.4.1), the wrench ignores the body's velocity (as (5.36) does).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SawtoothBody {
+    /// The insect's body (mass, inertia, damping).
+    pub morphology: Morphology,
+    /// The sawtooth wings.
+    pub saw: Sawtooth,
+    /// The held parameters.
+    pub v: SVector<f64, 6>,
+}
+
+impl crate::model::VectorField<12> for SawtoothBody {
+    fn eval(&self, t: f64, x: &SVector<f64, 12>) -> SVector<f64, 12> {
+        let (l, r) = SawParams::split(&self.v);
+        let w = self.saw.wrench(&l, &r, t);
+        super::body::rigid_body_rhs(&self.morphology, x, &w)
+    }
+}
+
+impl crate::model::PeriodicField<12> for SawtoothBody {
+    fn period(&self) -> f64 {
+        self.saw.period
+    }
+    /// The stroke reversals `ρ_l`, `ρ_r`, where `φ̇` jumps.
+    fn breakpoints(&self) -> Vec<f64> {
+        let mut b = vec![self.v[0], self.v[1]];
+        b.retain(|d| *d > 1e-9 && *d < 1.0 - 1e-9);
+        b.sort_by(f64::total_cmp);
+        b.dedup_by(|a, c| (*a - *c).abs() < 1e-9);
+        b
+    }
+}
+
+/// Hover on the sawtooth wing (§5.4.1: "substitute the map (5.17) with map (5.40)"):
+/// `v = v₀ + clip(−K x, ±HOVER_BOX)` computed from the body state at the start of each
+/// wingbeat and held over it (the sawtooth is defined per period, as the PWM wing's is).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SawtoothHover {
+    /// The insect's body.
+    pub morphology: Morphology,
+    /// The sawtooth wings.
+    pub saw: Sawtooth,
+    /// The hover gain, designed on (5.21) with the map (5.40)–(5.41).
+    pub k: nalgebra::SMatrix<f64, 6, 12>,
+}
+
+impl SawtoothHover {
+    /// `−K x` before the clip.
+    pub fn unclipped_command(&self, x: &SVector<f64, 12>) -> SVector<f64, 6> {
+        -(self.k * x)
+    }
+
+    /// The held parameters `v₀ + clip(−K x, ±HOVER_BOX)`.
+    pub fn command(&self, x: &SVector<f64, 12>) -> SVector<f64, 6> {
+        v0() + self
+            .unclipped_command(x)
+            .map(|c| c.clamp(-HOVER_BOX, HOVER_BOX))
+    }
+
+    /// One wingbeat `[kT, (k+1)T]` from `x` with the parameters held at `command(x)`.
+    pub fn wingbeat(
+        &self,
+        k: usize,
+        x: &SVector<f64, 12>,
+        o: &crate::numerics::integrate::IntegratorOptions,
+    ) -> Result<SVector<f64, 12>, crate::error::Error> {
+        use crate::numerics::integrate::{Schedule, flow};
+        let body = SawtoothBody {
+            morphology: self.morphology,
+            saw: self.saw,
+            v: self.command(x),
+        };
+        let t = self.saw.period;
+        Ok(flow(
+            &body,
+            &Schedule::of(&body)?,
+            k as f64 * t,
+            x,
+            (k + 1) as f64 * t,
+            o,
+        )?)
+    }
+}

@@ -197,7 +197,13 @@ fn riccati_residual(a: &DMatrix<f64>, s: &DMatrix<f64>, q: &DMatrix<f64>, x: &DM
 /// The Riccati residual entry by entry, each against the size of the terms that make
 /// it (`|Aᵀ||X| + |X||A| + |X||S||X| + |Q|`): a solution with a wrong small entry
 /// has a small normwise residual (the large entries dominate the norm) but not a
-/// small componentwise one. Entries whose terms are all 0 are skipped.
+/// small componentwise one. Entries whose terms are below round-off of the diagonal
+/// terms they couple (`64ε √(s_ii s_jj)`) are skipped: there the terms are themselves
+/// round-off (a structural zero of `X` computed as 1e-20, say) and the ratio of two
+/// round-offs says nothing. Before
+/// this floor, a decoupled design (the sawtooth wing's hover, `sec-5.4.1/sawtooth-hover`,
+/// whose map has exact zeros) was refused with a "residual" of 1 while its normwise
+/// residual was at round-off (`tests/lqr.rs`).
 fn componentwise_residual(
     a: &DMatrix<f64>,
     s: &DMatrix<f64>,
@@ -209,11 +215,19 @@ fn componentwise_residual(
     let (aa, sa, xa, qa) = (a.abs(), s.abs(), x.abs(), q.abs());
     let atxa = aa.transpose() * &xa;
     let scale = &atxa + atxa.transpose() + &xa * sa * &xa + qa;
-    res.iter()
-        .zip(scale.iter())
-        .filter(|(_, s)| **s > 0.0)
-        .map(|(r, s)| r.abs() / s)
-        .fold(0.0, f64::max)
+    let n = scale.nrows();
+    let mut worst = 0.0f64;
+    for j in 0..n {
+        for i in 0..n {
+            let s = scale[(i, j)];
+            // Round-off of the diagonal terms that entry (i, j) couples.
+            let floor = 64.0 * f64::EPSILON * (scale[(i, i)] * scale[(j, j)]).sqrt();
+            if s > floor {
+                worst = worst.max(res[(i, j)].abs() / s);
+            }
+        }
+    }
+    worst
 }
 
 /// The largest relative Riccati residual a solution may have: far above the
