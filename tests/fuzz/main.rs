@@ -105,8 +105,9 @@
 //! TurnTrim::{state, radius, from_cruise}, TurnLoop::{unclipped_command, settle,
 //! command}}`; `actuator::{Thorax::{blowfly, torque, acceleration},
 //! ActuatedHover::{torques, on_steady_state}}` and the `ActuatedHover`/`ActuatedHeld`
-//! fields; `sawtooth::{one_dof_wrench, sinc, Sawtooth::{balanced, stroke, wrench,
-//! mean_by_quadrature, mean_closed_form, mean_printed}}`; `pwm::{PwmParams::split, v0,
+//! fields; `sawtooth::{one_dof_wrench, sinc, v0, SawParams::split, Sawtooth::{balanced, stroke,
+//! wrench, mean_by_quadrature, mean_closed_form, mean_printed, printed_linearization},
+//! SawtoothHover::{unclipped_command, command, wingbeat}}` and the `SawtoothBody` fields; `pwm::{PwmParams::split, v0,
 //! PwmActuator::{blowfly, transfer, rhs, propagator}, SteadyState::at,
 //! PwmInsect::{blowfly, new, period, tau0, implied_wing_area, voltage, steady_state,
 //! fourier, fourier_tail_bounds, stroke_range, reversals, mean_wrench, mean_wrench_with,

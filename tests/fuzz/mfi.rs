@@ -38,7 +38,7 @@ use nalgebra::{Matrix3, SMatrix, SVector, Vector2, Vector3};
 use std::f64::consts::PI;
 
 /// Cases in this module (asserted).
-const CASES: u32 = 3249;
+const CASES: u32 = 3289;
 
 type V6 = SVector<f64, 6>;
 
@@ -1214,6 +1214,58 @@ fn fuzz_mfi() {
                 format!("quadrature {q:?} vs closed form {c:?}")
             })?;
             Ok(Out::Accepted)
+        },
+    );
+
+    m.fuzz(
+        "SawParams::split, printed_linearization, SawtoothBody, SawtoothHover: breakpoints, command, wingbeat",
+        40,
+        (
+            v6(mostly(4, 0.0f64..1.0)),
+            prop::collection::vec(mostly(4, -1e-2f64..1e-2), 12),
+            0usize..3,
+        ),
+        |(v, xv, k)| {
+            use flapping_flight::mfi::sawtooth::{
+                HOVER_BOX, SawtoothBody, SawtoothHover, v0 as saw_v0,
+            };
+            let base = *blowfly();
+            let saw = match Sawtooth::balanced(&base) {
+                Ok(s) => s,
+                Err(e) => return rejected(&e),
+            };
+            let (l, r) = SawParams::split(&v);
+            check(l.rho.to_bits() == v[0].to_bits() && r.gamma.to_bits() == v[5].to_bits(), || {
+                "split out of order".into()
+            })?;
+            all_finite("printed (5.41)", saw.printed_linearization().iter().copied())?;
+            let body = SawtoothBody {
+                morphology: base,
+                saw,
+                v,
+            };
+            let b = body.breakpoints();
+            if v.iter().all(|x| x.is_finite()) {
+                check(validate_phases(&b).is_ok(), || format!("breakpoints {b:?}"))?;
+            }
+            // A gain of the hover design's size (the 2-DOF scenario's), scaled down.
+            let hover = SawtoothHover {
+                morphology: base,
+                saw,
+                k: blowfly_scenario().design.k * 0.1,
+            };
+            let x = SVector::<f64, 12>::from_vec(xv.clone());
+            let c = hover.command(&x);
+            let _ = hover.unclipped_command(&x);
+            if moderate(&xv) {
+                check((c - saw_v0()).amax() <= HOVER_BOX + 1e-15, || {
+                    "a sawtooth command outside its box".into()
+                })?;
+            }
+            match hover.wingbeat(k, &x, &flapping_integrator()) {
+                Ok(y) => accept_finite("state", y.iter().copied()),
+                Err(e) => rejected(&e),
+            }
         },
     );
 

@@ -77,7 +77,7 @@ pub fn stroke_convention_maps() -> Result<Evidence, Error> {
     let mirror_dev_2dof = (j_head - mirrored(&j_tail)).amax() / scale;
     // (5.41): central differences of the closed-form mean at v₀ (printed geometry = head).
     let saw = Sawtooth::balanced(&tail)?;
-    let v0 = SVector::<f64, 6>::from([0.5, 0.5, 0.0, 0.0, 0.0, 0.0]);
+    let v0 = crate::mfi::sawtooth::v0();
     let saw_mean = |v: &SVector<f64, 6>| {
         let (l, r) = SawParams::split(v);
         saw.mean_closed_form(&l, &r)

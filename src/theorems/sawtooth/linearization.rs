@@ -22,7 +22,7 @@ pub fn linearization() -> Result<Vec<Evidence>, Error> {
     use nalgebra::{DMatrix, DVector, SVector};
     let m = Morphology::blowfly()?;
     let s = Sawtooth::balanced(&m)?;
-    let v0 = SVector::<f64, 6>::from([0.5, 0.5, 0.0, 0.0, 0.0, 0.0]);
+    let v0 = crate::mfi::sawtooth::v0();
     let mean = |v: &SVector<f64, 6>| {
         let (l, r) = wings(v);
         // 16 nodes is within MAX_GAUSS_NODES, the only error: it cannot fail here (a NaN

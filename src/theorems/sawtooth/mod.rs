@@ -2,6 +2,7 @@
 //! (5.36)–(5.37), against the closed form derived in `mfi::sawtooth` and the print.
 
 mod drag_sign;
+mod hover;
 mod linearization;
 
 use super::registry::{Check, Run};
@@ -121,6 +122,7 @@ pub const CHECKS: &[Check] = &[
         ],
         Run::Many(linearization),
     ),
+    Check::new(&["sec-5.4.1/sawtooth-hover"], Run::One(hover::hover)),
 ];
 
 /// Every record of the group.
