@@ -16,8 +16,10 @@ use flapping_flight::theorems::thm_4_3_1;
 fn theorem_4_3_1_holds_on_examples_4_3_1_to_4_3_3() {
     let mut records = thm_4_3_1::ex_4_3_1_checks().expect("4.3.1 runs");
     records.push(thm_4_3_1::ex_4_3_1_linearization().expect("4.3.1's linearization runs"));
+    records.push(thm_4_3_1::ex_4_3_1_no_equilibrium().expect("4.3.1's equilibrium check runs"));
     records.extend(thm_4_3_1::ex_4_3_2_checks().expect("4.3.2 runs"));
     records.push(thm_4_3_1::ex_4_3_2_hypotheses().expect("4.3.2's hypotheses check runs"));
     records.extend(thm_4_3_1::ex_4_3_3_checks().expect("4.3.3 runs"));
+    records.push(thm_4_3_1::ex_4_3_3_ripple_vs_slope().expect("4.3.3's ripple check runs"));
     common::assert_and_snapshot("thm_4_3_1", &records);
 }

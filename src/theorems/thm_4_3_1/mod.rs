@@ -17,11 +17,13 @@ mod continuous;
 mod ex_4_3_3;
 mod hypotheses;
 mod phi_inverse;
+mod ripple;
 
 pub use continuous::ex_4_3_3_continuous_checks;
 pub use ex_4_3_3::{ex_4_3_3_averaging_checks, ex_4_3_3_checks};
 pub use hypotheses::hypotheses as ex_4_3_2_hypotheses;
 pub use phi_inverse::ex_4_3_3_phi_inverse;
+pub use ripple::ripple_vs_slope_check as ex_4_3_3_ripple_vs_slope;
 
 use super::generic::{AveragingStudy, BulletIds, check_control_study_with_average, order_evidence};
 use super::registry::{Check, Run};
@@ -171,6 +173,41 @@ pub fn ex_4_3_1_linearization() -> Result<Evidence, Error> {
     .reading("u̇ = ∂g/∂t at frozen v"))
 }
 
+/// Example 4.3.1: "Only `u(t) = a₀ ± t/√2` would make the origin an equilibrium point, but
+/// it does not satisfy the constraints on `u`". `x = 0` is an equilibrium of (4.16) iff
+/// `2u̇² − 1 = 0` for all `t`, i.e. `u̇ = ±1/√2` (one sign, `u̇` being continuous), so
+/// `u = a₀ ± t/√2`, and then `|u(t)| > U` once `t > √2(U + |a₀|)`.
+pub fn ex_4_3_1_no_equilibrium() -> Result<Evidence, Error> {
+    let mut worst_rate = 0.0f64;
+    let mut min_excess = f64::INFINITY;
+    for sign in [1.0, -1.0] {
+        for a0 in [-0.5, 0.0, 0.5] {
+            let u = |t: f64| a0 + sign * t * std::f64::consts::FRAC_1_SQRT_2;
+            for k in 0..=20 {
+                let t = 0.25 * k as f64;
+                // u̇ from the closed form: the slope of u between t and t + 1 (u is affine).
+                let du = u(t + 1.0) - u(t);
+                worst_rate = worst_rate.max((2.0 * du * du - 1.0).abs());
+            }
+            for big_u in [1.0, 10.0, 100.0] {
+                let t_exit = std::f64::consts::SQRT_2 * (big_u + f64::abs(a0)) + 1.0;
+                min_excess = min_excess.min(u(t_exit).abs() - big_u);
+            }
+        }
+    }
+    Ok(Evidence::new(
+        "ex-4.3.1/no-equilibrium",
+        "Example 4.3.1: the origin of ẋ = 2u̇² − 1 is an equilibrium only for u = a₀ ± t/√2, which leaves every bound |u| ≤ U",
+    )
+    .figure_with_floor("max |2u̇² − 1| along u = a₀ ± t/√2", worst_rate, 1e-15)
+    .figure("min (|u(√2(U + |a₀|) + 1)| − U) over U ∈ {1, 10, 100}, a₀ ∈ {−0.5, 0, 0.5}, both signs", min_excess)
+    .at_most("u = a₀ ± t/√2 makes ẋ = 0 at every t: |2u̇² − 1| ≤ 1e-14", "u̇² = 1/2 by construction; round-off", worst_rate, 1e-14)
+    .demonstration()
+    .above("it leaves |u| ≤ U one second after t = √2(U + |a₀|): |u| − U > 0", "|u(t)| ≥ t/√2 − |a₀|, unbounded", min_excess, 0.0)
+    .demonstration()
+    .reading("u ∈ C¹ (u̇ continuous, so it keeps one sign); a₀, U sampled"))
+}
+
 /// Example 4.3.2: the sawtooth makes the closed loop autonomous; its limit cycle is zero.
 pub fn ex_4_3_2_checks() -> Result<Vec<Evidence>, Error> {
     let sweep = Sweep::dyadic(2, 8)?;
@@ -233,6 +270,10 @@ pub const CHECKS: &[Check] = &[
         &["ex-4.3.1/linearization"],
         Run::One(ex_4_3_1_linearization),
     ),
+    Check::new(
+        &["ex-4.3.1/no-equilibrium"],
+        Run::One(ex_4_3_1_no_equilibrium),
+    ),
     Check::new(&["ex-4.3.2/zero-limit-cycle"], Run::Many(ex_4_3_2_checks)),
     Check::new(&["ex-4.3.2/hypotheses"], Run::One(ex_4_3_2_hypotheses)),
     Check::new(
@@ -244,6 +285,10 @@ pub const CHECKS: &[Check] = &[
         Run::Many(ex_4_3_3_averaging_checks),
     ),
     Check::new(&["ex-4.3.3/phi-inverse"], Run::One(ex_4_3_3_phi_inverse)),
+    Check::new(
+        &["ex-4.3.3/ripple-vs-slope"],
+        Run::One(ex_4_3_3_ripple_vs_slope),
+    ),
     Check::new(
         &[
             "ex-4.3.3/figure-eight-continuous",

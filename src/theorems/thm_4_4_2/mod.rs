@@ -19,6 +19,7 @@
 //! `proof` evaluates the proof's (4.35)–(4.38) and Lemma 4.4.1's equation for `h_T` as printed
 //! and corrected (errata E24, E25, E28).
 
+mod input;
 mod proof;
 mod reduced;
 
@@ -32,6 +33,10 @@ use crate::numerics::periodic_orbit::{
     ShootingOptions, SpectralRadius, find_periodic_orbit, spectral_radius_with_error,
 };
 use crate::numerics::quadrature::PeriodicRule;
+pub use input::{
+    input_formula_check, input_tradeoff_check, input_vs_eps_check, separation_ratio_check,
+    z_bound_check,
+};
 use nalgebra::{SMatrix, Vector1, Vector2};
 pub use reduced::reduced_systems_check;
 use std::f64::consts::PI;
@@ -416,6 +421,14 @@ pub const CHECKS: &[Check] = &[
     Check::new(
         &["thm-4.4.2/uniform-constants/offset"],
         Run::One(uniform_k_check),
+    ),
+    Check::new(&["thm-4.4.2/z-bound/pbar-nonzero"], Run::One(z_bound_check)),
+    Check::new(&["eq-4.46/input"], Run::One(input_formula_check)),
+    Check::new(&["ex-4.4.1/input-vs-eps"], Run::One(input_vs_eps_check)),
+    Check::new(&["ex-4.4.1/input-tradeoff"], Run::One(input_tradeoff_check)),
+    Check::new(
+        &["sec-4.5/separation-ratio/examples"],
+        Run::One(separation_ratio_check),
     ),
 ];
 
