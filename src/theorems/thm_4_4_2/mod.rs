@@ -27,8 +27,11 @@ use super::registry::{Check, Run};
 use crate::averaging::two_timescale::steady_state;
 use crate::error::Error;
 use crate::evidence::Evidence;
+use crate::model::VectorField;
 use crate::model::catalogue::{Ex441, Offset442};
+use crate::numerics::compare::sup_along;
 use crate::numerics::convergence::{Sweep, fit_power_law};
+use crate::numerics::integrate::Schedule;
 use crate::numerics::periodic_orbit::{
     ShootingOptions, SpectralRadius, find_periodic_orbit, spectral_radius_with_error,
 };
@@ -234,6 +237,101 @@ pub fn orbit_check() -> Result<Evidence, Error> {
         .reading("period 2πT"))
 }
 
+/// Lemma 4.4.1's `kT` bounds on (4.42) where `T ≪ ε` (`T = ε/512 … ε/8` at each
+/// `ε ∈ {0.01, 0.05, 0.2}`): the asymptotic regime that [`orbit_check`]'s sweep
+/// (`T = 2⁻⁹ … 2⁻³`, which crosses `T = ε` at ε = 0.01 and 0.05) does not stay in, and where
+/// its local slopes drift.
+pub fn orbit_small_t_check() -> Result<Evidence, Error> {
+    let sweep = Sweep::dyadic(3, 9)?;
+    let sh = ShootingOptions::default();
+    let mut e = Evidence::new(
+        "lemma-4.4.1/orbit-small-T/ex-4.4.1",
+        "(4.42) where T ≪ ε: sup|x_T| ≤ kT and sup|z_T − h_T(l(0),t)| ≤ kT with order 1 in T as T → 0 (p̄(0,0) = 0), k uniform in ε",
+    )
+    .reading("period 2πT; T = ε·2⁻⁹ … ε·2⁻³ at each ε (span 64); sups over a period: sampled maximum plus a slope allowance (numerics::compare::sup_along), the upper ends fitted");
+    let mut reqs = Vec::new();
+    let (mut kmax, mut kmin, mut zk) = (0.0f64, f64::MAX, 0.0f64);
+    for eps in [0.01, 0.05, 0.2] {
+        let params: Vec<f64> = sweep.values().iter().map(|k| eps * k).collect();
+        let (mut xs, mut zs, mut xs_lo, mut zs_lo) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for &t in &params {
+            let f = Ex441::new(eps, t)?;
+            let orb = find_periodic_orbit(&f, &Vector2::new(0.0, f.slow_manifold(0.0, 0.0)), &sh)?;
+            let phi = f.phase_lag();
+            // Upper ends between samples: x' = 2z² − 1; d/dt (z − h_T(l(0), t)) = ż − cos(t/T − φ)/T.
+            let bx = sup_along(
+                &f,
+                &Schedule::none(),
+                &orb.times,
+                &orb.samples,
+                |_, x| x[0].abs(),
+                |_, x| (2.0 * x[1] * x[1] - 1.0).abs(),
+                &sh.integrator,
+            )?;
+            let bz = sup_along(
+                &f,
+                &Schedule::none(),
+                &orb.times,
+                &orb.samples,
+                |s, x| (x[1] - f.slow_manifold(0.0, s)).abs(),
+                |s, x| (f.eval(s, x)[1] - (s / t - phi).cos() / t).abs(),
+                &sh.integrator,
+            )?;
+            kmax = kmax.max(bx.upper / t);
+            kmin = kmin.min(bx.lower / t);
+            zk = zk.max(bz.upper / t);
+            xs.push(bx.upper);
+            zs.push(bz.upper);
+            xs_lo.push(bx.lower);
+            zs_lo.push(bz.lower);
+        }
+        for (what, vals, lo) in [
+            ("sup|x_T|", &xs, &xs_lo),
+            ("sup|z_T − h_T(l(0),t)|", &zs, &zs_lo),
+        ] {
+            let fit = fit_power_law(&params, vals)?;
+            let fit_lo = fit_power_law(&params, lo)?;
+            e.sweeps.push(super::generic::sweep_data(
+                "T",
+                &format!("{what} at ε={eps} (T = ε/512 … ε/8)"),
+                &params,
+                vals,
+                &fit,
+                Some((1.0, super::generic::ORDER_TOLERANCE)),
+            ));
+            e = e
+                .figure(format!("fitted order of {what} at ε={eps}"), fit.order)
+                .figure(
+                    format!("its standard error at ε={eps}, {what}"),
+                    fit.order_std_error,
+                );
+            reqs.push((
+                format!("order of {what} in T is 1 ± 0.1 at ε={eps}"),
+                fit.order,
+                fit.order_half_width() + (fit.order - fit_lo.order).abs(),
+            ));
+        }
+    }
+    e = e
+        .figure("min sup|x_T|/T", kmin)
+        .figure("max sup|x_T|/T", kmax)
+        .figure("max sup|z_T − h_T(l(0),t)|/T", zk)
+        .figure("sweep span (max/min T)", sweep.span());
+    for (bound, order, hw) in reqs {
+        e = e
+            .within(bound, "Lemma 4.4.1 with p̄(0,0) = 0: ≤ kT", order, 1.0, super::generic::ORDER_TOLERANCE)
+            .error(hw, "the 95 % half-width of the log–log slope (Student's t × standard error) plus the change of the order when the sampled maxima are fitted instead of the upper ends");
+    }
+    Ok(e.below(
+        "sup|x_T|/T varies by less than 2× over ε ∈ {0.01, 0.05, 0.2}",
+        "k independent of ε; 2× a chosen scale (as lemma-4.4.1/orbit/ex-4.4.1)",
+        kmax / kmin,
+        2.0,
+    )
+    .regression())
+}
+
 /// Theorem 4.4.2 with `p̄(0, 0) ≠ 0`: the orbit's centre moves by `O(ε)`.
 pub fn offset_check() -> Result<Evidence, Error> {
     let sh = ShootingOptions::default();
@@ -407,6 +505,10 @@ pub const CHECKS: &[Check] = &[
         Run::One(proof::steady_state_equation),
     ),
     Check::new(&["lemma-4.4.1/orbit/ex-4.4.1"], Run::One(orbit_check)),
+    Check::new(
+        &["lemma-4.4.1/orbit-small-T/ex-4.4.1"],
+        Run::One(orbit_small_t_check),
+    ),
     Check::new(
         &[
             "ex-4.4.1/small-eps",
