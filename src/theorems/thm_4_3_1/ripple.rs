@@ -77,14 +77,14 @@ fn split(t_per: f64, law: Ex433Law) -> Result<Split, Error> {
 /// `ex-4.3.3/ripple-vs-slope`: the zigzag where the reference's tangent is negative
 /// against where it is positive, for the printed law (4.27) and E16's feedforward law,
 /// at `T = 2⁻⁵`, `2⁻⁷`, `2⁻⁹`; and split by the slope of the averaged velocity `V`, the
-/// direction the loop is actually asked to move (erratum E50).
+/// direction the loop is actually asked to move (erratum E52).
 pub fn ripple_vs_slope_check() -> Result<Evidence, Error> {
     let periods = [2f64.powi(-5), 2f64.powi(-7), 2f64.powi(-9)];
     let mut e = Evidence::new(
         "ex-4.3.3/ripple-vs-slope",
         "Example 4.3.3, Figure 4.7: 'the oscillations around the desired trajectory are greater when the tangent to the desired curve is negative'. On the printed loop (4.27) they are smaller there (ratio 0.55–0.75); they are larger (about 2×) where the averaged velocity V, which lags the reference (E16), has a negative slope, as the text's reason (the field (u, u³) has slope u² ≥ 0) predicts; with the reference's rate fed forward (x tracks r) the tangent split gives about 1.02",
     )
-    .erratum("E50")
+    .erratum("E52")
     .reading("zero-order-hold loop (v = φ⁻¹(V) held over each PWM period, ex-4.3.3/figure-eight's reading): its path is piecewise linear, so the zigzag of a period (the PWM corner's distance from the period's chord) is exact; mean zigzag/T over the periods in [2, 3] s; 'the tangent to the desired curve' read as dy*/dx* of r(t) = (sin 2πt, sin 4πt), periods straddling a sign change left out");
     let (mut printed_ref, mut printed_v, mut ff_ref) = (Vec::new(), Vec::new(), Vec::new());
     for (law, name) in [
@@ -132,7 +132,7 @@ pub fn ripple_vs_slope_check() -> Result<Evidence, Error> {
         e = e
             .below(
                 format!("(4.27) as printed, {tl}: the zigzag is smaller where the reference's tangent is negative (ratio < 1): the sentence fails as written"),
-                "E50: the loop lags the reference by 81°–86° (E16), so its direction is not the reference's tangent",
+                "E52: the loop lags the reference by 81°–86° (E16), so its direction is not the reference's tangent",
                 r,
                 1.0,
             )

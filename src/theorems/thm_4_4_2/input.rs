@@ -428,7 +428,7 @@ fn ex442_envelope_rate(r: f64) -> f64 {
 /// unstable below `r = 1`. In 4.4.2 the actuator's envelope couples to `x`
 /// ([`ex442_envelope_rate`]): at `r = 3` the loop is an oscillatory pair decaying at 3/s, at
 /// `r = 5` its slowest rate is 2.76/s, and 10 % of 2/s is reached only from `r ≈ 12`
-/// (erratum E51).
+/// (erratum E53).
 pub fn separation_ratio_check() -> Result<Evidence, Error> {
     let ratios_441 = [0.8, 1.25, 3.0, 5.0, 25.0];
     let mut a = Vec::new();
@@ -444,7 +444,7 @@ pub fn separation_ratio_check() -> Result<Evidence, Error> {
         "sec-4.5/separation-ratio/examples",
         "§4.5: separation of timescales applies once the fast system's bandwidth is 3–5 times the slow system's, 'as shown in Examples 4.4.1 and 4.4.2'. Example 4.4.1 shows it (its loop decays at the separated design's rate 2/s to 10 % from ratio 2 on); Example 4.4.2 does not (at ratios 3 and 5 its loop decays 1.5 and 1.38 times faster, oscillating below 4; 10 % is reached only between 10 and 15)",
     )
-    .erratum("E51")
+    .erratum("E53")
     .reading("bandwidths as decay rates: slow 2/s (the separated loop x' = (1 − x)² − 1 of (4.45) and of Example 4.4.2), fast 1/ε (4.4.1) and ω₀/2Q (4.4.2); ratio r = fast/slow. 'Applies' read as the exact loop's slowest Floquet rate within 10 % of 2/s. 4.4.1 at T = 0.01, ε = 1/(2r); 4.4.2 at Q = 25, m = 1, ω₀ = 100r. The thesis prints no Q, ω₀ for Figures 4.12–4.15; Figure 4.9's ε = 0.1, 0.02 are r = 5, 25")
     .figure("Figure 4.9's ratio r = 1/(2ε) at ε = 0.1", 5.0)
     .figure("Figure 4.9's ratio r = 1/(2ε) at ε = 0.02", 25.0);
@@ -480,7 +480,7 @@ pub fn separation_ratio_check() -> Result<Evidence, Error> {
     }
     for (i, r) in [(3usize, 3.0), (4, 5.0), (5, 10.0)] {
         e = e
-            .above(format!("4.4.2 at r = {r}: |slowest rate / 2 − 1| > 0.1 (the separated design's rate is not reached)"), "E51: the envelope's coupling to x (ex442_envelope_rate)", (b[i].0 - 1.0).abs(), 0.1)
+            .above(format!("4.4.2 at r = {r}: |slowest rate / 2 − 1| > 0.1 (the separated design's rate is not reached)"), "E53: the envelope's coupling to x (ex442_envelope_rate)", (b[i].0 - 1.0).abs(), 0.1)
             .error(b[i].1, err_how);
     }
     Ok(e
