@@ -16,7 +16,7 @@ use super::kinematics::{
     WingParams, WingState, basis, split, wing_accelerations_at, wing_state, wing_state_at,
 };
 use super::morphology::Morphology;
-use super::wrench::wrench_from_states;
+use super::wrench::{wrench_at, wrench_from_states};
 use crate::model::{PeriodicField, VectorField};
 use nalgebra::{SVector, Vector3};
 
@@ -188,5 +188,77 @@ impl PeriodicField<20> for ActuatedHeld {
 impl PeriodicField<20> for ActuatedHover {
     fn period(&self) -> f64 {
         self.hover.morphology.period()
+    }
+}
+
+/// The actuators' filtering defect along a hover loop: state `(x ∈ R¹², u ∈ R⁴, u̇ ∈ R⁴,
+/// I ∈ R⁶)`. The actuators are driven by the feedforward (5.31) of `v = clip(−K x̃)`, as in
+/// [`ActuatedHover`]; `I` integrates `w(u, u̇) − w(g(v, t), ġ(v, t))`, the body wrench of
+/// the wings the actuators produce minus that of the commanded kinematics (body frame,
+/// N and N·m, both with the body's velocity (3.10)). With `actuated_body` false the body
+/// flies the commanded kinematics (the actuator-free loop [`HoverLoop`]) and the
+/// actuators only observe it; with it true the body flies the actuators' wings
+/// ([`ActuatedHover`]). Over a wingbeat of a periodic orbit, `ΔI/T` is the mean wrench
+/// the actuators' lag adds: Lemma 4.4.1's `εp̄` term, the part of the offset that is O(ε).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WrenchDefect {
+    /// The actuated loop (hover loop and thorax).
+    pub loop_: ActuatedHover,
+    /// Whether the body flies the actuators' wings (true) or the commanded ones (false).
+    pub actuated_body: bool,
+}
+
+impl WrenchDefect {
+    /// The start `(x, steady state of the actuators for x at t, I = 0)`.
+    pub fn start(&self, t: f64, x: &SVector<f64, 12>) -> SVector<f64, 26> {
+        let s = self.loop_.on_steady_state(t, x);
+        SVector::<f64, 26>::from_fn(|i, _| if i < 20 { s[i] } else { 0.0 })
+    }
+}
+
+impl VectorField<26> for WrenchDefect {
+    fn eval(&self, t: f64, s: &SVector<f64, 26>) -> SVector<f64, 26> {
+        let m = &self.loop_.hover.morphology;
+        let x = SVector::<f64, 12>::from_fn(|i, _| s[i]);
+        let trig = EulerTrig::new(&Vector3::new(x[6], x[7], x[8]));
+        let r = trig.rotation();
+        let v_body = r.transpose() * Vector3::new(x[3], x[4], x[5]);
+        let right = WingState {
+            stroke: s[12],
+            stroke_rate: s[16],
+            rotation: s[14],
+            rotation_rate: s[18],
+        };
+        let left = WingState {
+            stroke: s[13],
+            stroke_rate: s[17],
+            rotation: s[15],
+            rotation_rate: s[19],
+        };
+        let actual = wrench_from_states(m, &right, &left, &v_body);
+        let commanded = wrench_at(m, &self.loop_.hover.command(&x), t, &v_body);
+        let w = if self.actuated_body {
+            actual
+        } else {
+            commanded
+        };
+        let dx = rigid_body_rhs_with(m, &x, &w, &trig, &r);
+        let tq = self.loop_.torques(t, &x);
+        let mut out = SVector::<f64, 26>::zeros();
+        out.fixed_rows_mut::<12>(0).copy_from(&dx);
+        for i in 0..4 {
+            out[12 + i] = s[16 + i];
+            out[16 + i] = self.loop_.thorax.acceleration(s[12 + i], s[16 + i], tq[i]);
+        }
+        for i in 0..6 {
+            out[20 + i] = actual[i] - commanded[i];
+        }
+        out
+    }
+}
+
+impl PeriodicField<26> for WrenchDefect {
+    fn period(&self) -> f64 {
+        self.loop_.hover.morphology.period()
     }
 }

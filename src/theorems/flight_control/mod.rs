@@ -67,6 +67,10 @@ pub const CHECKS: &[Check] = &[
         &["lemma-4.4.1/thorax-held-v"],
         Run::One(thorax::thorax_held_v),
     ),
+    Check::new(
+        &["lemma-4.4.1/thorax-offset-first-order"],
+        Run::One(thorax::thorax_offset_first_order),
+    ),
     Check::new(&["eq-5.24/cruise-trim"], Run::One(cruise::trim)),
     Check::new(&["eq-5.24/linearization"], Run::One(cruise::linearization)),
     Check::new(&["eq-5.26/cruise"], Run::One(cruise::cruise_loop)),

@@ -306,3 +306,323 @@ pub fn thorax_held_v() -> Result<Evidence, Error> {
     .regression()
     .reading("v computed from the body state at the start of each wingbeat and held; actuators start on the steady state; fixed points of the wingbeat map by Newton (tol 1e-7 = 10 × rtol)"))
 }
+
+/// The mean-wrench defect `w̄_act − w̄_cmd` (body frame) of [`WrenchDefect`] over one
+/// wingbeat, after `settle` wingbeats from `start` at `t0`.
+fn mean_defect(
+    d: &crate::mfi::actuator::WrenchDefect,
+    t0: f64,
+    start: &SVector<f64, 26>,
+    settle: usize,
+) -> Result<SVector<f64, 6>, Error> {
+    let o = flapping_integrator();
+    let sched = Schedule::of(d)?;
+    let t = d.loop_.hover.morphology.period();
+    let a = flow(d, &sched, t0, start, t0 + settle as f64 * t, &o)?;
+    let b = flow(
+        d,
+        &sched,
+        t0 + settle as f64 * t,
+        &a,
+        t0 + (settle + 1) as f64 * t,
+        &o,
+    )?;
+    Ok(SVector::<f64, 6>::from_fn(|i, _| {
+        (b[20 + i] - a[20 + i]) / t
+    }))
+}
+
+/// Central-difference Jacobian of the averaged hover loop (5.19)–(5.20) with the exact
+/// mean wrench (5.7) at hover, and `∂ẋ/∂w̄` there (the averaged body's response to an
+/// added constant body wrench).
+fn averaged_jacobians(
+    s: &HoverScenario,
+) -> Result<
+    (
+        nalgebra::SMatrix<f64, 12, 12>,
+        nalgebra::SMatrix<f64, 12, 6>,
+    ),
+    Error,
+> {
+    use crate::mfi::body::AveragedBody;
+    use crate::mfi::control::AveragedHoverLoop;
+    use crate::model::VectorField;
+    let m = s.morphology;
+    let avg = AveragedHoverLoop {
+        morphology: m,
+        k: s.design.k,
+    };
+    // Steps a thousandth of the Bryson scales (1 cm, 0.1 m/s, 20°, 10 rad/s).
+    let w = &s.weights;
+    let h = |j: usize| 1e-4 * [w.position, w.velocity, w.angle, w.rate][j / 3];
+    let mut jac = nalgebra::SMatrix::<f64, 12, 12>::zeros();
+    for j in 0..12 {
+        let mut e = SVector::<f64, 12>::zeros();
+        e[j] = h(j);
+        let col = (avg.eval(0.0, &e) - avg.eval(0.0, &-e)) / (2.0 * h(j));
+        if !col.iter().all(|c| c.is_finite()) {
+            return Err(crate::error::NumericsError::InvalidArgument {
+                name: "averaged hover field",
+                value: f64::NAN,
+                reason: "not finite near hover",
+            }
+            .into());
+        }
+        jac.set_column(j, &col);
+    }
+    let w0 = crate::mfi::wrench::mean_wrench(&m, &SVector::zeros())?.wrench;
+    let mut bw = nalgebra::SMatrix::<f64, 12, 6>::zeros();
+    let at = |dw: &SVector<f64, 6>| {
+        AveragedBody {
+            morphology: m,
+            mean_wrench: w0 + dw,
+        }
+        .eval(0.0, &SVector::zeros())
+    };
+    for j in 0..6 {
+        let mut e = SVector::<f64, 6>::zeros();
+        e[j] = 1e-6 * m.mass * m.gravity;
+        bw.set_column(j, &((at(&e) - at(&-e)) / (2.0 * e[j])));
+    }
+    Ok((jac, bw))
+}
+
+/// One regime of [`thorax_offset_first_order`]: the offset measured and derived.
+struct OffsetPoint {
+    /// Lemma 4.4.1's ε: the closed-loop bandwidth over the actuators' decay rate ω₀/2Q.
+    eps: f64,
+    /// Lemma 4.4.1's T: the bandwidth over the wingbeat's 2πf (time in units of 1/bandwidth,
+    /// the wingbeat as sin(t/T), Example 4.4.1's convention).
+    t: f64,
+    /// Mean position of the actuated orbit, m.
+    measured: Vector3<f64>,
+    /// Mean position of the actuator-free orbit, m.
+    free: Vector3<f64>,
+    /// First-order prediction: the free orbit's mean plus the averaged loop's equilibrium
+    /// shift under the defect measured along the free orbit, m.
+    predicted: Vector3<f64>,
+    /// The same with the defect measured along the actuated orbit itself, m.
+    self_consistent: Vector3<f64>,
+    /// The mean vertical force the actuators add along the free orbit, N.
+    defect_fz: f64,
+    /// The error of the actuated orbit's mean position (m): its change when the orbit is
+    /// shot at tolerances ten times tighter. And its max |μ|.
+    fp_err: f64,
+    mu: f64,
+}
+
+/// The equilibrium shift of the averaged hover loop (exact mean wrench (5.7), `v = −Kx`)
+/// under an added constant body wrench `dw`: the root of `F(x) + B_w dw = 0` minus that of
+/// `F(x) = 0`, by chord iterations on the Jacobian at hover (to 1e-12 m·, rad·).
+fn averaged_shift(s: &HoverScenario, dw: &SVector<f64, 6>) -> Result<SVector<f64, 12>, Error> {
+    use crate::mfi::control::AveragedHoverLoop;
+    use crate::model::VectorField;
+    let (jac, bw) = averaged_jacobians(s)?;
+    let jinv = jac
+        .try_inverse()
+        .ok_or(crate::error::NumericsError::Singular {
+            context: "the averaged hover Jacobian",
+            rank: 11,
+            need: 12,
+        })?;
+    let avg = AveragedHoverLoop {
+        morphology: s.morphology,
+        k: s.design.k,
+    };
+    let root = |dw: &SVector<f64, 6>| -> Result<SVector<f64, 12>, Error> {
+        let mut x = SVector::<f64, 12>::zeros();
+        for _ in 0..100 {
+            let step = jinv * (avg.eval(0.0, &x) + bw * dw);
+            x -= step;
+            if !x.iter().all(|c| c.is_finite()) {
+                break;
+            }
+            if step.amax() < 1e-12 {
+                return Ok(x);
+            }
+        }
+        Err(crate::error::NumericsError::InvalidArgument {
+            name: "averaged equilibrium under a constant wrench",
+            value: dw.amax(),
+            reason: "chord iterations did not converge in 100 steps",
+        }
+        .into())
+    };
+    Ok(root(dw)? - root(&SVector::zeros())?)
+}
+
+/// The offset of the actuated hover orbit of scenario `s` with thorax `thorax`, measured
+/// and derived to first order ([`OffsetPoint`]).
+fn offset_point(
+    s: &HoverScenario,
+    thorax: crate::mfi::actuator::Thorax,
+) -> Result<OffsetPoint, Error> {
+    use crate::mfi::actuator::{ActuatedHover, WrenchDefect};
+    let hover = s.hover_loop();
+    let act = ActuatedHover { hover, thorax };
+    let sh = flapping_shooting();
+    let free = find_periodic_orbit(&hover, &SVector::zeros(), &sh)?;
+    let orbit = find_periodic_orbit(&act, &act.on_steady_state(0.0, &SVector::zeros()), &sh)?;
+    // The mean's numerical error: the same orbit shot at tolerances ten times tighter.
+    let tight = find_periodic_orbit(&act, &orbit.x0, &sh.tighter(10.0))?;
+    // Along the actuator-free orbit: the actuators observe it from their steady state at
+    // the section and settle for 30 wingbeats (decay e^{−30 T ω₀/2Q} ≤ e^{−31}).
+    let observe = WrenchDefect {
+        loop_: act,
+        actuated_body: false,
+    };
+    let dw_free = mean_defect(&observe, free.t0, &observe.start(free.t0, &free.x0), 30)?;
+    // Along the actuated orbit itself: already periodic, no settling.
+    let fly = WrenchDefect {
+        loop_: act,
+        actuated_body: true,
+    };
+    let s0 = SVector::<f64, 26>::from_fn(|i, _| if i < 20 { orbit.x0[i] } else { 0.0 });
+    let dw_act = mean_defect(&fly, orbit.t0, &s0, 0)?;
+    let p = |v: &[f64]| Vector3::new(v[0], v[1], v[2]);
+    let fm = p(free.mean().as_slice());
+    let bw = s.design.bandwidth();
+    Ok(OffsetPoint {
+        eps: bw * 2.0 * thorax.q / thorax.omega0,
+        t: bw / (2.0 * std::f64::consts::PI * s.morphology.wingbeat_frequency),
+        measured: p(orbit.mean().as_slice()),
+        free: fm,
+        predicted: fm + p(averaged_shift(s, &dw_free)?.as_slice()),
+        self_consistent: fm + p(averaged_shift(s, &dw_act)?.as_slice()),
+        defect_fz: dw_free[2],
+        fp_err: (p(orbit.mean().as_slice()) - p(tight.mean().as_slice())).norm(),
+        mu: orbit.spectral_radius(),
+    })
+}
+
+/// `lemma-4.4.1/thorax-offset-first-order`: Lemma 4.4.1's `‖x_T‖ ≤ k(ε + T)` on the actuated
+/// hover orbit, with `k` derived. The offset to first order: the actuators' lag behind the
+/// wingbeat ripple of `v = −Kx`, and the wing rates' `G(t)v̇` (which the actuator-free
+/// model's `ġ = ∂g/∂t` at frozen `v` leaves out, and any actuator produces), add a mean wrench
+/// `Δw̄` ([`crate::mfi::actuator::WrenchDefect`] along the actuator-free orbit); the
+/// averaged loop answers a constant wrench with an equilibrium shift ([`averaged_shift`]).
+/// Measured in three regimes: the design (150 Hz, ω₀ at the wingbeat), a stiffer thorax
+/// (ω₀ × 2, 4, 8 at the same Q and J: ε smaller at fixed T), and a faster insect (300 and
+/// 600 Hz, re-balanced, map refitted, gain redesigned, ω₀ = 2πf: ε and T halved together).
+pub fn thorax_offset_first_order() -> Result<Evidence, Error> {
+    use crate::mfi::actuator::Thorax;
+    use crate::numerics::convergence::fit_power_law;
+    let s = HoverScenario::blowfly()?;
+    let thorax = Thorax::blowfly();
+    // Position scale of ‖x‖: the design's Bryson position maximum (1 cm).
+    let scale = s.weights.position;
+    let mut pts: Vec<(String, OffsetPoint)> = Vec::new();
+    pts.push((
+        "design: 150 Hz, ω₀ = 2π·150".into(),
+        offset_point(&s, thorax)?,
+    ));
+    for k in [2.0, 4.0, 8.0] {
+        let th = Thorax {
+            omega0: thorax.omega0 * k,
+            ..thorax
+        };
+        pts.push((format!("stiffer thorax: ω₀ × {k}"), offset_point(&s, th)?));
+    }
+    let mut joint = vec![0usize];
+    for f in [300.0, 600.0] {
+        let sf = HoverScenario::blowfly_at(f)?;
+        let th = Thorax {
+            omega0: 2.0 * std::f64::consts::PI * f,
+            ..thorax
+        };
+        joint.push(pts.len());
+        pts.push((
+            format!("faster insect: {f} Hz, ω₀ = 2πf"),
+            offset_point(&sf, th)?,
+        ));
+    }
+    let mut e = Evidence::new(
+        "lemma-4.4.1/thorax-offset-first-order",
+        "Lemma 4.4.1's size law ‖x_T‖ ≤ k(ε + T) on the actuated hover orbit, with k derived (not fitted): the offset is the mean wrench the actuators add (their lag behind the wingbeat ripple of v, and the wing rates' G(t)v̇), through the averaged loop; every regime's offset is within k(ε + T); it scales as ε + T when both shrink; with ε alone shrinking it tends to a T-sized limit of the other sign",
+    )
+    .reading("ε = bandwidth/(ω₀/2Q) and T = bandwidth/(2πf): time in units of the closed loop's 1/max|λ|, the wingbeat as sin(t/T) (Example 4.4.1's convention), the actuators' slowest decay rate as the fast rate 1/ε; ‖x_T‖ read as the orbit's mean position offset |p̄| over the design's position scale 1 cm (the Bryson maximum; the ripple about the mean is O(T) and is fig-5.5's); first order: the mean wrench defect w(u, u̇) − w(g(v, t), ∂g/∂t) along the actuator-free orbit (actuators driven by (5.31) but not flying the body), pushed through the exact averaged loop's equilibrium (chord iterations on F(x) + B_w Δw̄ = 0), added to the free orbit's mean; its second-order error estimated by the same with the defect along the actuated orbit");
+    let mut worst = 0.0f64; // largest |measured − mechanism| / |actuator-free offset|
+    let mut k_derived = 0.0f64;
+    for (tag, q) in &pts {
+        let err = (q.predicted - q.self_consistent).norm();
+        worst = worst.max((q.measured - q.self_consistent).norm() / q.free.norm());
+        k_derived = k_derived.max((q.predicted.norm() + err) / scale / (q.eps + q.t));
+        e = e
+            .figure(format!("ε ({tag})"), q.eps)
+            .figure(format!("T ({tag})"), q.t)
+            .figure(format!("measured mean z, m ({tag})"), q.measured[2])
+            .figure(format!("measured |p̄|, m ({tag})"), q.measured.norm())
+            .figure(
+                format!("first order (free orbit's defect): |p̄|, m ({tag})"),
+                q.predicted.norm(),
+            )
+            .figure(
+                format!("first order: |measured − predicted|/|measured| ({tag})"),
+                (q.measured - q.predicted).norm() / q.measured.norm(),
+            )
+            .figure(format!("second-order estimate, m ({tag})"), err)
+            .figure(
+                format!("mechanism (actuated orbit's defect): |measured − predicted|, m ({tag})"),
+                (q.measured - q.self_consistent).norm(),
+            )
+            .figure(format!("actuator-free |p̄|, m ({tag})"), q.free.norm())
+            .figure(
+                format!("mean vertical force the actuators add (free orbit), N ({tag})"),
+                q.defect_fz,
+            )
+            .figure(
+                format!("‖x_T‖/(ε + T) ({tag})"),
+                q.measured.norm() / scale / (q.eps + q.t),
+            )
+            .figure(format!("max |μ| with actuators ({tag})"), q.mu)
+            .diagnostic(
+                format!("fixed-point error of the actuated orbit ({tag})"),
+                q.fp_err,
+            );
+    }
+    let (xs, ys): (Vec<f64>, Vec<f64>) = joint
+        .iter()
+        .map(|&i| (pts[i].1.eps + pts[i].1.t, pts[i].1.measured.norm() / scale))
+        .unzip();
+    let fit = fit_power_law(&xs, &ys)?;
+    let d = &pts[0].1;
+    // Every regime's offset against the one derived k; the worst ratio and its error.
+    let (mut ratio, mut ratio_err) = (0.0f64, 0.0f64);
+    for (_, q) in &pts {
+        let r = q.measured.norm() / scale / (k_derived * (q.eps + q.t));
+        if r > ratio {
+            ratio = r;
+            ratio_err = q.fp_err / scale / (k_derived * (q.eps + q.t));
+        }
+    }
+    Ok(e
+        .figure("largest |measured − mechanism| / actuator-free |p̄|", worst)
+        .figure("k derived: max over the regimes of (|first order| + estimate)/(1 cm·(ε + T))", k_derived)
+        .figure("k(ε + T) at the design point, in units of 1 cm", k_derived * (d.eps + d.t))
+        .figure("largest ‖x_T‖/(k(ε + T)) over the regimes", ratio)
+        .figure("order of ‖x_T‖ in ε + T (150, 300, 600 Hz)", fit.order)
+        .figure("its standard error", fit.order_std_error)
+        .at_most(
+            "every regime's offset within k(ε + T), k derived (‖x_T‖ in units of 1 cm; largest ratio)",
+            "Lemma 4.4.1; k from the first-order derivation (the free orbit's defect through the averaged loop) plus its second-order estimate, the largest over the six regimes (no measured offset enters k)",
+            ratio,
+            1.0,
+        )
+        .error(ratio_err, "the measured mean's change when the orbit is shot at tolerances ten times tighter, over k(ε + T)")
+        .at_most(
+            "the mechanism: the mean wrench the actuators add along the orbit, through the averaged loop's equilibrium, puts the orbit's mean where it is measured, to within the actuator-free orbit's own offset, in every regime (largest ratio)",
+            "Theorem 4.3.1/4.4.2: the orbit sits at the averaged equilibrium to O(T); the actuator-free orbit's offset |p̄_free| is that O(T) term measured (a scale, not a bound)",
+            worst,
+            1.0,
+        )
+        .regression()
+        .within(
+            "‖x_T‖ scales as (ε + T)¹ when ε and T shrink together: fitted order within 1 ± 0.1",
+            "Lemma 4.4.1 (order 1 in ε + T); ±0.1 a chosen window",
+            fit.order,
+            1.0,
+            0.1,
+        )
+        .error(fit.order_std_error, "the fit's standard error")
+        .regression())
+}
