@@ -232,3 +232,240 @@ pub fn banked_turn_body_velocity() -> Result<Evidence, Error> {
         .error(err, "the fixed points' errors (periodic_orbit::fixed_point_error) of both loops, over Ω and the shortfall")
         .erratum("E35"))
 }
+
+/// The level-turn trim of the model with (3.10), in the heading frame: bank `φ`, pitch `θ`
+/// (rad) and kinematic parameters `v` such that the mean wrench with the body moving at
+/// `R(φ, θ, 0)ᵀ(V, 0, 0)` (the wings' airspeed of (3.10)) is the wrench the turn needs:
+/// the body-frame force `R(φ, θ, 0)ᵀ(bV, mΩV, mg)` in all three components (the lateral
+/// one through the bank) and the torque `ω × Iω`, `ω = W(Θ)(0, 0, Ω)`. Gauss–Newton with
+/// minimum-norm steps in `(v, θ, φ)` from the hover map's trim ([`crate::mfi::turn::turn_trim`]),
+/// central differences of step 1e-4; forces in `f₀`, torques in `τ₀`; each mean wrench by
+/// [`super::cruise::TRIM_MIDPOINTS`] midpoints, as `eq-5.26/cruise-map-at-trim`'s trim.
+pub(super) fn turn_trim_with_3_10(
+    m: &crate::mfi::morphology::Morphology,
+    start: &crate::mfi::turn::TurnTrim,
+) -> Result<crate::mfi::turn::TurnTrim, Error> {
+    use super::cruise::{TRIM_MIDPOINTS, mean_wrench_moving};
+    use crate::mfi::body::{euler_to_body_rate, rotation};
+    let (speed, rate) = (start.speed, start.rate);
+    let f_world = Vector3::new(m.body_damping * speed, m.mass * rate * speed, m.f0());
+    let inertia = Vector3::from(m.inertia);
+    let need = |bank: f64, pitch: f64| {
+        let euler = Vector3::new(bank, pitch, 0.0);
+        let r = rotation(&euler);
+        let omega = euler_to_body_rate(&euler) * Vector3::new(0.0, 0.0, rate);
+        (
+            r.transpose() * Vector3::new(speed, 0.0, 0.0),
+            r.transpose() * f_world,
+            omega.cross(&inertia.component_mul(&omega)),
+        )
+    };
+    let residual = |u: &SVector<f64, 8>| -> SVector<f64, 6> {
+        let v = SVector::<f64, 6>::from_fn(|i, _| u[i]);
+        let (vb, f, tau) = need(u[7], u[6]);
+        let w = mean_wrench_moving(m, &v, &vb, TRIM_MIDPOINTS);
+        SVector::<f64, 6>::from_fn(|i, _| {
+            if i < 3 {
+                (w[i] - f[i]) / m.f0()
+            } else {
+                (w[i] - tau[i - 3]) / m.tau0()
+            }
+        })
+    };
+    let mut u = SVector::<f64, 8>::zeros();
+    u.fixed_rows_mut::<6>(0).copy_from(&start.v);
+    (u[6], u[7]) = (start.pitch, start.bank);
+    for _ in 0..30 {
+        let r = residual(&u);
+        if r.amax() < 1e-8 {
+            return Ok(crate::mfi::turn::TurnTrim {
+                pitch: u[6],
+                bank: u[7],
+                v: SVector::<f64, 6>::from_fn(|i, _| u[i]),
+                ..*start
+            });
+        }
+        let j = crate::numerics::differences::central_jacobian_of(residual, &u, 1e-4);
+        let jd = nalgebra::DMatrix::from_column_slice(6, 8, j.as_slice());
+        let pinv = crate::numerics::linalg::pseudo_inverse(&jd, 1e-12)?;
+        let du = pinv * nalgebra::DVector::from_column_slice(r.as_slice());
+        for i in 0..8 {
+            u[i] -= du[i];
+        }
+    }
+    Err(crate::error::NumericsError::InvalidArgument {
+        name: "turn trim with (3.10)",
+        value: residual(&u).amax(),
+        reason: "Gauss–Newton did not reach a residual below 1e-8 (f₀, τ₀) in 30 steps",
+    }
+    .into())
+}
+
+/// One turn design on the map fitted at the (3.10) trim `t3`, flown from straight flight at
+/// its speed: `(mean horizontal speed m/s, its error m/s, max |μ|, ‖v_trim‖∞ on the map,
+/// mean bank rad)`. With `exact_v` the loop holds the (3.10) trim's own kinematics instead
+/// of the trim solved on the refitted map. A turn of rate 0 is a straight cruise.
+pub(super) fn fly_turn_map_at_trim(
+    m: &crate::mfi::morphology::Morphology,
+    t3: &crate::mfi::turn::TurnTrim,
+    seed: u64,
+    exact_v: bool,
+) -> Result<(f64, f64, f64, f64, f64), Error> {
+    use crate::mfi::body::rotation;
+    use crate::mfi::control::design_about_trim;
+    let r = rotation(&Vector3::new(t3.bank, t3.pitch, 0.0));
+    let vb = r.transpose() * Vector3::new(t3.speed, 0.0, 0.0);
+    let fit = super::cruise::map_at_trim(m, &t3.v, &vb, seed)?;
+    let f = r.transpose()
+        * Vector3::new(
+            m.body_damping * t3.speed,
+            m.mass * t3.rate * t3.speed,
+            m.f0(),
+        );
+    let euler = Vector3::new(t3.bank, t3.pitch, 0.0);
+    let omega = crate::mfi::body::euler_to_body_rate(&euler) * Vector3::new(0.0, 0.0, t3.rate);
+    let tau = omega.cross(&Vector3::from(m.inertia).component_mul(&omega));
+    let v = crate::mfi::trim::trim_parameters(
+        &fit.w0,
+        &fit.w,
+        [f[0], f[2], tau[0], tau[1], tau[2]],
+        "commanded turn",
+        t3.rate * t3.speed,
+    )?;
+    let trim = if exact_v {
+        *t3
+    } else {
+        crate::mfi::turn::TurnTrim { v, ..*t3 }
+    };
+    let lp = design_about_trim(m, &fit.w0, &fit.w, trim, &HoverWeights::default())?.lp;
+    let mut z0 = SVector::<f64, 9>::zeros();
+    z0[0] = t3.speed;
+    let sh = flapping_shooting();
+    let (z, _) = lp.settle(&z0, 300, &flapping_integrator())?;
+    let orbit = find_periodic_orbit(&lp, &z, &sh)?;
+    let mean = orbit.mean();
+    Ok((
+        mean[0].hypot(mean[1]),
+        orbit.fixed_point_error(sh.integrator.rtol),
+        orbit.spectral_radius(),
+        v.amax(),
+        mean[3],
+    ))
+}
+
+/// `sec-5.2/banked-turn-map-at-trim`: the banked turn redesigned as
+/// `eq-5.26/cruise-map-at-trim` redesigns cruise: the turn's trim solved on the model with
+/// (3.10) ([`turn_trim_with_3_10`]), the map (5.16) fitted there at the trim's body
+/// velocity, the LQR about the trim redesigned on it, flown on the exact model with
+/// (3.10), at `sec-5.2/banked-turn`'s turn and at half its rate.
+pub fn banked_turn_map_at_trim() -> Result<Evidence, Error> {
+    use super::cruise::FLIES_V_STAR_TOL;
+    use crate::mfi::control::design_about_trim;
+    use crate::mfi::map::SEED;
+    use crate::mfi::turn::turn_trim;
+    let s = HoverScenario::blowfly()?;
+    let (m, fit) = (s.morphology, &s.fit);
+    let mut e = Evidence::new(
+        "sec-5.2/banked-turn-map-at-trim",
+        "the banked turn's radius shortfall is (3.10) missing from the design model, shown a second way: with the turn's trim and the map fitted at it on the model with (3.10), the redesigned loop flies the commanded circle V/Ω on the exact model with (3.10), at every turn tested",
+    )
+    .reading("the trim of the model with (3.10) in the heading frame: bank and pitch free, the mean wing wrench with the body moving at R(φ, θ, 0)ᵀ(V, 0, 0) equal to the turn's R(φ, θ, 0)ᵀ(bV, mΩV, mg) and ω × Iω, minimum-norm kinematics; the map (5.16) refitted on 200 samples in a box of radius 0.25 about that trim with (3.10) at that body velocity by 2048 midpoints (eq-5.26/cruise-map-at-trim's); LQR (Bryson weights) about the trim as sec-5.2/banked-turn; the exact loop entered from straight flight at the same speed; radius = mean horizontal speed / Ω on the heading frame's periodic orbit; 'flies V/Ω' held to 1 % of V/Ω, cruise's reading (FLIES_V_STAR_TOL); a share is (r_refit − r_hover map)/(V/Ω − r_hover map)");
+    let (mut worst_miss, mut err_miss) = (0.0f64, 0.0f64);
+    let (mut least_share, mut err_share) = (f64::INFINITY, 0.0f64);
+    for (speed, rate) in [(0.5, 2.0), (0.5, 1.0)] {
+        let tag = format!("V={speed}, Ω={rate}");
+        let t0 = turn_trim(&m, &fit.w0, &fit.w, speed, rate)?;
+        let lp = design_about_trim(&m, &fit.w0, &fit.w, t0, &HoverWeights::default())?.lp;
+        let mut z0 = SVector::<f64, 9>::zeros();
+        z0[0] = speed;
+        let sh = flapping_shooting();
+        let (z, _) = lp.settle(&z0, 300, &flapping_integrator())?;
+        let old = find_periodic_orbit(&lp, &z, &sh)?;
+        let r_old = old.mean()[0].hypot(old.mean()[1]) / rate;
+        let fp_old = old.fixed_point_error(sh.integrator.rtol) / rate;
+        let t3 = turn_trim_with_3_10(&m, &t0)?;
+        let (u_new, fp_new, mu, v_map, bank) = fly_turn_map_at_trim(&m, &t3, SEED, false)?;
+        let (u_new2, fp_new2, _, _, _) = fly_turn_map_at_trim(&m, &t3, SEED + 1, false)?;
+        // The trim's own kinematics instead of the refitted map's: is the miss the fit's?
+        let (u_x, _, _, _, _) = fly_turn_map_at_trim(&m, &t3, SEED, true)?;
+        let (r_new, r_new2, r_x) = (u_new / rate, u_new2 / rate, u_x / rate);
+        let (fp_new, fp_new2) = (fp_new / rate, fp_new2 / rate);
+        let r_cmd = t0.radius();
+        let sampling = (r_new - r_new2).abs();
+        let miss = (r_new - r_cmd).abs() / r_cmd;
+        let gap = r_cmd - r_old;
+        let share = (r_new - r_old) / gap;
+        let e_new = sampling + fp_new + fp_new2;
+        worst_miss = worst_miss.max(miss);
+        err_miss = err_miss.max(e_new / r_cmd);
+        least_share = least_share.min(share);
+        err_share = err_share.max((e_new + fp_old * (1.0 + share.abs())) / gap.abs());
+        e = e
+            .figure(format!("turn radius commanded V/Ω ({tag}), m"), r_cmd)
+            .figure(format!("hover map: radius flown ({tag}), m"), r_old)
+            .figure(
+                format!("trim bank, hover map ({tag}), deg"),
+                t0.bank.to_degrees(),
+            )
+            .figure(
+                format!("trim bank with (3.10) ({tag}), deg"),
+                t3.bank.to_degrees(),
+            )
+            .figure(
+                format!("trim pitch, hover map ({tag}), deg"),
+                t0.pitch.to_degrees(),
+            )
+            .figure(
+                format!("trim pitch with (3.10) ({tag}), deg"),
+                t3.pitch.to_degrees(),
+            )
+            .figure(
+                format!("‖v_trim‖∞ of the trim with (3.10) ({tag})"),
+                t3.v.amax(),
+            )
+            .figure(format!("‖v_trim‖∞ on the map at that trim ({tag})"), v_map)
+            .figure(format!("map at the trim: radius flown ({tag}), m"), r_new)
+            .figure(
+                format!("map at the trim, other samples: radius flown ({tag}), m"),
+                r_new2,
+            )
+            .figure(
+                format!("|r − V/Ω|/(V/Ω) with the map at the trim ({tag})"),
+                miss,
+            )
+            .figure(
+                format!("share of the shortfall removed by the map at the trim ({tag})"),
+                share,
+            )
+            .figure(
+                format!("mean bank with the map at the trim ({tag}), deg"),
+                bank.to_degrees(),
+            )
+            .figure(
+                format!("radius flown holding the (3.10) trim's own kinematics ({tag}), m"),
+                r_x,
+            )
+            .figure(format!("max |μ| with the map at the trim ({tag})"), mu)
+            .diagnostic(
+                format!("sampling error of the radius with the map at the trim ({tag}), m"),
+                sampling,
+            );
+    }
+    Ok(e
+        .above(
+            "the attribution, a second way: the design on the map at the turn's (3.10) trim removes more than half of the radius shortfall, at every turn",
+            "sec-5.2/banked-turn attributes its 21 % shortfall to (3.10); 'more than half' as in sec-5.2/banked-turn-body-velocity",
+            least_share,
+            0.5,
+        )
+        .error(err_share, "the refit's sampling error (another 200 samples) and the orbits' fixed-point errors, over the shortfall")
+        .at_most(
+            "flies the commanded circle: |r − V/Ω| ≤ 1 % of V/Ω at every turn (largest over the two)",
+            "§5.2, steering by banking while translating; 1 % is cruise's reading (eq-5.26/cruise-map-at-trim: ten times the 0.1 % the machinery misses by where its design model is right)",
+            worst_miss,
+            FLIES_V_STAR_TOL,
+        )
+        .error(err_miss, "the refit's sampling error (another 200 samples) and the orbits' fixed-point errors, over V/Ω")
+        .not_established("the loop on the map at the turn's (3.10) trim flies 1.5 % short of V/Ω (0.2463 m for 0.250 m, 0.4926 m for 0.500 m), above the stated 1 %, though it removes 93 % of the hover map's shortfall, like cruise (eq-5.26/cruise-map-at-trim); holding the (3.10) trim's own kinematics instead of the refitted map's trim flies the same radius (0.2462 m), so what is left is not the affine fit; eq-5.26/cruise-residual-order measures how the residual scales with the wingbeat period")
+        .erratum("E35"))
+}
