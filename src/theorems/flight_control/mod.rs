@@ -10,10 +10,10 @@
 //! |---|---|
 //! | [`hover`] | `eq-5.20/blocks`, `eq-5.21/controllability`, `eq-5.21/a-matrix`, `eq-5.23/…`, `fig-5.5/…` |
 //! | [`linear_stability`] | `eq-5.21/unstable-but-controllable`, `eq-5.24/unstable-but-controllable` |
-//! | [`steering`] | `sec-5.2/yaw-on-the-spot`, `sec-5.2/banked-turn`, `sec-5.2/banked-turn-body-velocity`, `sec-5.2/banked-turn-map-at-trim` |
+//! | [`steering`] | `sec-5.2/yaw-on-the-spot`, `sec-5.2/banked-turn`, `sec-5.2/banked-turn-body-velocity`, `sec-5.2/banked-turn-map-at-trim`, `eq-5.26/cruise-residual-order` |
 //! | [`breaking_ratio`] | `sec-4.5/breaking-ratio` |
 //! | [`thorax`] | `lemma-4.4.1/thorax-…` |
-//! | [`cruise`] | `eq-5.24/cruise-trim`, `eq-5.24/linearization`, `eq-5.26/cruise`, `eq-5.26/cruise-body-velocity`, `eq-5.26/cruise-map-at-trim`, `eq-5.26/cruise-residual-order` |
+//! | [`cruise`] | `eq-5.24/cruise-trim`, `eq-5.24/linearization`, `eq-5.26/cruise`, `eq-5.26/cruise-body-velocity`, `eq-5.26/cruise-map-at-trim` |
 //! | [`feedforward`] | `eq-5.30/steady-state-reason` |
 
 pub mod breaking_ratio;
@@ -97,7 +97,7 @@ pub const CHECKS: &[Check] = &[
     ),
     Check::new(
         &["eq-5.26/cruise-residual-order"],
-        Run::One(cruise::cruise_residual_order),
+        Run::One(steering::cruise_residual_order),
     ),
 ];
 

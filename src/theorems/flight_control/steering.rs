@@ -241,7 +241,7 @@ pub fn banked_turn_body_velocity() -> Result<Evidence, Error> {
 /// minimum-norm steps in `(v, θ, φ)` from the hover map's trim ([`crate::mfi::turn::turn_trim`]),
 /// central differences of step 1e-4; forces in `f₀`, torques in `τ₀`; each mean wrench by
 /// [`super::cruise::TRIM_MIDPOINTS`] midpoints, as `eq-5.26/cruise-map-at-trim`'s trim.
-pub(super) fn turn_trim_with_3_10(
+fn turn_trim_with_3_10(
     m: &crate::mfi::morphology::Morphology,
     start: &crate::mfi::turn::TurnTrim,
 ) -> Result<crate::mfi::turn::TurnTrim, Error> {
@@ -305,7 +305,7 @@ pub(super) fn turn_trim_with_3_10(
 /// its speed: `(mean horizontal speed m/s, its error m/s, max |μ|, ‖v_trim‖∞ on the map,
 /// mean bank rad)`. With `exact_v` the loop holds the (3.10) trim's own kinematics instead
 /// of the trim solved on the refitted map. A turn of rate 0 is a straight cruise.
-pub(super) fn fly_turn_map_at_trim(
+fn fly_turn_map_at_trim(
     m: &crate::mfi::morphology::Morphology,
     t3: &crate::mfi::turn::TurnTrim,
     seed: u64,
@@ -467,5 +467,120 @@ pub fn banked_turn_map_at_trim() -> Result<Evidence, Error> {
         )
         .error(err_miss, "the refit's sampling error (another 200 samples) and the orbits' fixed-point errors, over V/Ω")
         .not_established("the loop on the map at the turn's (3.10) trim flies 1.5 % short of V/Ω (0.2463 m for 0.250 m, 0.4926 m for 0.500 m), above the stated 1 %, though it removes 93 % of the hover map's shortfall, like cruise (eq-5.26/cruise-map-at-trim); holding the (3.10) trim's own kinematics instead of the refitted map's trim flies the same radius (0.2462 m), so what is left is not the affine fit; eq-5.26/cruise-residual-order measures how the residual scales with the wingbeat period")
+        .erratum("E35"))
+}
+
+/// `eq-5.26/cruise-residual-order`: how the 1.1–1.5 % by which the loops designed on the
+/// map at the (3.10) trim still miss their target (`eq-5.26/cruise-map-at-trim`,
+/// `sec-5.2/banked-turn-map-at-trim`) scales with the wingbeat period. The blowfly at
+/// 150, 300 and 600 Hz ([`HoverScenario::blowfly_at`]: the wing area re-balanced for hover,
+/// the map refitted; everything else the same), cruise at 1 m/s and the turn at
+/// V = 0.5 m/s, Ω = 2 rad/s, each redesigned on the map at its (3.10) trim.
+pub fn cruise_residual_order() -> Result<Evidence, Error> {
+    use crate::mfi::control::design_about_trim;
+    use crate::mfi::map::SEED;
+    use crate::mfi::turn::turn_trim;
+    use crate::numerics::convergence::fit_power_law;
+    let freqs = [150.0, 300.0, 600.0];
+    let mut e = Evidence::new(
+        "eq-5.26/cruise-residual-order",
+        "the 1.1–1.5 % by which the loops designed on the map at the (3.10) trim still miss their target is a wingbeat effect: it vanishes as the wingbeat period T → 0, at least as fast as T (Theorem 4.3.1's order for the exact loop against the averaged one it is designed on), and faster than the (3.10) effect it is left from, so it is not a fixed share of that effect (which an error in the design model's (3.10) would be), for cruise and for the banked turn",
+    )
+    .reading("the blowfly at 150, 300 and 600 Hz (HoverScenario::blowfly_at: the wing area re-balanced so hover still balances, the hover map refitted; mass, inertia, wing length, stroke and damping unchanged, so the wings' speed grows with f and the (3.10) effect itself shrinks like T: the hover map's shortfall is reported beside it); at each f the (3.10) trim, the map fitted there and the LQR redesigned as eq-5.26/cruise-map-at-trim and sec-5.2/banked-turn-map-at-trim, flown from straight flight at the target speed; the residual is (V − mean horizontal speed)/V on the periodic orbit (for the turn, the radius's shortfall over V/Ω); orders by a log–log fit over the three periods");
+    let mut least_order = f64::INFINITY;
+    let mut order_err = 0.0f64;
+    // Smallest (order of the residual − order of the hover-map shortfall), and its error.
+    let (mut least_gap, mut gap_err) = (f64::INFINITY, 0.0f64);
+    for (speed, rate) in [(1.0, 0.0), (0.5, 2.0)] {
+        let tag = if rate == 0.0 {
+            format!("cruise v* = {speed} m/s")
+        } else {
+            format!("turn V = {speed} m/s, Ω = {rate} rad/s")
+        };
+        let (mut misses, mut shorts, mut periods) = (Vec::new(), Vec::new(), Vec::new());
+        let mut fp_rel = 0.0f64;
+        for f in freqs {
+            let s = HoverScenario::blowfly_at(f)?;
+            let (m, fit) = (s.morphology, &s.fit);
+            let t0 = turn_trim(&m, &fit.w0, &fit.w, speed, rate)?;
+            let lp = design_about_trim(&m, &fit.w0, &fit.w, t0, &HoverWeights::default())?.lp;
+            let mut z0 = SVector::<f64, 9>::zeros();
+            z0[0] = speed;
+            let sh = flapping_shooting();
+            let (z, _) = lp.settle(&z0, 300, &flapping_integrator())?;
+            let old = find_periodic_orbit(&lp, &z, &sh)?;
+            let u_old = old.mean()[0].hypot(old.mean()[1]);
+            let t3 = turn_trim_with_3_10(&m, &t0)?;
+            let (u, fp, mu, _, _) = fly_turn_map_at_trim(&m, &t3, SEED, false)?;
+            let miss = (speed - u) / speed;
+            fp_rel = fp_rel.max(fp / speed / miss);
+            misses.push(miss);
+            shorts.push((speed - u_old) / speed);
+            periods.push(1.0 / f);
+            e = e
+                .figure(
+                    format!("residual miss, map at the (3.10) trim ({tag}, {f} Hz)"),
+                    miss,
+                )
+                .figure(
+                    format!("shortfall of the hover-map design ({tag}, {f} Hz)"),
+                    (speed - u_old) / speed,
+                )
+                .figure(
+                    format!("pitch of the (3.10) trim ({tag}, {f} Hz), deg"),
+                    t3.pitch.to_degrees(),
+                )
+                .figure(format!("max |μ| ({tag}, {f} Hz)"), mu);
+        }
+        let fm = fit_power_law(&periods, &misses)?;
+        let fs = fit_power_law(&periods, &shorts)?;
+        // The orbits' fixed-point errors move ln(miss) by at most fp_rel; over the fit's
+        // ln-range of T (ln 4) that moves the slope by at most 2·fp_rel/ln 4.
+        let err = fm.order_std_error + 2.0 * fp_rel / 4f64.ln();
+        if fm.order < least_order {
+            least_order = fm.order;
+            order_err = err;
+        }
+        if fm.order - fs.order < least_gap {
+            least_gap = fm.order - fs.order;
+            gap_err = err + fs.order_std_error;
+        }
+        e = e
+            .figure(format!("order in T of the residual ({tag})"), fm.order)
+            .figure(format!("its standard error ({tag})"), fm.order_std_error)
+            .figure(
+                format!("local slopes of the residual ({tag}), first"),
+                fm.local_slopes[0],
+            )
+            .figure(
+                format!("local slopes of the residual ({tag}), second"),
+                fm.local_slopes[1],
+            )
+            .figure(
+                format!("order in T of the hover-map shortfall ({tag})"),
+                fs.order,
+            )
+            .figure(
+                format!("its standard error, shortfall ({tag})"),
+                fs.order_std_error,
+            );
+    }
+    Ok(e
+        .figure("smallest order of the residual over the two loops", least_order)
+        .at_least(
+            "the residual vanishes with the wingbeat period at least as fast as T: fitted order ≥ 1, for cruise and turn (the smaller)",
+            "Theorem 4.3.1: the exact loop stays within O(T) of the averaged one it is designed on, so a residual of averaging is at least first order in T",
+            least_order,
+            1.0,
+        )
+        .error(order_err, "the fit's standard error plus the orbits' fixed-point errors' effect on the slope")
+        .figure("smallest order of the residual minus that of the hover-map shortfall", least_gap)
+        .above(
+            "the residual shrinks faster than the (3.10) effect it is left from: its order exceeds the hover-map shortfall's, for cruise and turn (the smaller difference)",
+            "a design-model error in (3.10) would stay a fixed share of the (3.10) effect (order difference 0); a wingbeat effect on top of (3.10)'s scaling has a larger order",
+            least_gap,
+            0.0,
+        )
+        .error(gap_err, "both fits' standard errors plus the orbits' fixed-point errors' effect on the slope")
         .erratum("E35"))
 }
