@@ -133,7 +133,7 @@ pub fn cruise_loop() -> Result<Evidence, Error> {
 /// `v_body` (body frame) in the wing forces (3.10): `n` midpoints of a wingbeat (the kinks move
 /// with `v_body`, so no fixed schedule of pieces applies; the midpoint rule's error is
 /// `O(n⁻²)` there).
-fn mean_wrench_moving(
+pub(super) fn mean_wrench_moving(
     m: &crate::mfi::morphology::Morphology,
     v: &SVector<f64, 6>,
     v_body: &Vector3<f64>,
@@ -378,7 +378,7 @@ fn trim_with_3_10(
 /// [`TRIM_MAP_RADIUS`], each mean wrench (N, N·m, body frame) by [`TRIM_MIDPOINTS`]
 /// midpoints. The affine fit `w̄ ≈ w₀ + Wv` is in the absolute `v`, so a trim solved on it
 /// is the trim of the map re-centred there.
-fn map_at_trim(
+pub(super) fn map_at_trim(
     m: &crate::mfi::morphology::Morphology,
     centre: &SVector<f64, 6>,
     v_body: &Vector3<f64>,
@@ -566,6 +566,6 @@ pub fn cruise_map_at_trim() -> Result<Evidence, Error> {
             FLIES_V_STAR_TOL,
         )
         .error(err_miss, "the refit's sampling error (another 200 samples) and the orbits' fixed-point errors, over v*")
-        .not_established("the loop on the map at the (3.10) trim flies 1.1–1.5 % short of v* (0.989, 0.493, 0.989 m/s), above the stated 1 %, though it removes 93–94 % of the hover map's shortfall; what is left is not measured: a candidate is the wingbeat ripple of the body velocity through (3.10), which a map at the mean velocity leaves out")
+        .not_established("the loop on the map at the (3.10) trim flies 1.1–1.5 % short of v* (0.989, 0.493, 0.989 m/s), above the stated 1 %, though it removes 93–94 % of the hover map's shortfall; what is left is a wingbeat effect: it vanishes with the wingbeat period faster than T (order 1.62 ± 0.01 from 150 to 600 Hz, eq-5.26/cruise-residual-order), as the exact loop's departure from the averaged model it is designed on does; the 1 % is not met at the blowfly's 150 Hz")
         .erratum("E35"))
 }
