@@ -139,16 +139,32 @@ pub fn map() -> Result<Evidence, Error> {
 /// Relative residual at which the wingbeat map's fixed point is accepted (see [`hover`]).
 const FIXED_POINT_TOL: f64 = 1e-8;
 
-/// Hover with PWM inputs on the exact model with actuator dynamics (5.53).
-pub fn hover() -> Result<Evidence, Error> {
-    let sc = PwmHoverScenario::blowfly()?;
-    let (ins, design, lp) = (sc.insect, &sc.design, sc.hover_loop());
-    let o = IntegratorOptions::default();
+/// The held PWM hover loop's orbit: 2 s from 2 mm / 5° of pitch, then the fixed point of
+/// the wingbeat map and its multipliers (shared by [`hover`] and [`hover_unseparated`]).
+struct HeldOrbit {
+    z: SVector<f64, 16>,
+    residual: f64,
+    rho: f64,
+    rho_err: f64,
+    after: f64,
+    vmax: f64,
+}
+
+/// `beats` wingbeats of settling (300 = 2 s) from 2 mm / 5° before Newton; with 0, Newton
+/// starts at hover itself (a loop that may be unstable, and whose command would clip at
+/// the perturbed start, making the map flat there).
+fn held_orbit(
+    lp: &crate::mfi::pwm::PwmHover,
+    o: &IntegratorOptions,
+    beats: usize,
+) -> Result<HeldOrbit, Error> {
+    let o = *o;
     let mut x = SVector::<f64, 12>::zeros();
-    x[0] = 2e-3;
-    x[7] = 5f64.to_radians();
+    if beats > 0 {
+        x[0] = 2e-3;
+        x[7] = 5f64.to_radians();
+    }
     let mut s = lp.start(&x)?;
-    let beats = 300; // 2 s
     let mut vmax = 0.0f64;
     for k in 0..beats {
         vmax = vmax.max(lp.unclipped_command(&s).amax());
@@ -189,6 +205,29 @@ pub fn hover() -> Result<Evidence, Error> {
         )?;
         rho_err = rho_err.max((rho_of(&j)? - rho).abs());
     }
+    Ok(HeldOrbit {
+        z,
+        residual,
+        rho,
+        rho_err,
+        after,
+        vmax,
+    })
+}
+
+/// Hover with PWM inputs on the exact model with actuator dynamics (5.53).
+pub fn hover() -> Result<Evidence, Error> {
+    let sc = PwmHoverScenario::blowfly()?;
+    let (ins, design, lp) = (sc.insect, &sc.design, sc.hover_loop());
+    let o = IntegratorOptions::default();
+    let HeldOrbit {
+        z,
+        residual,
+        rho,
+        rho_err,
+        after,
+        vmax,
+    } = held_orbit(&lp, &o, 300)?;
     // Pitch ripple over the orbit's wingbeat.
     let body = crate::mfi::pwm::PwmBody {
         insect: ins,
@@ -230,6 +269,63 @@ pub fn hover() -> Result<Evidence, Error> {
     .reading("Bryson weights of the hover design with |v − v₀| ≤ 0.1; actuators start on the steady state of v₀; v computed at t = kT from the body state and held for the wingbeat"))
 }
 
+/// §5.4.2's "the closed loop … is stable if the dynamics of the slow system … is
+/// considerably slower than the dynamics of the fast systems" (row R5-129) in the other
+/// regime: the same PWM hover with its Bryson state weights divided by `scale`, the first
+/// of 2, 4, 8, … whose bandwidth reaches half the actuator's decay rate ω₀/2Q.
+pub fn hover_unseparated() -> Result<Evidence, Error> {
+    use crate::mfi::control::{HoverWeights, design_hover};
+    let sc = PwmHoverScenario::blowfly()?;
+    let ins = sc.insect;
+    let act_rate = ins.actuator.omega0 / (2.0 * ins.actuator.q);
+    let mut chosen = None;
+    for k in 1..=10 {
+        let scale = 2f64.powi(k);
+        let w = HoverWeights {
+            position: sc.weights.position / scale,
+            velocity: sc.weights.velocity / scale,
+            angle: sc.weights.angle / scale,
+            rate: sc.weights.rate / scale,
+            input: sc.weights.input,
+        };
+        let d = design_hover(&ins.morphology, &sc.fit.w, &w)?;
+        if d.bandwidth() >= 0.5 * act_rate {
+            chosen = Some((scale, d));
+            break;
+        }
+    }
+    let (scale, design) = chosen.ok_or(crate::NumericsError::NotConverged {
+        what: "a PWM hover design with bandwidth ≥ half the actuator rate (state weights ÷ 2…1024)",
+        change: f64::NAN,
+        evaluations: 10,
+    })?;
+    let lp = crate::mfi::pwm::PwmHover {
+        insect: ins,
+        k: design.k,
+    };
+    let o = IntegratorOptions::default();
+    let orbit = held_orbit(&lp, &o, 0)?;
+    let ratio = design.bandwidth() / act_rate;
+    Ok(Evidence::new(
+        "eq-5.53/pwm-hover-unseparated",
+        "§5.4.2's condition matters: the same PWM hover with its bandwidth raised to the actuator's decay rate ω₀/2Q (state weights ÷ 8) is unstable on the exact model with actuator dynamics, where the separated design (eq-5.53/pwm-hover) is stable",
+    )
+    .reading("Bryson state weights of eq-5.53/pwm-hover divided by 2, 4, 8, …, the first whose bandwidth reaches ω₀/2Q/2; input weight and the ±0.2 clip unchanged; Newton on the held wingbeat map from hover (no settling: the loop may be unstable); the 2-DOF wing at the same bandwidth without actuators is stable (lemma-4.4.1/thorax-hover, 0.946), so the wingbeat alone (5.9× the bandwidth) does not explain it")
+    .figure("state weights divided by", scale)
+    .figure("closed-loop bandwidth, rad/s", design.bandwidth())
+    .figure("bandwidth / actuator decay rate ω₀/2Q", ratio)
+    .figure("max |μ| of the wingbeat map, orbit", orbit.rho)
+    .figure_with_floor("fixed-point residual (relative)", orbit.residual, 1e-8)
+    .figure("orbit |p|, m", orbit.z.fixed_rows::<3>(0).norm())
+    .diagnostic("error of max |μ| (steps 1e-5 vs 1e-4 and 1e-6)", orbit.rho_err)
+    .at_least("not separated: bandwidth ≥ actuator rate / 2", "the regime's precondition (as lemma-4.4.1/thorax-hover's)", ratio, 0.5)
+    .demonstration()
+    .at_most("fixed point found to 1e-8", "Newton on the wingbeat map: one wingbeat's global error at rtol 1e-10", orbit.residual, FIXED_POINT_TOL)
+    .demonstration()
+    .above("not separated: unstable (|μ| > 1)", "Lemma 4.4.1 needs the separation; §5.4.2 claims stability only when the slow system is 'considerably slower' (a sufficient condition: this shows it is not idle)", orbit.rho, 1.0)
+    .error(orbit.rho_err, "multipliers of the map at rtol 1e-12 by central differences: the spread over steps h = 1e-6, 1e-5, 1e-4 (relative)"))
+}
+
 /// The group's checks, in the order `verify` prints them.
 pub const CHECKS: &[Check] = &[
     Check::new(
@@ -252,6 +348,10 @@ pub const CHECKS: &[Check] = &[
     ),
     Check::new(&["fig-5.9/linearity"], Run::One(linearity::linearity)),
     Check::new(&["eq-5.53/pwm-hover"], Run::One(hover)),
+    Check::new(
+        &["eq-5.53/pwm-hover-unseparated"],
+        Run::One(hover_unseparated),
+    ),
     Check::new(
         &["sec-5.4.2/pitch-offset"],
         Run::One(pitch_offset::pitch_offset),
