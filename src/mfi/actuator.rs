@@ -112,6 +112,26 @@ impl VectorField<20> for ActuatedHover {
 
 /// The rigid body under the wrench of the actuators' angles and rates, and the
 /// actuators under the torques `tq`: state `(x, u, u̇)` as in [`ActuatedHover`].
+/// The wings' states `(right, left)` from the actuator block of a state vector:
+/// `(φ_r, φ_l, ϕ_r, ϕ_l)` at indices 12–15 and their rates at 16–19 (the 20-state actuated
+/// insect, and the first 20 states of [`WrenchDefect`]'s 26).
+fn wing_states(s: &[f64]) -> (WingState, WingState) {
+    (
+        WingState {
+            stroke: s[12],
+            stroke_rate: s[16],
+            rotation: s[14],
+            rotation_rate: s[18],
+        },
+        WingState {
+            stroke: s[13],
+            stroke_rate: s[17],
+            rotation: s[15],
+            rotation_rate: s[19],
+        },
+    )
+}
+
 fn actuated_rhs(
     m: &Morphology,
     thorax: &Thorax,
@@ -122,18 +142,7 @@ fn actuated_rhs(
     let trig = EulerTrig::new(&Vector3::new(x[6], x[7], x[8]));
     let r = trig.rotation();
     let v_body = r.transpose() * Vector3::new(x[3], x[4], x[5]);
-    let right = WingState {
-        stroke: s[12],
-        stroke_rate: s[16],
-        rotation: s[14],
-        rotation_rate: s[18],
-    };
-    let left = WingState {
-        stroke: s[13],
-        stroke_rate: s[17],
-        rotation: s[15],
-        rotation_rate: s[19],
-    };
+    let (right, left) = wing_states(s.as_slice());
     let w = wrench_from_states(m, &right, &left, &v_body);
     let dx = rigid_body_rhs_with(m, &x, &w, &trig, &r);
     let mut out = SVector::<f64, 20>::zeros();
@@ -223,18 +232,7 @@ impl VectorField<26> for WrenchDefect {
         let trig = EulerTrig::new(&Vector3::new(x[6], x[7], x[8]));
         let r = trig.rotation();
         let v_body = r.transpose() * Vector3::new(x[3], x[4], x[5]);
-        let right = WingState {
-            stroke: s[12],
-            stroke_rate: s[16],
-            rotation: s[14],
-            rotation_rate: s[18],
-        };
-        let left = WingState {
-            stroke: s[13],
-            stroke_rate: s[17],
-            rotation: s[15],
-            rotation_rate: s[19],
-        };
+        let (right, left) = wing_states(s.as_slice());
         let actual = wrench_from_states(m, &right, &left, &v_body);
         let commanded = wrench_at(m, &self.loop_.hover.command(&x), t, &v_body);
         let w = if self.actuated_body {

@@ -538,11 +538,7 @@ impl PeriodicField<16> for PwmBody {
     }
     /// The voltage switches `d_l`, `d_r` (where `φ̈` jumps).
     fn breakpoints(&self) -> Vec<f64> {
-        let mut b = vec![self.v[0], self.v[1]];
-        b.retain(|d| *d > 1e-9 && *d < 1.0 - 1e-9);
-        b.sort_by(f64::total_cmp);
-        b.dedup_by(|a, c| (*a - *c).abs() < 1e-9);
-        b
+        super::sawtooth::switch_phases(self.v[0], self.v[1])
     }
 }
 

@@ -246,6 +246,17 @@ pub fn v0() -> SVector<f64, 6> {
 /// downstroke fraction in `[0.3, 0.7]`, away from the degenerate `ρ(1 − ρ) → 0` of (5.38).
 pub const HOVER_BOX: f64 = 0.2;
 
+/// The phases in `(0, 1)` where either wing switches (a downstroke fraction, or a PWM duty
+/// cycle), increasing, a double one once: a per-wing switch at `a` and `b`; 0 and 1 are the
+/// period's own ends.
+pub(crate) fn switch_phases(a: f64, b: f64) -> Vec<f64> {
+    let mut out = vec![a, b];
+    out.retain(|d| *d > 1e-9 && *d < 1.0 - 1e-9);
+    out.sort_by(f64::total_cmp);
+    out.dedup_by(|x, y| (*x - *y).abs() < 1e-9);
+    out
+}
+
 /// The rigid body (5.1) driven by the sawtooth wings' instantaneous wrench (5.36)–(5.37),
 /// parameters `v = (ρ_l, ρ_r, κ_l, κ_r, γ_l, γ_r)` held over the wingbeat; the stroke plane
 /// is the body frame (§5.4.1), the wrench ignores the body's velocity (as (5.36) does).
@@ -273,11 +284,7 @@ impl crate::model::PeriodicField<12> for SawtoothBody {
     }
     /// The stroke reversals `ρ_l`, `ρ_r`, where `φ̇` jumps.
     fn breakpoints(&self) -> Vec<f64> {
-        let mut b = vec![self.v[0], self.v[1]];
-        b.retain(|d| *d > 1e-9 && *d < 1.0 - 1e-9);
-        b.sort_by(f64::total_cmp);
-        b.dedup_by(|a, c| (*a - *c).abs() < 1e-9);
-        b
+        switch_phases(self.v[0], self.v[1])
     }
 }
 

@@ -10,8 +10,7 @@ use crate::mfi::control::{HoverWeights, design_hover};
 use crate::mfi::morphology::Morphology;
 use crate::mfi::sawtooth::{SawParams, Sawtooth, SawtoothHover, v0};
 use crate::numerics::integrate::IntegratorOptions;
-use crate::numerics::linalg::eigenvalues;
-use crate::numerics::newton::fixed_point;
+use crate::numerics::newton::{fixed_point, map_spectral_radius};
 use nalgebra::SVector;
 
 /// Relative residual at which the wingbeat map's fixed point is accepted: a wingbeat's
@@ -71,19 +70,11 @@ pub fn hover() -> Result<Evidence, Error> {
         atol: 1e-14,
         ..o
     };
-    let rho_at = |h: f64| -> Result<f64, Error> {
-        let jac = crate::numerics::differences::central_jacobian_rel(
-            |x: &SVector<f64, 12>| lp.wingbeat(0, x, &tight),
-            &z,
-            h,
-        )?;
-        Ok(eigenvalues(&jac)?
-            .iter()
-            .map(|l| l.norm())
-            .fold(0.0, f64::max))
-    };
-    let rho = rho_at(1e-5)?;
-    let rho_err = (rho_at(1e-6)? - rho).abs().max((rho_at(1e-4)? - rho).abs());
+    let (rho, rho_err) = map_spectral_radius(
+        |x: &SVector<f64, 12>| lp.wingbeat(0, x, &tight),
+        &z,
+        &[1e-5, 1e-6, 1e-4],
+    )?;
     // How far each start ended from the orbit, relative to where it began.
     let scaled = |x: &SVector<f64, 12>| {
         // Positions in cm, angles in 10°: the start offsets are 1 in these units.
