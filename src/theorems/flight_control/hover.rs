@@ -236,6 +236,11 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
     let rho = spectral_radius_with_error(&lp, &orbit, &sh, 100.0)?;
     let state_err = orbit.fixed_point_error(sh.integrator.rtol);
     let (ripple_lo, ripple_hi) = orbit.ripple_bounds(&lp, 7, &sh.integrator)?;
+    // §5.2's "only the pitch angle exhibits an oscillatory behavior": roll's and yaw's ripple
+    // (upper ends) against pitch's (lower end).
+    let (_, roll_hi) = orbit.ripple_bounds(&lp, 6, &sh.integrator)?;
+    let (_, yaw_hi) = orbit.ripple_bounds(&lp, 8, &sh.integrator)?;
+    let others_share = roll_hi.max(yaw_hi) / ripple_lo;
     let spread = finals[1..]
         .iter()
         .map(|x| find_periodic_orbit(&lp, x, &sh).map(|o| (o.x0 - orbit.x0).amax()))
@@ -276,6 +281,18 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
         .error(
             (ripple_hi - ripple_lo + 2.0 * state_err).to_degrees(),
             "the ripple's interval (upper end minus refined range) plus twice the fixed point's error",
+        )
+        .figure("roll ripple, the upper end (between samples), deg", roll_hi.to_degrees())
+        .figure("yaw ripple, the upper end (between samples), deg", yaw_hi.to_degrees())
+        .below(
+            "only pitch oscillates: roll's and yaw's ripple (upper ends) below 1 % of pitch's (lower end)",
+            "§5.2: 'only the pitch angle exhibits an oscillatory behavior' (1 % is this reading of 'only')",
+            others_share,
+            0.01,
+        )
+        .error(
+            2.0 * state_err / ripple_lo,
+            "twice the fixed point's error over the pitch ripple (the upper ends already bound the sampling)",
         )
         .at_most(
             "one orbit from all starts (to 2(r + rtol(1 + ‖x‖∞))·‖(M − I)⁻¹‖∞)",
