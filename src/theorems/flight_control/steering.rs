@@ -151,16 +151,42 @@ pub fn banked_turn() -> Result<Evidence, Error> {
     .reading("errors in the frame turning at Ω (yaw symmetry makes the loop T-periodic there); v clipped to the unit box; Bryson weights of the cruise design"))
 }
 
+/// The loop of `sec-5.2/banked-turn` at `(V, Ω)`: the turn's trim on the map fitted at
+/// hover, LQR about it (Bryson weights), entered from straight flight at `V` (`z0`) and
+/// settled for 300 wingbeats, and its periodic orbit in the heading frame.
+fn hover_map_turn(
+    s: &HoverScenario,
+    speed: f64,
+    rate: f64,
+) -> Result<
+    (
+        crate::mfi::turn::TurnTrim,
+        crate::mfi::turn::TurnLoop,
+        SVector<f64, 9>,
+        crate::numerics::periodic_orbit::PeriodicOrbit<9>,
+    ),
+    Error,
+> {
+    use crate::mfi::control::design_about_trim;
+    use crate::mfi::turn::turn_trim;
+    let (m, fit) = (&s.morphology, &s.fit);
+    let trim = turn_trim(m, &fit.w0, &fit.w, speed, rate)?;
+    let lp = design_about_trim(m, &fit.w0, &fit.w, trim, &HoverWeights::default())?.lp;
+    let mut z0 = SVector::<f64, 9>::zeros();
+    z0[0] = speed;
+    let (z, _) = lp.settle(&z0, 300, &flapping_integrator())?;
+    let orbit = find_periodic_orbit(&lp, &z, &flapping_shooting())?;
+    Ok((trim, lp, z0, orbit))
+}
+
 /// `sec-5.2/banked-turn-body-velocity` (erratum E35, on the turn): how much of the banked
 /// turn's radius shortfall the body-velocity term (3.10) explains. The loop of
 /// `sec-5.2/banked-turn` (LQR about the turn trim of the map fitted at hover), flown on the
 /// exact model with (3.10) and with the wings' airspeed of (3.9)
 /// ([`crate::mfi::turn::TurnLoopWithout310`]), at that record's turn and at half its rate.
 pub fn banked_turn_body_velocity() -> Result<Evidence, Error> {
-    use crate::mfi::control::design_about_trim;
-    use crate::mfi::turn::{TurnLoopWithout310, turn_trim};
+    use crate::mfi::turn::TurnLoopWithout310;
     let s = HoverScenario::blowfly()?;
-    let (m, fit) = (s.morphology, &s.fit);
     let mut e = Evidence::new(
         "sec-5.2/banked-turn-body-velocity",
         "the banked turn's radius shortfall is the body-velocity term (3.10), which the design model lacks: switching (3.10) off in the exact model removes more than half of the shortfall of the flown radius against V/Ω, at every turn tested",
@@ -168,13 +194,8 @@ pub fn banked_turn_body_velocity() -> Result<Evidence, Error> {
     .reading("the loop of sec-5.2/banked-turn, entered from straight flight at the same speed; 'without (3.10)' is the exact model with the wings' airspeed of (3.9) (mfi::body::flapping_rhs_without_body_velocity); radius = mean horizontal speed / Ω on the heading frame's periodic orbit; a share is (r_without − r_with)/(V/Ω − r_with); 'more than half' is what attributing a cause means here, as in eq-5.26/cruise-body-velocity");
     let (mut least_share, mut err) = (f64::INFINITY, 0.0f64);
     for (speed, rate) in [(0.5, 2.0), (0.5, 1.0)] {
-        let trim = turn_trim(&m, &fit.w0, &fit.w, speed, rate)?;
-        let lp = design_about_trim(&m, &fit.w0, &fit.w, trim, &HoverWeights::default())?.lp;
-        let mut z0 = SVector::<f64, 9>::zeros();
-        z0[0] = speed;
+        let (trim, lp, z0, with) = hover_map_turn(&s, speed, rate)?;
         let sh = flapping_shooting();
-        let (z, _) = lp.settle(&z0, 300, &flapping_integrator())?;
-        let with = find_periodic_orbit(&lp, &z, &sh)?;
         let off = TurnLoopWithout310(lp);
         let (z2, _) = off.settle(&z0, 300, &flapping_integrator())?;
         let without = find_periodic_orbit(&off, &z2, &sh)?;
@@ -360,11 +381,9 @@ fn fly_turn_map_at_trim(
 /// (3.10), at `sec-5.2/banked-turn`'s turn and at half its rate.
 pub fn banked_turn_map_at_trim() -> Result<Evidence, Error> {
     use super::cruise::FLIES_V_STAR_TOL;
-    use crate::mfi::control::design_about_trim;
     use crate::mfi::map::SEED;
-    use crate::mfi::turn::turn_trim;
     let s = HoverScenario::blowfly()?;
-    let (m, fit) = (s.morphology, &s.fit);
+    let m = s.morphology;
     let mut e = Evidence::new(
         "sec-5.2/banked-turn-map-at-trim",
         "the banked turn's radius shortfall is (3.10) missing from the design model, shown a second way: with the turn's trim and the map fitted at it on the model with (3.10), the redesigned loop flies the commanded circle V/Ω on the exact model with (3.10), at every turn tested",
@@ -374,13 +393,8 @@ pub fn banked_turn_map_at_trim() -> Result<Evidence, Error> {
     let (mut least_share, mut err_share) = (f64::INFINITY, 0.0f64);
     for (speed, rate) in [(0.5, 2.0), (0.5, 1.0)] {
         let tag = format!("V={speed}, Ω={rate}");
-        let t0 = turn_trim(&m, &fit.w0, &fit.w, speed, rate)?;
-        let lp = design_about_trim(&m, &fit.w0, &fit.w, t0, &HoverWeights::default())?.lp;
-        let mut z0 = SVector::<f64, 9>::zeros();
-        z0[0] = speed;
+        let (t0, _, _, old) = hover_map_turn(&s, speed, rate)?;
         let sh = flapping_shooting();
-        let (z, _) = lp.settle(&z0, 300, &flapping_integrator())?;
-        let old = find_periodic_orbit(&lp, &z, &sh)?;
         let r_old = old.mean()[0].hypot(old.mean()[1]) / rate;
         let fp_old = old.fixed_point_error(sh.integrator.rtol) / rate;
         let t3 = turn_trim_with_3_10(&m, &t0)?;

@@ -159,22 +159,24 @@ pub fn input_formula_check() -> Result<Evidence, Error> {
     .demonstration())
 }
 
+/// `base · 2^j` for `j = lo ..= hi`: the sweeps' grids.
+fn doublings(lo: i32, hi: i32, base: f64) -> Vec<f64> {
+    (lo..=hi).map(|j| base * 2f64.powi(j)).collect()
+}
+
 /// §4.4's footnote: "the magnitude of the input … to the fast system must increase as ε
 /// decreases", measured on Example 4.4.1's exact closed loop in both regimes.
 pub fn input_vs_eps_check() -> Result<Evidence, Error> {
-    let k = |lo: i32, hi: i32, base: f64| -> Vec<f64> {
-        (lo..=hi).map(|j| base * 2f64.powi(j)).collect()
-    };
     let t_a = 0.05;
     let small = regime(
         "ε ≪ T (T = 0.05, ε = T/256 … T/4)",
-        k(-8, -2, t_a),
+        doublings(-8, -2, t_a),
         |e| (e, t_a),
     )?;
     let t_b = 0.001;
     let large = regime(
         "T ≪ ε (T = 0.001, ε = 4T … 256T)",
-        k(2, 8, t_b),
+        doublings(2, 8, t_b),
         |e| (e, t_b),
     )?;
     let e = Evidence::new(
@@ -201,19 +203,16 @@ pub fn input_vs_eps_check() -> Result<Evidence, Error> {
 /// Example 4.4.1, Figure 4.10: "both parameters have the effect of requiring a larger
 /// amplitude": sweeps of `T` in both regimes, and the four `(ε, T)` of Figures 4.9–4.10.
 pub fn input_tradeoff_check() -> Result<Evidence, Error> {
-    let k = |lo: i32, hi: i32, base: f64| -> Vec<f64> {
-        (lo..=hi).map(|j| base * 2f64.powi(j)).collect()
-    };
     let e_c = 0.05;
     let small_t = regime(
         "T ≪ ε (ε = 0.05, T = ε/256 … ε/4)",
-        k(-8, -2, e_c),
+        doublings(-8, -2, e_c),
         |t| (e_c, t),
     )?;
     let e_d = 0.001;
     let large_t = regime(
         "ε ≪ T (ε = 0.001, T = 4ε … 256ε)",
-        k(2, 8, e_d),
+        doublings(2, 8, e_d),
         |t| (e_d, t),
     )?;
     // Figure 4.10's four cases.
