@@ -232,3 +232,123 @@ pub fn coefficients() -> Result<Evidence, Error> {
     )
     .error(1e-14, ROUND_OFF))
 }
+
+/// §3.3.1 below (3.1): "the orientation of these forces is always opposite to the wing
+/// velocity", of the translational normal and tangential forces (3.1).
+///
+/// Read as: each has a non-positive component along the velocity `d` of the centre of
+/// pressure relative to the air (they oppose the motion). Read strictly (antiparallel to
+/// `d`) it contradicts (3.3): a force along `−d` has no lift when the body is at rest (`d`
+/// lies in the stroke plane), yet `C_L` peaks at 45° (erratum E54). Sampled over the
+/// hover kinematics (β = 0, 1), random inputs of the unit box, body velocities of (3.10)
+/// up to 1 m/s along each axis, both stroke conventions, blowfly and fruit fly. `F_N` and
+/// `F_T` are the force's components on the wing normal `n = c × e_r` and on the chord `c`
+/// (orthonormal, both ⊥ the span `e_r`): the model without the rotational force (x̂₀ = ¾).
+pub fn force_orientation() -> Result<Evidence, Error> {
+    use crate::mfi::aero::wing_axes;
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3_07);
+    let mut params: Vec<WingParams> = [0.0, 1.0]
+        .iter()
+        .map(|&beta| WingParams {
+            beta,
+            ..WingParams::default()
+        })
+        .collect();
+    for _ in 0..6 {
+        params.push(WingParams {
+            gamma: rng.random_range(-1.0..1.0),
+            beta: rng.random_range(-1.0..1.0),
+            rho: rng.random_range(-1.0..1.0),
+        });
+    }
+    let mut velocities = vec![Vector3::zeros()];
+    for axis in 0..3 {
+        for s in [-1.0, 1.0] {
+            let mut u = Vector3::zeros();
+            u[axis] = s;
+            velocities.push(u);
+        }
+    }
+    velocities.push(Vector3::new(0.3, 0.2, -0.25));
+    let (mut max_n, mut max_t, mut min_sin, mut max_angle) =
+        (f64::NEG_INFINITY, f64::NEG_INFINITY, f64::INFINITY, 0.0f64);
+    let (mut rot_along, mut moving, mut samples) = (0usize, 0usize, 0usize);
+    for base in [Morphology::blowfly()?, Morphology::fruit_fly()?] {
+        for stroke_sign in [-1.0, 1.0] {
+            let full = Morphology {
+                stroke_sign,
+                ..base
+            };
+            let translational = Morphology {
+                x0_hat: 0.75,
+                ..full
+            };
+            let period = full.period();
+            for p in &params {
+                for vb in &velocities {
+                    // Body speeds in units of the wing's mean speed, so the fruit fly sees the
+                    // same regimes (reversed flow, forward flight) as the blowfly.
+                    let vb = vb * (full.r2_hat * full.wing_length * full.wingbeat_frequency * 4.0);
+                    for k in 0..128 {
+                        let t = period * (k as f64 + 0.37) / 128.0;
+                        let w = wing_state(t, period, p);
+                        for side in [Side::Right, Side::Left] {
+                            samples += 1;
+                            let (e_r, e_phi, chord) = wing_axes(side, &w, stroke_sign);
+                            let r_cp = full.r2_hat * full.wing_length;
+                            let v = e_phi * (r_cp * w.stroke_rate) + vb;
+                            let u = v - e_r * v.dot(&e_r);
+                            if u.norm() < 1e-3 * r_cp * full.wingbeat_frequency {
+                                continue;
+                            }
+                            moving += 1;
+                            let d = u / u.norm();
+                            let f = wing_force(&translational, side, &w, &vb).force;
+                            let normal = chord.cross(&e_r);
+                            let (f_n, f_t) = (normal * f.dot(&normal), chord * f.dot(&chord));
+                            if f_n.norm() > 0.0 {
+                                max_n = max_n.max(f_n.dot(&d) / f_n.norm());
+                                min_sin = min_sin.min(-f_n.dot(&d) / f_n.norm());
+                            }
+                            // C_T ≠ 0 only where |cos α| = |c·d| ≥ cos 45° (3.2); elsewhere F·c is
+                            // round-off of a force along n.
+                            if chord.dot(&d).powi(2) >= 0.5 && f_t.norm() > 0.0 {
+                                max_t = max_t.max(f_t.dot(&d) / f_t.norm());
+                            }
+                            if f.norm() > 0.0 {
+                                let c = (-f.dot(&d) / f.norm()).clamp(-1.0, 1.0);
+                                max_angle = max_angle.max(c.acos().to_degrees());
+                            }
+                            // The rotational force (3.8) alone: the full force less the
+                            // translational one.
+                            let f_rot = wing_force(&full, side, &w, &vb).force - f;
+                            if f_rot.dot(&d) > 0.0 {
+                                rot_along += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(Evidence::new(
+        "sec-3.3.1/force-orientation",
+        "the translational normal and tangential forces (3.1) each oppose the wing's velocity relative to the air (a non-positive component along it) in every regime sampled; they are not antiparallel to it, which (3.3)'s lift rules out",
+    )
+    .figure_with_floor("wing samples (2 insects × 2 conventions × 8 inputs × 8 body velocities × 128 instants × 2 wings)", samples as f64, 0.0)
+    .figure_with_floor("samples with the wing moving relative to the air", moving as f64, 0.0)
+    .figure("max F_N·d/|F_N|", max_n)
+    .figure("max F_T·d/|F_T|", max_t)
+    .figure("min cos∠(F_N, −d) = min sin α", min_sin)
+    .figure("max angle between F_N + F_T and −d, degrees", max_angle)
+    .figure_with_floor("share of moving samples where the rotational force (3.8) has F_rot·d > 0", rot_along as f64 / moving.max(1) as f64, 0.0)
+    .at_most("F_N·d ≤ 0 wherever the wing moves", "the normal force is set against the normal velocity (3.1), read as 'opposite'", max_n, 0.0)
+    .demonstration()
+    .at_most("F_T·d ≤ 0 wherever C_T ≠ 0", "the tangential force is set against the chordwise velocity (3.1), read as 'opposite'", max_t, 0.0)
+    .demonstration()
+    .above("the translational force leans > 10° from −d somewhere", "the strict reading (antiparallel) must be seen to fail: with it (3.3) would give no lift at rest", max_angle, 10.0)
+    .demonstration()
+    .reading("'opposite' read as a non-positive component along the velocity of the centre of pressure relative to the air (3.10); the rotational force (3.8) is signed with α̇ (R3-13) and is not part of this sentence")
+    .erratum("E54"))
+}

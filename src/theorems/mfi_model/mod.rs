@@ -8,11 +8,11 @@
 //!
 //! | file | ids |
 //! |---|---|
-//! | [`aerodynamics`] | `eq-3.11/lift-drag`, `eq-3.17/torque`, `sec-3.3.1/coefficients` |
+//! | [`aerodynamics`] | `eq-3.11/lift-drag`, `eq-3.17/torque`, `sec-3.3.1/force-orientation`, `sec-3.3.1/coefficients` |
 //! | [`rigid_body`] | `eq-5.2/…`, `eq-3.18/newton-euler`, `eq-3.17/body-transform` |
 //! | [`mean_wrench`] | `eq-5.7/convergence`, `sec-1.2/accelerations`, `sec-5.1/magnitudes` |
 //! | [`wrench_map`] | `eq-5.16/fit`, `eq-5.17/…`, `eq-5.18/five-dof` |
-//! | [`open_loop`] | `open-loop/hover`, `eq-5.4/integrator-plateau` |
+//! | [`open_loop`] | `open-loop/hover`, `sec-5/no-hover-input`, `eq-5.4/integrator-plateau` |
 //! | [`parameter_roles`] | `sec-5.1/parameter-roles`, `sec-5.1/base-kinematics` |
 //! | [`conventions`] | `sec-5.4/stroke-convention-maps` |
 //! | [`second_pass`] | `eq-3.6/r2-definition`, `sec-5.1/stroke-convention`, `eq-3.17/moment-arm` |
@@ -36,6 +36,10 @@ use crate::evidence::Evidence;
 pub const CHECKS: &[Check] = &[
     Check::new(&["eq-3.11/lift-drag"], Run::One(aerodynamics::lift_drag)),
     Check::new(&["eq-3.17/torque"], Run::One(aerodynamics::torque)),
+    Check::new(
+        &["sec-3.3.1/force-orientation"],
+        Run::One(aerodynamics::force_orientation),
+    ),
     Check::new(
         &["sec-3.3.1/coefficients"],
         Run::One(aerodynamics::coefficients),
@@ -72,6 +76,10 @@ pub const CHECKS: &[Check] = &[
     ),
     Check::new(&["sec-5.1/magnitudes"], Run::One(mean_wrench::magnitudes)),
     Check::new(&["open-loop/hover"], Run::One(open_loop::open_loop)),
+    Check::new(
+        &["sec-5/no-hover-input"],
+        Run::One(open_loop::no_hover_input),
+    ),
     Check::new(
         &["eq-5.4/integrator-plateau"],
         Run::One(open_loop::integrator_plateau),

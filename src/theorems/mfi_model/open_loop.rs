@@ -163,3 +163,100 @@ fn acceleration_norm(body: &FlappingBody, t: f64, x: &SVector<f64, 12>) -> f64 {
     let d = body.eval(t, x);
     Vector3::new(d[3], d[4], d[5]).norm()
 }
+
+/// §5 intro: "there is no input u*(t) such that s(0) + S(0)w(u*(t), u̇*(t)) = 0", for every
+/// input, not only `g₀`.
+///
+/// The argument (the record's requirements are its steps, each an identity of the model):
+/// 1. At `x = 0` the body is at rest, so (3.10) adds nothing and each force (3.6)–(3.8)
+///    carries `U_cp = r̂₂Rφ̇`: a wing at a stroke reversal (`φ̇ = 0`) exerts nothing.
+/// 2. Each wing's force is ⊥ its span (`n`, `c` ⊥ `e_r`), so about a hinge at the centre of
+///    mass its torque is `r̂₂R|F|`; and `|F| ≤ qU(3.8U + C_rot ĉ c_max|ϕ̇|)` (C_N ≤ 3.4, C_T ≤ 0.4).
+/// 3. Balance at every `t`: zero torque makes `|F_l| = |F_r|`, `f_z = mg` makes their sum ≥ mg,
+///    so each wing needs `U ≥ U_min(Ȧ)` at every `t`, `Ȧ` a bound on `|ϕ̇|`: `φ̇` never vanishes,
+///    keeps its sign, and the stroke advances by at least `δ = U_min/(r̂₂R)` rad/s, past any
+///    bounded stroke (|φ| ≤ 90°, the reading) within `π/δ`. The wings must flap back and forth,
+///    and at each reversal the wrench is zero (for the crate's family, at t = 0 and T/2).
+pub fn no_hover_input() -> Result<Evidence, Error> {
+    use crate::mfi::aero::{Side, wing_axes, wing_force};
+    use crate::mfi::kinematics::WingState;
+    use crate::mfi::wrench::wrench_at;
+    use rand::{Rng, SeedableRng};
+    use std::f64::consts::PI;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5_006);
+    let (mut at_reversal, mut max_reversal_wrench) = (0.0f64, 0.0f64);
+    let (mut max_ratio, mut max_spanwise) = (0.0f64, 0.0f64);
+    let mut e = Evidence::new(
+        "sec-5/no-hover-input",
+        "no wing motion holds the body at x = 0: a wing at a reversal exerts no force, and a balance at every instant would need both strokes to advance monotonically, without bound",
+    );
+    for (name, m) in [
+        ("blowfly", Morphology::blowfly()?),
+        ("fruit fly", Morphology::fruit_fly()?),
+    ] {
+        let (period, r_cp) = (m.period(), m.r2_hat * m.wing_length);
+        let q = 0.5 * m.air_density * m.wing_area;
+        let k_rot = m.c_rot() * m.c_hat * m.max_chord();
+        let rest = Vector3::zeros();
+        for _ in 0..400 {
+            for side in [Side::Right, Side::Left] {
+                // Any wing state, rates up to 20× the hover kinematics' peaks.
+                let mut w = WingState {
+                    stroke: rng.random_range(-PI..PI),
+                    stroke_rate: 0.0,
+                    rotation: rng.random_range(-PI..PI),
+                    rotation_rate: rng.random_range(-20.0..20.0) * PI / period,
+                };
+                at_reversal =
+                    at_reversal.max(wing_force(&m, side, &w, &rest).force.norm() / m.f0());
+                w.stroke_rate = rng.random_range(-20.0..20.0) * PI / period;
+                let f = wing_force(&m, side, &w, &rest).force;
+                let u = r_cp * w.stroke_rate.abs();
+                let bound = q * u * (3.8 * u + k_rot * w.rotation_rate.abs());
+                max_ratio = max_ratio.max(f.norm() / bound);
+                let (e_r, _, _) = wing_axes(side, &w, m.stroke_sign);
+                if f.norm() > 0.0 {
+                    max_spanwise = max_spanwise.max(e_r.dot(&f).abs() / f.norm());
+                }
+            }
+        }
+        // The crate's family: every wing reverses at t = 0 and T/2, whatever v.
+        for _ in 0..64 {
+            let v = SVector::<f64, 6>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            for t in [0.0, 0.5 * period] {
+                let w = wrench_at(&m, &v, t, &rest);
+                max_reversal_wrench = max_reversal_wrench.max(w.amax() / m.f0().min(m.tau0()));
+            }
+        }
+        // |ϕ̇| over the unit box: (π/4)(2π/T) + max|ġ_γ| = (π²/T)(1/2 + 2/(15√3)).
+        let a_box = PI * PI / period * (0.5 + 2.0 / (15.0 * 3f64.sqrt()));
+        for (label, a_dot) in [("|β| ≤ 1", a_box), ("10× that", 10.0 * a_box)] {
+            let (qa, qb) = (3.8 * q, q * k_rot * a_dot);
+            let u_min = (-qb + (qb * qb + 2.0 * qa * m.f0()).sqrt()) / (2.0 * qa);
+            let delta = u_min / r_cp;
+            e = e
+                .figure(
+                    format!("{name}, |ϕ̇| ≤ Ȧ ({label}): least |φ̇| of a balance, rad/s"),
+                    delta,
+                )
+                .figure(
+                    format!("{name}, |ϕ̇| ≤ Ȧ ({label}): wingbeats for it to sweep 180°"),
+                    PI / delta / period,
+                );
+        }
+    }
+    Ok(e
+        .figure_with_floor("max |F|/f₀ of a wing at a reversal (φ̇ = 0), 800 random states per insect", at_reversal, 0.0)
+        .figure("max |F| / qU(3.8U + C_rot ĉ c_max|ϕ̇|), 800 random moving states per insect", max_ratio)
+        .figure_with_floor("max |e_r·F|/|F| (force ⊥ span)", max_spanwise, 1e-12)
+        .figure_with_floor("max |w(t)| at t = 0, T/2 over 64 random v per insect (units f₀, τ₀)", max_reversal_wrench, 1e-15)
+        .at_most("a wing at a reversal exerts no force", "(3.6)–(3.9): every force carries U_cp = r̂₂Rφ̇ (body at rest)", at_reversal, 0.0)
+        .demonstration()
+        .at_most("|F| ≤ qU(3.8U + C_rot ĉ c_max|ϕ̇|)", "C_N ≤ 3.4, C_T ≤ 0.4 in (3.2); n ⊥ c", max_ratio, 1.0)
+        .demonstration()
+        .at_most("the force is ⊥ the span to 1e-12", "n = c × e_r and c are ⊥ e_r: the torque about the hinge is r̂₂R|F|", max_spanwise, 1e-12)
+        .demonstration()
+        .at_most("the crate's inputs leave the wrench zero at t = 0 and T/2", "φ̇ = −(π/3)ω sin ωt + γġ_γ vanishes there for every v (5.8)", max_reversal_wrench, 1e-12)
+        .demonstration()
+        .reading("u*(t) read as any C¹ wing motion with |ϕ̇| bounded and the stroke bounded (|φ| ≤ 90°: the wing cannot pass through the body); both hinges at the centre of mass, as in both insects of the crate; with offset hinges step 3's |F_l| = |F_r| does not follow and the argument is not made"))
+}

@@ -110,9 +110,124 @@ pub fn mean_wrench() -> Result<Vec<Evidence>, Error> {
     Ok(out)
 }
 
+/// (5.36) as printed: the right wing's `f_x`, `f_y` terms with the left wing's angle `φ_l`.
+fn force_5_36_printed(a: f64, (pl, dl): (f64, f64), (_pr, dr): (f64, f64)) -> [f64; 3] {
+    let (ql, qr) = (dl.abs() * dl, dr.abs() * dr);
+    let (sl, cl) = libm::sincos(pl);
+    [
+        a * (-ql * cl - qr * cl),
+        a * (ql * sl - qr * sl),
+        a * (dl * dl + dr * dr),
+    ]
+}
+
+/// (5.36) as printed against each wing's own angle (E12): they agree when the wings
+/// move alike (`φ_l = φ_r`) and part once they do not, and in print the force of the
+/// right wing moves with the left wing's offset alone, which no quasi-steady wing does.
+pub fn printed_right_wing() -> Result<Evidence, Error> {
+    let m = Morphology::blowfly()?;
+    let s = Sawtooth::balanced(&m)?;
+    let f0 = m.f0();
+    let n = 400;
+    let times: Vec<f64> = (0..n)
+        .map(|k| (k as f64 + 0.5) / n as f64 * s.period)
+        .collect();
+    let force = |l: &SawParams, r: &SawParams, t: f64| {
+        let w = s.wrench(l, r, t);
+        [w[0], w[1], w[2]]
+    };
+    let printed = |l: &SawParams, r: &SawParams, t: f64| {
+        force_5_36_printed(s.force_constant, s.stroke(l, t), s.stroke(r, t))
+    };
+    let gap = |l: &SawParams, r: &SawParams| {
+        let mut mean = [0.0f64; 3];
+        let mut peak = 0.0f64;
+        for &t in &times {
+            let (a, b) = (force(l, r, t), printed(l, r, t));
+            for i in 0..3 {
+                mean[i] += (b[i] - a[i]) / n as f64;
+                peak = peak.max((b[i] - a[i]).abs() / f0);
+            }
+        }
+        (mean.map(|x| x.abs() / f0), peak)
+    };
+    let alike = SawParams {
+        rho: 0.4,
+        kappa: 0.2,
+        gamma: 0.15,
+    };
+    let (_, same_peak) = gap(&alike, &alike);
+    // Offsets of opposite sign: a yaw/roll command (γ_l = −γ_r), the asymmetric case.
+    let (l, r) = (
+        SawParams {
+            gamma: 0.2,
+            ..alike
+        },
+        SawParams {
+            gamma: -0.2,
+            ..alike
+        },
+    );
+    let (mean_gap, peak_gap) = gap(&l, &r);
+    // The right wing held, the left wing's offset changed: the printed right-wing terms move.
+    let right = SawParams {
+        rho: 0.5,
+        kappa: 0.0,
+        gamma: 0.0,
+    };
+    let right_terms = |left: &SawParams, t: f64| {
+        let (pl, _) = s.stroke(left, t);
+        let (_, dr) = s.stroke(&right, t);
+        let qr = dr.abs() * dr;
+        let (sl, cl) = libm::sincos(pl);
+        [-s.force_constant * qr * cl, -s.force_constant * qr * sl]
+    };
+    let mut moved = 0.0f64;
+    for &t in &times {
+        let (a, b) = (
+            right_terms(
+                &SawParams {
+                    gamma: -0.3,
+                    ..right
+                },
+                t,
+            ),
+            right_terms(
+                &SawParams {
+                    gamma: 0.3,
+                    ..right
+                },
+                t,
+            ),
+        );
+        moved = moved.max((a[0] - b[0]).abs().max((a[1] - b[1]).abs()) / f0);
+    }
+    Ok(Evidence::new(
+        "eq-5.36/printed-right-wing",
+        "(5.36) as printed, with cos φ_l and sin φ_l in the right wing's terms, equals the force of each wing at its own angle only when the wings move alike; otherwise it misses, and its right-wing force follows the left wing's offset",
+    )
+    .figure_with_floor("max |printed − own angles|/mg, wings alike (ρ 0.4, κ 0.2, γ 0.15), 400 instants", same_peak, 1e-15)
+    .figure("max |printed − own angles|/mg, γ_l = 0.2, γ_r = −0.2", peak_gap)
+    .figure("|mean f_x printed − own angles|/mg, γ_l = 0.2, γ_r = −0.2", mean_gap[0])
+    .figure("|mean f_y printed − own angles|/mg, γ_l = 0.2, γ_r = −0.2", mean_gap[1])
+    .figure_with_floor("|mean f_z printed − own angles|/mg, γ_l = 0.2, γ_r = −0.2", mean_gap[2], 1e-15)
+    .figure("max change of the printed right-wing f_x, f_y terms/mg when only γ_l goes −0.3 → 0.3", moved)
+    .at_most("printed = own angles when φ_l = φ_r, to 1e-12 mg", "round-off: the two forms are one expression then", same_peak, 1e-12)
+    .demonstration()
+    .above("printed misses own angles by > 1e-3 mg once φ_l ≠ φ_r", "a misprint must be seen (E12)", peak_gap, 1e-3)
+    .demonstration()
+    .above("the printed right-wing terms move by > 1e-3 mg with the left wing's offset alone", "a quasi-steady wing's force depends on its own state only (3.6)–(3.9)", moved, 1e-3)
+    .demonstration()
+    .erratum("E12"))
+}
+
 /// The group's checks, in the order `verify` prints them.
 pub const CHECKS: &[Check] = &[
     Check::new(&["eq-5.34/drag-sign"], Run::One(drag_sign)),
+    Check::new(
+        &["eq-5.36/printed-right-wing"],
+        Run::One(printed_right_wing),
+    ),
     Check::new(&["eq-5.38/mean-wrench"], Run::Many(mean_wrench)),
     Check::new(
         &[
