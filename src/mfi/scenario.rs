@@ -62,9 +62,15 @@ impl HoverScenario {
     /// The blowfly at wingbeat frequency `f` (Hz): the wing area re-balanced, the map
     /// refitted and `K_h` redesigned with the default weights.
     pub fn blowfly_at(f: f64) -> Result<Self, Error> {
+        Self::insect_at(Morphology::blowfly()?, f)
+    }
+
+    /// The insect `m` at wingbeat frequency `f` (Hz): the wing area re-balanced, the map
+    /// refitted and `K_h` redesigned with the default weights.
+    pub fn insect_at(m: Morphology, f: f64) -> Result<Self, Error> {
         let m = Morphology {
             wingbeat_frequency: f,
-            ..Morphology::blowfly()?
+            ..m
         }
         .balanced()?;
         Self::new(m, HoverWeights::default())

@@ -113,7 +113,7 @@
 //! fourier, fourier_tail_bounds, stroke_range, reversals, mean_wrench, mean_wrench_with,
 //! wrench, normalize}, fit_pwm_map, jacobian_at_v0, printed_map, PwmHover::{unclipped_command,
 //! command, start, wingbeat}}` and the `PwmBody` field; `scenario::{fitted_map,
-//! HoverScenario::{new, blowfly, fruit_fly, blowfly_at, with_weights, with_bandwidth, hover_loop,
+//! HoverScenario::{new, blowfly, fruit_fly, blowfly_at, insect_at, with_weights, with_bandwidth, hover_loop,
 //! wingbeat_over_bandwidth}, PwmHoverScenario::{blowfly, hover_loop}, faster_weights,
 //! perturbed_starts}`.
 //!

@@ -1482,17 +1482,18 @@ fn fuzz_mfi() {
 
     // --- scenarios ---------------------------------------------------------------------------------
     m.fuzz(
-        "scenario: blowfly_at, with_weights, faster_weights, HoverScenario::new",
+        "scenario: blowfly_at, insect_at, with_weights, faster_weights, HoverScenario::new",
         40,
         (
             mostly(4, decades(1.5, 3.0)),
             mostly(4, decades(-1.0, 1.0)),
-            0u8..3,
+            0u8..4,
         ),
         |(f, scale, which)| {
             let r = match which {
                 0 => HoverScenario::blowfly_at(f),
                 1 => blowfly_scenario().with_weights(faster_weights(scale)),
+                3 => HoverScenario::insect_at(perturbed(3, scale.log10()), f),
                 _ => HoverScenario::new(
                     perturbed(2, f.log10() - 150f64.log10()),
                     faster_weights(scale),
@@ -1502,7 +1503,7 @@ fn fuzz_mfi() {
                 Ok(s) => {
                     hurwitz_design(&s.design)?;
                     all_finite("scenario", [s.wingbeat_over_bandwidth()])?;
-                    if which == 0 {
+                    if which == 0 || which == 3 {
                         carries_weight(&s.morphology)?;
                     }
                     let _ = s.hover_loop();

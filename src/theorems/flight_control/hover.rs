@@ -8,6 +8,7 @@ use crate::mfi::body::{flapping_integrator, flapping_shooting};
 use crate::mfi::control::{
     AveragedHoverLoop, controllability_gap, controllability_rank, hover_linearization,
 };
+use crate::mfi::morphology::Morphology;
 use crate::mfi::scenario::{HoverScenario, perturbed_starts};
 use crate::numerics::integrate::{Schedule, flow};
 use crate::numerics::periodic_orbit::find_periodic_orbit;
@@ -323,11 +324,58 @@ pub fn design_and_orbit() -> Result<Vec<Evidence>, Error> {
 /// (100–600 Hz; the wing area re-balanced and the map refitted and `K_h` redesigned
 /// at each frequency with the same weights).
 pub fn hover_order_in_period() -> Result<Evidence, Error> {
+    order_in_period(OrderSweep {
+        id: "fig-5.5/hover-order-in-T",
+        claim: "the exact hover orbit's size sup‖x_T‖ shrinks like the wingbeat period T (Theorem 4.3.1), from 60 to 600 Hz",
+        insect: Morphology::blowfly()?,
+        freqs: &[60.0, 75.0, 100.0, 150.0, 225.0, 300.0, 450.0, 600.0],
+        low: 50.0,
+        nominal: None,
+        reading: "span 10 in T; at 50 Hz the orbit saturates the command and leaves the O(T) line (figures), and below 41 Hz the orbit is lost (sec-4.5/breaking-ratio); map refitted and K_h redesigned per frequency",
+    })
+}
+
+/// [`hover_order_in_period`] on the fruit fly (nominal 220 Hz), the second insect of
+/// §4.3's "the wingbeat period of flying insects is small enough" (issue 3 of §4.3).
+pub fn hover_order_in_period_fruit_fly() -> Result<Evidence, Error> {
+    order_in_period(OrderSweep {
+        id: "fig-5.5/hover-order-in-T/fruit-fly",
+        claim: "the fruit fly's exact hover orbit shrinks like the wingbeat period T (Theorem 4.3.1), from 147 to 880 Hz, around its 220 Hz",
+        insect: Morphology::fruit_fly()?,
+        freqs: &[147.0, 220.0, 330.0, 440.0, 660.0, 880.0],
+        low: 88.0,
+        nominal: Some(220.0),
+        reading: "span 6 in T around the nominal 220 Hz; the blowfly's LQR weights (HoverWeights::default), so the fruit fly's loop is faster relative to its wingbeat (the ratio figure); at 88 Hz the orbit leaves the O(T) line and its command saturates (figures), and at 55 Hz no orbit is found; map refitted and K_h redesigned per frequency",
+    })
+}
+
+/// One insect's sweep for [`order_in_period`].
+struct OrderSweep<'a> {
+    id: &'a str,
+    claim: &'a str,
+    insect: Morphology,
+    freqs: &'a [f64],
+    /// A frequency below the sweep, reported as figures (where the law ends).
+    low: f64,
+    /// The insect's own frequency, if its wingbeat-to-bandwidth ratio is reported.
+    nominal: Option<f64>,
+    reading: &'a str,
+}
+
+fn order_in_period(sw: OrderSweep<'_>) -> Result<Evidence, Error> {
     use crate::numerics::convergence::fit_power_law;
-    let freqs = [60.0, 75.0, 100.0, 150.0, 225.0, 300.0, 450.0, 600.0];
+    let OrderSweep {
+        id,
+        claim,
+        insect,
+        freqs,
+        low,
+        nominal,
+        reading,
+    } = sw;
     // The frequencies are independent points: computed concurrently, in the sweep's order.
-    let points = crate::numerics::parallel::par_map_ordered(&freqs, |&f| -> Result<_, Error> {
-        let lp = HoverScenario::blowfly_at(f)?.hover_loop();
+    let points = crate::numerics::parallel::par_map_ordered(freqs, |&f| -> Result<_, Error> {
+        let lp = HoverScenario::insect_at(insect, f)?.hover_loop();
         let o = find_periodic_orbit(&lp, &SVector::zeros(), &flapping_shooting())?;
         let radius = spectral_radius_with_error(&lp, &o, &flapping_shooting(), 100.0)?;
         let mean = o.mean();
@@ -353,16 +401,14 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
     let f_sup = fit_power_law(&periods, &sup)?;
     let f_att = fit_power_law(&periods, &att)?;
     let f_rate = fit_power_law(&periods, &rate_rip)?;
-    // Where the law ends: at 50 Hz the orbit's own command saturates (unclipped ‖v‖∞ > 1).
-    let lp50 = HoverScenario::blowfly_at(50.0)?.hover_loop();
-    let o50 = find_periodic_orbit(&lp50, &SVector::zeros(), &flapping_shooting())?;
-    let line50 = f_sup.constant * (1.0f64 / 50.0).powf(f_sup.order);
-    let sat50 = lp50.peak_unclipped(&o50.samples);
+    // Where the law ends: at the low frequency the orbit's own command saturates
+    // (unclipped ‖v‖∞ > 1) for the blowfly.
+    let lp_low = HoverScenario::insect_at(insect, low)?.hover_loop();
+    let o_low = find_periodic_orbit(&lp_low, &SVector::zeros(), &flapping_shooting())?;
+    let line_low = f_sup.constant * (1.0f64 / low).powf(f_sup.order);
+    let sat_low = lp_low.peak_unclipped(&o_low.samples);
     let mut e = crate::theorems::generic::with_sweep_figures(
-        Evidence::new(
-            "fig-5.5/hover-order-in-T",
-            "the exact hover orbit's size sup‖x_T‖ shrinks like the wingbeat period T (Theorem 4.3.1), from 60 to 600 Hz",
-        ),
+        Evidence::new(id, claim),
         "T",
         "sup‖x_T‖",
         &periods,
@@ -372,11 +418,15 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
     if let Some(s) = e.sweeps.last_mut() {
         s.expected = Some((1.0, 0.1));
     }
+    if let Some(f) = nominal {
+        let r = HoverScenario::insect_at(insect, f)?.wingbeat_over_bandwidth();
+        e = e.figure(format!("{f} Hz: wingbeat over the loop's bandwidth"), r);
+    }
     Ok(e.figure("fitted order of the mean attitude offset", f_att.order)
         .figure("fitted order of the angular-rate ripple", f_rate.order)
         .figure("max Floquet multiplier modulus over the sweep", rho)
-        .figure("50 Hz: sup‖x_T‖ over the fitted O(T) line", o50.amplitude() / line50)
-        .figure("50 Hz: peak unclipped ‖v‖∞ on the orbit", sat50)
+        .figure(format!("{low} Hz: sup‖x_T‖ over the fitted O(T) line"), o_low.amplitude() / line_low)
+        .figure(format!("{low} Hz: peak unclipped ‖v‖∞ on the orbit"), sat_low)
         .diagnostic("error of max |μ| (at the frequency that decides the verdict)", rho_err)
         .within("|fitted order of sup‖x_T‖ − 1| ≤ 0.1", "Theorem 4.3.1: ‖x_T‖ ≤ kT", f_sup.order, 1.0, 0.1)
         .error(f_sup.order_half_width(), "the 95 % half-width of the log–log slope: Student's t (n − 2 dof) × its standard error")
@@ -384,7 +434,7 @@ pub fn hover_order_in_period() -> Result<Evidence, Error> {
         .regression()
         .below("|μ| < 1 at every frequency", "exponentially stable orbit", rho, 1.0)
         .error(rho_err, RHO_ERROR)
-        .reading("span 10 in T; at 50 Hz the orbit saturates the command and leaves the O(T) line (figures), and below 41 Hz the orbit is lost (sec-4.5/breaking-ratio); map refitted and K_h redesigned per frequency"))
+        .reading(reading))
 }
 
 /// `eq-5.20/blocks`: (5.20)'s `A` and `B` as the crate writes them by hand

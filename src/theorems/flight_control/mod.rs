@@ -52,6 +52,10 @@ pub const CHECKS: &[Check] = &[
         Run::One(hover::hover_order_in_period),
     ),
     Check::new(
+        &["fig-5.5/hover-order-in-T/fruit-fly"],
+        Run::One(hover::hover_order_in_period_fruit_fly),
+    ),
+    Check::new(
         &["sec-5.2/yaw-on-the-spot"],
         Run::One(steering::yaw_on_the_spot),
     ),
