@@ -12,6 +12,7 @@
 //! | [`linear_stability`] | `eq-5.21/unstable-but-controllable`, `eq-5.24/unstable-but-controllable` |
 //! | [`steering`] | `sec-5.2/yaw-on-the-spot`, `sec-5.2/banked-turn`, `sec-5.2/banked-turn-body-velocity`, `sec-5.2/banked-turn-map-at-trim`, `eq-5.26/cruise-residual-order` |
 //! | [`breaking_ratio`] | `sec-4.5/breaking-ratio` |
+//! | [`separation`] | `sec-4.5/separation-ratio/mfi` |
 //! | [`thorax`] | `lemma-4.4.1/thorax-…` |
 //! | [`cruise`] | `eq-5.24/cruise-trim`, `eq-5.24/linearization`, `eq-5.26/cruise`, `eq-5.26/cruise-body-velocity`, `eq-5.26/cruise-map-at-trim` |
 //! | [`feedforward`] | `eq-5.30/steady-state-reason` |
@@ -21,6 +22,7 @@ pub mod cruise;
 pub mod feedforward;
 pub mod hover;
 pub mod linear_stability;
+pub mod separation;
 pub mod steering;
 pub mod thorax;
 
@@ -64,12 +66,20 @@ pub const CHECKS: &[Check] = &[
         Run::One(thorax::thorax_hover),
     ),
     Check::new(
+        &["sec-4.5/separation-ratio/mfi"],
+        Run::One(separation::separation_ratio_mfi),
+    ),
+    Check::new(
         &["lemma-4.4.1/thorax-held-v"],
         Run::One(thorax::thorax_held_v),
     ),
     Check::new(
         &["lemma-4.4.1/thorax-offset-first-order"],
         Run::One(thorax::thorax_offset_first_order),
+    ),
+    Check::new(
+        &["lemma-4.4.1/thorax-z-offset"],
+        Run::One(thorax::thorax_z_offset),
     ),
     Check::new(&["eq-5.24/cruise-trim"], Run::One(cruise::trim)),
     Check::new(&["eq-5.24/linearization"], Run::One(cruise::linearization)),

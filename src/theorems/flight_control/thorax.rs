@@ -626,3 +626,221 @@ pub fn thorax_offset_first_order() -> Result<Evidence, Error> {
         .error(fit.order_std_error, "the fit's standard error")
         .regression())
 }
+
+/// `‖z − h_T(v, t)‖` in Lemma 4.4.1's coordinates for the thorax (5.27): the four angles
+/// `u = (φ_r, φ_l, ϕ_r, ϕ_l)` (rad) and their rates over ω₀ (rad), the largest of the eight
+/// deviations from the steady state `h_T(v, t) = (g(v, t), ∂g/∂t(v, t)/ω₀)` of the
+/// frozen-`v` feedforward (5.30)–(5.31). `z` is read from a state's entries 12–19.
+fn z_deviation(
+    m: &crate::mfi::morphology::Morphology,
+    omega0: f64,
+    v: &SVector<f64, 6>,
+    t: f64,
+    z: &[f64],
+) -> f64 {
+    use crate::mfi::kinematics::{split, wing_state};
+    let (pr, pl) = split(v);
+    let (wr, wl) = (
+        wing_state(t, m.period(), &pr),
+        wing_state(t, m.period(), &pl),
+    );
+    let h = [
+        wr.stroke,
+        wl.stroke,
+        wr.rotation,
+        wl.rotation,
+        wr.stroke_rate / omega0,
+        wl.stroke_rate / omega0,
+        wr.rotation_rate / omega0,
+        wl.rotation_rate / omega0,
+    ];
+    (0..8)
+        .map(|i| {
+            let zi = if i < 4 { z[12 + i] } else { z[12 + i] / omega0 };
+            (zi - h[i]).abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// One regime of [`thorax_z_offset`].
+struct ZPoint {
+    eps: f64,
+    t: f64,
+    /// `sup_t ‖z_T − h_T(l(0), t)‖` on the actuated orbit: (sampled max, upper end).
+    measured: (f64, f64),
+    /// Its split: the commanded kinematics' own deviation `h_T(l(x_T), t) − h_T(l(0), t)`,
+    /// and the actuators' tracking error `z_T − h_T(l(x_T), t)` (sampled maxima).
+    commanded: f64,
+    tracking: f64,
+    /// First order: the same sup with the actuators observing the actuator-free orbit
+    /// (driven by its (5.31) feedforward, not flying the body): (sampled max, upper end).
+    predicted: (f64, f64),
+}
+
+/// The z-part of Lemma 4.4.1 on the actuated hover of `s` with `thorax` ([`ZPoint`]).
+fn z_point(s: &HoverScenario, thorax: crate::mfi::actuator::Thorax) -> Result<ZPoint, Error> {
+    use crate::mfi::actuator::{ActuatedHover, WrenchDefect};
+    use crate::model::VectorField;
+    let m = s.morphology;
+    let hover = s.hover_loop();
+    let act = ActuatedHover { hover, thorax };
+    let sh = flapping_shooting();
+    let o = flapping_integrator();
+    let w0 = thorax.omega0;
+    let zero = SVector::<f64, 6>::zeros();
+    let orbit = find_periodic_orbit(&act, &act.on_steady_state(0.0, &SVector::zeros()), &sh)?;
+    // |d/dt g| by a forward difference over δ = T/10⁴ along the field (g is smooth between
+    // samples, its scale the wingbeat's), as lemma-4.4.1/thorax-hover's torque rate.
+    let delta = m.period() * 1e-4;
+    let g20 = |t: f64, st: &SVector<f64, 20>| z_deviation(&m, w0, &zero, t, st.as_slice());
+    let r20 = |t: f64, st: &SVector<f64, 20>| {
+        let st2 = st + act.eval(t, st) * delta;
+        (g20(t + delta, &st2) - g20(t, st)).abs() / delta
+    };
+    let sched = Schedule::of(&act)?;
+    let sup = sup_along(&act, &sched, &orbit.times, &orbit.samples, g20, r20, &o)?;
+    let (mut commanded, mut tracking) = (0.0f64, 0.0f64);
+    for (t, st) in orbit.times.iter().zip(&orbit.samples) {
+        let x = SVector::<f64, 12>::from_fn(|i, _| st[i]);
+        let v = hover.command(&x);
+        tracking = tracking.max(z_deviation(&m, w0, &v, *t, st.as_slice()));
+        // h_T(v, t) − h_T(0, t): a state carrying h_T(v, t) in entries 12–19.
+        let hv = act.on_steady_state(*t, &x);
+        commanded = commanded.max(z_deviation(&m, w0, &zero, *t, hv.as_slice()));
+    }
+    // First order: the actuators observing the actuator-free orbit, settled 30 wingbeats
+    // (decay e^{−30 T ω₀/2Q} ≤ e^{−31}), then one period sampled 256 times.
+    let free = find_periodic_orbit(&hover, &SVector::zeros(), &sh)?;
+    let obs = WrenchDefect {
+        loop_: act,
+        actuated_body: false,
+    };
+    let osched = Schedule::of(&obs)?;
+    let t_end = free.t0 + 30.0 * m.period();
+    let s0 = flow(
+        &obs,
+        &osched,
+        free.t0,
+        &obs.start(free.t0, &free.x0),
+        t_end,
+        &o,
+    )?;
+    let ts: Vec<f64> = (0..=256)
+        .map(|k| t_end + k as f64 * m.period() / 256.0)
+        .collect();
+    let mut ss = vec![s0];
+    ss.extend(sample(&obs, &osched, t_end, &s0, &ts[1..], &o)?);
+    let g26 = |t: f64, st: &SVector<f64, 26>| z_deviation(&m, w0, &zero, t, st.as_slice());
+    let r26 = |t: f64, st: &SVector<f64, 26>| {
+        let st2 = st + obs.eval(t, st) * delta;
+        (g26(t + delta, &st2) - g26(t, st)).abs() / delta
+    };
+    let pred = sup_along(&obs, &osched, &ts, &ss, g26, r26, &o)?;
+    let bw = s.design.bandwidth();
+    Ok(ZPoint {
+        eps: bw * 2.0 * thorax.q / thorax.omega0,
+        t: bw / (2.0 * std::f64::consts::PI * m.wingbeat_frequency),
+        measured: (sup.lower, sup.upper),
+        commanded,
+        tracking,
+        predicted: (pred.lower, pred.upper),
+    })
+}
+
+/// `lemma-4.4.1/thorax-z-offset`: Lemma 4.4.1's `‖z_T − h_T(l(0), t)‖ ≤ k(ε + T)` on the
+/// actuated hover orbit, in the regimes of `lemma-4.4.1/thorax-offset-first-order`. `z` is the
+/// thorax's state (angles, rates over ω₀), `h_T(v, t)` its steady state under the frozen-`v`
+/// feedforward (5.30)–(5.31), `l(x) = −K_h x`, so `h_T(l(0), t)` is the nominal hover stroke
+/// `g₀(t)`. The sup is an upper end between samples ([`sup_along`]).
+pub fn thorax_z_offset() -> Result<Evidence, Error> {
+    use crate::mfi::actuator::Thorax;
+    use crate::numerics::convergence::fit_power_law;
+    let s = HoverScenario::blowfly()?;
+    let thorax = Thorax::blowfly();
+    let mut pts: Vec<(String, ZPoint)> =
+        vec![("design: 150 Hz, ω₀ = 2π·150".into(), z_point(&s, thorax)?)];
+    for k in [2.0, 4.0, 8.0] {
+        let th = Thorax {
+            omega0: thorax.omega0 * k,
+            ..thorax
+        };
+        pts.push((format!("stiffer thorax: ω₀ × {k}"), z_point(&s, th)?));
+    }
+    let mut joint = vec![0usize];
+    for f in [300.0, 600.0] {
+        let sf = HoverScenario::blowfly_at(f)?;
+        let th = Thorax {
+            omega0: 2.0 * std::f64::consts::PI * f,
+            ..thorax
+        };
+        joint.push(pts.len());
+        pts.push((
+            format!("faster insect: {f} Hz, ω₀ = 2πf"),
+            z_point(&sf, th)?,
+        ));
+    }
+    let mut e = Evidence::new(
+        "lemma-4.4.1/thorax-z-offset",
+        "Lemma 4.4.1's ‖z_T − h_T(l(0), t)‖ ≤ k(ε + T) on the actuated hover orbit: the thorax's state stays within k(ε + T) of the nominal hover stroke in six regimes, with k from the first-order prediction (the actuators observing the actuator-free orbit), and the sup shrinks at least as ε + T when ε and T shrink together",
+    )
+    .reading("z = the thorax's state (φ_r, φ_l, ϕ_r, ϕ_l in rad, their rates over ω₀), the norm the largest of the eight entries; h_T(v, t) = (g(v, t), ∂g/∂t(v, t)/ω₀), the steady state of the frozen-v feedforward (5.30)–(5.31); l(x) = −K_h x, so l(0) = 0 and h_T(l(0), t) is the nominal stroke g₀(t); ε = bandwidth/(ω₀/2Q), T = bandwidth/(2πf) as lemma-4.4.1/thorax-offset-first-order; sup over the orbit as an upper end between samples (compare::sup_along, the rate by a forward difference over T/10⁴)");
+    let mut k_derived = 0.0f64;
+    for (tag, q) in &pts {
+        k_derived = k_derived.max(q.predicted.1 / (q.eps + q.t));
+        e = e
+            .figure(format!("ε + T ({tag})"), q.eps + q.t)
+            .figure(
+                format!("sup ‖z_T − h_T(l(0), t)‖, upper end, rad ({tag})"),
+                q.measured.1,
+            )
+            .figure(
+                format!(
+                    "commanded part sup ‖h_T(l(x_T), t) − h_T(l(0), t)‖ (sampled), rad ({tag})"
+                ),
+                q.commanded,
+            )
+            .figure(
+                format!("tracking part sup ‖z_T − h_T(l(x_T), t)‖ (sampled), rad ({tag})"),
+                q.tracking,
+            )
+            .figure(
+                format!("first order (free orbit observed), upper end, rad ({tag})"),
+                q.predicted.1,
+            )
+            .figure(format!("sup/(ε + T) ({tag})"), q.measured.1 / (q.eps + q.t))
+            .diagnostic(format!("sampled max on the orbit ({tag})"), q.measured.0);
+    }
+    let (mut ratio, mut ratio_err) = (0.0f64, 0.0f64);
+    for (_, q) in &pts {
+        let r = q.measured.1 / (k_derived * (q.eps + q.t));
+        if r > ratio {
+            ratio = r;
+            ratio_err = (q.measured.1 - q.measured.0) / (k_derived * (q.eps + q.t));
+        }
+    }
+    let (xs, ys): (Vec<f64>, Vec<f64>) = joint
+        .iter()
+        .map(|&i| (pts[i].1.eps + pts[i].1.t, pts[i].1.measured.1))
+        .unzip();
+    let fit = fit_power_law(&xs, &ys)?;
+    Ok(e
+        .figure("k from the first order: max over the regimes of its upper end/(ε + T), rad", k_derived)
+        .figure("largest sup/(k(ε + T)) over the regimes", ratio)
+        .figure("order of the sup in ε + T (150, 300, 600 Hz)", fit.order)
+        .figure("its standard error", fit.order_std_error)
+        .at_most(
+            "every regime's sup ‖z_T − h_T(l(0), t)‖ within k(ε + T), k from the first order (largest ratio)",
+            "Lemma 4.4.1; k the largest first-order prediction over (ε + T)",
+            ratio,
+            1.0,
+        )
+        .error(ratio_err, "the sup's interval (upper end minus sampled max), over k(ε + T)")
+        .not_established("k comes from the first-order prediction alone (the actuators observing the actuator-free orbit); its second-order remainder is not bounded: taking the defect along the actuated orbit, as the x-part does, gives back the measurement itself")
+        .at_least(
+            "the sup shrinks at least as fast as (ε + T) when ε and T shrink together: fitted order ≥ 1",
+            "Lemma 4.4.1 (‖z_T − h_T(l(0), t)‖ ≤ k(ε + T))",
+            fit.order,
+            1.0,
+        )
+        .error(fit.order_std_error, "the fit's standard error (3 points)"))
+}
