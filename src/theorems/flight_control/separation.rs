@@ -150,7 +150,7 @@ fn lower_threshold(s: &HoverScenario, th: Thorax) -> Result<(SepPoint, SepPoint)
 
 /// `sec-4.5/separation-ratio/mfi`: the rule of thumb of §4.5 ¶3 (fast bandwidth 3–5 times
 /// the slow one) and §5.4.2 (for `Q = 2`–4 the actuators' bandwidth ≈ ω₀, so a loop a few
-/// times slower than the wingbeat) on the actuated blowfly hover (erratum E54).
+/// times slower than the wingbeat) on the actuated blowfly hover (erratum E55).
 pub fn separation_ratio_mfi() -> Result<Evidence, Error> {
     let s = HoverScenario::blowfly()?;
     let base = Thorax::blowfly();
@@ -158,7 +158,7 @@ pub fn separation_ratio_mfi() -> Result<Evidence, Error> {
         "sec-4.5/separation-ratio/mfi",
         "§4.5 ¶3: separation of timescales applies once the fast system's bandwidth is 3–5 times the slow system's; §5.4.2: for Q = 2–4 the actuators' bandwidth is ≈ ω₀, so the loop needs to be only a few times slower than the wingbeat. On the actuated blowfly hover, with the actuators' decay rate ω₀/2Q as their bandwidth, the threshold lies below 3 at Q = 2, 3, 4, but above the rule's range the loop is off by more than 10 % (Q = 4 at r = 5, Q = 3 at r = 8): the actuators' mean wrench defect, not their lag, which a thorax 8 times stiffer removes. With ω₀ as the actuators' bandwidth (§5.4.2) the threshold ω₀/bandwidth is 2Q times that: 4.5–5 at Q = 2, 7.5–8.25 at Q = 3, 18–19 at Q = 4, and a loop 5 times slower than ω₀ is unstable at Q = 3",
     )
-    .erratum("E54")
+    .erratum("E55")
     .reading("r = (ω₀/2Q)/bandwidth, the actuators' slowest decay rate over the loop's max|λ| (as lemma-4.4.1/thorax-hover's ratio, inverted); swept by redesigning K_h for the bandwidth (Bryson weights scaled, HoverScenario::with_bandwidth) at fixed thorax ω₀ = 2π·150, J = 4e-12 kg·m², Q = 2, 3, 4: the thorax is the hardware, the bandwidth the designer's choice. 'Applies' read as E53 reads it: the actuated loop's slowest Floquet rate −ln ρ/T within 10 % of the actuator-free exact loop's (the same wingbeat, so the averaging error is common to both); no orbit found by shooting from the actuators' steady state at hover counts as not applying. The lower threshold by bisection on r ∈ [1, 3] (4 steps, bracket 1/8)");
     let src = "§4.5's rule of thumb; 10 % E53's reading of 'can be applied'";
     let err_how = "ρ's change from the monodromy at rtol to rtol/100, at both loops, through −ln ρ/T into the ratio";
@@ -272,7 +272,7 @@ pub fn separation_ratio_mfi() -> Result<Evidence, Error> {
         let (v, err) = p.rel();
         if *q == 4.0 {
             e = e
-                .above(format!("Q = {q}, r = 5: |act/free slowest rate − 1| > 0.1 (the rule's upper end does not suffice)"), "E54: the actuators' mean wrench defect moves the weak loop's orbit", (v - 1.0).abs(), TOLERANCE)
+                .above(format!("Q = {q}, r = 5: |act/free slowest rate − 1| > 0.1 (the rule's upper end does not suffice)"), "E55: the actuators' mean wrench defect moves the weak loop's orbit", (v - 1.0).abs(), TOLERANCE)
                 .error(err, err_how);
         } else {
             e = e
@@ -289,9 +289,9 @@ pub fn separation_ratio_mfi() -> Result<Evidence, Error> {
     let (v8, e8) = p8.rel();
     let (v8s, e8s) = p8s.rel();
     e = e
-        .above("Q = 3, r = 8: |act/free slowest rate − 1| > 0.1 (above the rule's range)", "E54", (v8 - 1.0).abs(), TOLERANCE)
+        .above("Q = 3, r = 8: |act/free slowest rate − 1| > 0.1 (above the rule's range)", "E55", (v8 - 1.0).abs(), TOLERANCE)
         .error(e8, err_how)
-        .within("the same loop with the thorax 8 times stiffer: within 0.1 of 1 (the deviation is the actuators')", "E54's attribution", v8s, 1.0, TOLERANCE)
+        .within("the same loop with the thorax 8 times stiffer: within 0.1 of 1 (the deviation is the actuators')", "E55's attribution", v8s, 1.0, TOLERANCE)
         .error(e8s, err_how);
     for (q, rho, err, rel) in five {
         if q == 2.0 {
@@ -300,7 +300,7 @@ pub fn separation_ratio_mfi() -> Result<Evidence, Error> {
                 .error(rel.1, err_how);
         } else {
             e = e
-                .above(format!("Q = {q}: the loop 5 times slower than ω₀ is unstable with actuators (|μ| > 1)"), "E54: §5.4.2's 'bandwidth of the actuators ≈ ω₀' for Q = 2–4", rho, 1.0)
+                .above(format!("Q = {q}: the loop 5 times slower than ω₀ is unstable with actuators (|μ| > 1)"), "E55: §5.4.2's 'bandwidth of the actuators ≈ ω₀' for Q = 2–4", rho, 1.0)
                 .error(err, "the change of ρ from the monodromy at rtol to rtol/100");
         }
     }
