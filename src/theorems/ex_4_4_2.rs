@@ -19,6 +19,7 @@
 //! `separation` measures §5.4.2's two sentences on `Q` and `ω₀` on the same loop
 //! (errata E22, E23).
 
+mod across;
 mod separation;
 
 use super::registry::{Check, Run};
@@ -385,6 +386,10 @@ pub const CHECKS: &[Check] = &[
             "table-4.1/m/fast-actuator",
         ],
         Run::Many(fast_actuator),
+    ),
+    Check::new(
+        &["table-4.1/across-separation"],
+        Run::One(across::across_separation),
     ),
     Check::new(
         &["sec-5.4.2/q-and-omega0", "sec-5.4.2/actuator-bandwidth"],

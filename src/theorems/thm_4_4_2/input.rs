@@ -377,7 +377,7 @@ pub fn z_bound_check() -> Result<Evidence, Error> {
 
 /// One loop's slowest Floquet decay rate, relative to the separated design's rate 2/s, with
 /// its error.
-fn relative_rate(rho: &SpectralRadius, period: f64) -> (f64, f64) {
+pub(super) fn relative_rate(rho: &SpectralRadius, period: f64) -> (f64, f64) {
     let rate = -rho.value.ln() / period;
     (rate / 2.0, rho.error / (rho.value * period) / 2.0)
 }
@@ -407,7 +407,7 @@ fn ex442_at(r: f64) -> Result<(f64, f64), Error> {
 /// `ȧ = −λ(a − (1 − x))`, and `x̄' = a² − 1`; linearized at `(0, 1)`:
 /// `s² + λs + 2λ = 0`, so the slowest rate is `λ/2` for `λ < 8` (a complex pair) and
 /// `(λ − √(λ² − 8λ))/2` above, which tends to 2 only as `λ → ∞`.
-fn ex442_envelope_rate(r: f64) -> f64 {
+pub fn ex442_envelope_rate(r: f64) -> f64 {
     let l = 2.0 * r;
     let rate = if l < 8.0 {
         l / 2.0

@@ -19,7 +19,9 @@
 //! `proof` evaluates the proof's (4.35)–(4.38) and Lemma 4.4.1's equation for `h_T` as printed
 //! and corrected (errata E24, E25, E28).
 
+mod forcing;
 mod input;
+mod large_t;
 mod proof;
 mod reduced;
 
@@ -36,10 +38,12 @@ use crate::numerics::periodic_orbit::{
     ShootingOptions, SpectralRadius, find_periodic_orbit, spectral_radius_with_error,
 };
 use crate::numerics::quadrature::PeriodicRule;
+pub use forcing::forcing_ratio_check;
 pub use input::{
-    input_formula_check, input_tradeoff_check, input_vs_eps_check, separation_ratio_check,
-    z_bound_check,
+    ex442_envelope_rate, input_formula_check, input_tradeoff_check, input_vs_eps_check,
+    separation_ratio_check, z_bound_check,
 };
+pub use large_t::large_t_check;
 use nalgebra::{SMatrix, Vector1, Vector2};
 pub use reduced::reduced_systems_check;
 use std::f64::consts::PI;
@@ -510,6 +514,10 @@ pub const CHECKS: &[Check] = &[
         Run::One(orbit_small_t_check),
     ),
     Check::new(
+        &["lemma-4.4.1/orbit-large-T/ex-4.4.1"],
+        Run::One(large_t_check),
+    ),
+    Check::new(
         &[
             "ex-4.4.1/small-eps",
             "ex-4.4.1/small-T",
@@ -531,6 +539,10 @@ pub const CHECKS: &[Check] = &[
     Check::new(
         &["sec-4.5/separation-ratio/examples"],
         Run::One(separation_ratio_check),
+    ),
+    Check::new(
+        &["sec-4.5/forcing-ratio/examples"],
+        Run::One(forcing_ratio_check),
     ),
 ];
 
