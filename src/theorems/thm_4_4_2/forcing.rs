@@ -115,7 +115,7 @@ pub fn forcing_ratio_check() -> Result<Evidence, Error> {
         "sec-4.5/forcing-ratio/examples",
         "§4.5: averaging applies once the forcing frequency is 3–5 times the slow system's bandwidth. Measured as the least ratio R = ω/2 above which the exact loop's slowest Floquet rate is within 10 % of the averaged design's 2/s: Example 4.3.1 meets it at every R ≥ 0.25 (the rule is conservative there), Example 4.4.1 at ε = 0.02 likewise, but Example 4.4.1 at ε = 0.1 (Figure 4.9's) only from R* ≈ 7.1: at Figure 4.9's T = 0.1 (R = 5) its loop decays 1.18 times faster than the design",
     )
-    .erratum("E54")
+    .erratum("E56")
     .reading("bandwidth of the slow system = the averaged design's decay rate 2/s; forcing frequency = the input's ω in rad/s (2π/T in 4.3.1, 1/T in 4.4.1, whose forcing is sin(t/T)); 'can be applied' = slowest Floquet rate within 10 % of 2/s (as E53); R scanned over 0.25 … 100, R* bisected (12 halvings in ln R) between the last failing scanned ratio and the next; Example 4.3.2's loop is time-invariant, its rate 2/s at every T");
     let src = "§4.5's rule of thumb; 10 % a chosen reading of 'can be applied' (as E53)";
     let err_how = "monodromy at rtol and rtol/100 (periodic_orbit::spectral_radius_with_error), over ρ·period";
@@ -148,11 +148,11 @@ pub fn forcing_ratio_check() -> Result<Evidence, Error> {
             let (_, rel5, err5) = at(5.0);
             let (_, rel10, err10) = at(10.0);
             e = e
-                .above(format!("{name} at R = 5 (Figure 4.9's T = 0.1): |slowest rate / 2 − 1| > 0.1, the rule fails"), "E54: measured", (rel5 - 1.0).abs(), 0.1)
+                .above(format!("{name} at R = 5 (Figure 4.9's T = 0.1): |slowest rate / 2 − 1| > 0.1, the rule fails"), "E56: measured", (rel5 - 1.0).abs(), 0.1)
                 .error(err5, err_how)
                 .within(format!("{name} at R = 10: slowest rate / 2 within 0.1 of 1"), src, rel10, 1.0, 0.1)
                 .error(err10, err_how)
-                .above(format!("{name}: the threshold R* lies above 5"), "E54: the rule's 3–5× does not suffice here", r_star, 5.0)
+                .above(format!("{name}: the threshold R* lies above 5"), "E56: the rule's 3–5× does not suffice here", r_star, 5.0)
                 .error(err, "the bisection bracket's half-width plus the rate's error over the local slope of the scan");
         } else {
             for r in [0.25, 3.0, 5.0] {
