@@ -11,7 +11,7 @@
 //! | [`aerodynamics`] | `eq-3.11/lift-drag`, `eq-3.17/torque`, `sec-3.3.1/force-orientation`, `sec-3.3.1/coefficients` |
 //! | [`rigid_body`] | `eq-5.2/…`, `eq-3.18/newton-euler`, `eq-3.17/body-transform` |
 //! | [`mean_wrench`] | `eq-5.7/convergence`, `sec-1.2/accelerations`, `sec-5.1/magnitudes` |
-//! | [`wrench_map`] | `eq-5.16/fit`, `eq-5.17/…`, `eq-5.18/five-dof` |
+//! | [`wrench_map`] | `eq-5.16/fit`, `eq-5.17/…`, `eq-5.18/five-dof`, `sec-5.1/lateral-force` |
 //! | [`open_loop`] | `open-loop/hover`, `sec-5/no-hover-input`, `eq-5.4/integrator-plateau` |
 //! | [`parameter_roles`] | `sec-5.1/parameter-roles`, `sec-5.1/base-kinematics` |
 //! | [`conventions`] | `sec-5.4/stroke-convention-maps` |
@@ -64,6 +64,10 @@ pub const CHECKS: &[Check] = &[
     Check::new(
         &["eq-5.16/fit", "eq-5.17/W", "eq-5.18/five-dof"],
         Run::Many(wrench_map::wrench_map),
+    ),
+    Check::new(
+        &["sec-5.1/lateral-force"],
+        Run::One(wrench_map::lateral_force),
     ),
     Check::new(&["eq-5.17/sensitivity"], Run::One(wrench_map::sensitivity)),
     Check::new(

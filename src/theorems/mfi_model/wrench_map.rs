@@ -405,3 +405,143 @@ pub fn sensitivity_cmax() -> Result<Evidence, Error> {
         )
         .error(worst_rho_err, crate::theorems::flight_control::hover::RHO_ERROR))
 }
+
+/// The largest `e_kᵀ W v` over `‖v‖∞ ≤ 1` with the rows `held` of `W v` at zero, when
+/// their null space is one- or two-dimensional: the reach of component `k` commanded
+/// independently of the `held` ones. A linear programme in the null-space coordinates
+/// `a` (`v = N a`), solved at the vertices of the polygon `|N a|∞ ≤ 1`.
+fn independent_reach(w: &nalgebra::SMatrix<f64, 6, 6>, k: usize, held: &[usize]) -> f64 {
+    use nalgebra::{DMatrix, SVector};
+    let rows = DMatrix::from_fn(held.len(), 6, |i, j| w[(held[i], j)]);
+    // The null space from the SVD of the held rows padded to 6×6 (zero rows add no constraint).
+    let mut padded = DMatrix::<f64>::zeros(6, 6);
+    padded.rows_mut(0, held.len()).copy_from(&rows);
+    let svd = padded.svd(true, true);
+    let v_t = match svd.v_t {
+        Some(v) => v,
+        None => return f64::NAN,
+    };
+    let scale = svd.singular_values.max().max(f64::MIN_POSITIVE);
+    let mut order: Vec<usize> = (0..6).collect();
+    order.sort_by(|&a, &b| svd.singular_values[a].total_cmp(&svd.singular_values[b]));
+    let dim = order
+        .iter()
+        .filter(|&&i| svd.singular_values[i] <= 1e-12 * scale)
+        .count()
+        .max(6 - held.len());
+    let basis: Vec<SVector<f64, 6>> = order[..dim]
+        .iter()
+        .map(|&i| SVector::<f64, 6>::from_fn(|j, _| v_t[(i, j)]))
+        .collect();
+    let gain = |v: &SVector<f64, 6>| (w.row(k) * v)[0];
+    match basis.len() {
+        1 => gain(&basis[0]).abs() / basis[0].amax(),
+        2 => {
+            // Vertices: pairs of active constraints (N a)_i = ±1, (N a)_j = ±1.
+            let (b0, b1) = (&basis[0], &basis[1]);
+            let mut best = 0.0f64;
+            for i in 0..6 {
+                for j in (i + 1)..6 {
+                    let det = b0[i] * b1[j] - b0[j] * b1[i];
+                    if det.abs() < 1e-12 {
+                        continue;
+                    }
+                    for (si, sj) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+                        let a0 = (si * b1[j] - sj * b1[i]) / det;
+                        let a1 = (b0[i] * sj - b0[j] * si) / det;
+                        let v = b0 * a0 + b1 * a1;
+                        if v.amax() <= 1.0 + 1e-9 {
+                            best = best.max(gain(&v).abs());
+                        }
+                    }
+                }
+            }
+            best
+        }
+        _ => f64::NAN,
+    }
+}
+
+/// §5.1: "Only the lateral component of the wrench cannot be controlled, as one would
+/// expect since aerodynamic forces are almost perpendicular to the y-axis of the body
+/// frame." Read on the fitted map (5.16), units `f₀`, `mgR`: the lateral force's reach when
+/// commanded with the five other components held at hover, against the smallest such
+/// reach of the five (each with the other four held, the lateral force free). "Cannot" is
+/// read as below 0.2 of it, E10's level for "negligible". The reason given is then
+/// measured per wing along the hover stroke.
+pub fn lateral_force() -> Result<Evidence, Error> {
+    use crate::mfi::aero::{Side, wing_force};
+    use crate::mfi::kinematics::{WingParams, wing_state};
+    use nalgebra::Vector3;
+    let m = Morphology::blowfly()?;
+    let controlled = [0usize, 2, 3, 4, 5];
+    let names = ["f_x", "f_y", "f_z", "τ_x", "τ_y", "τ_z"];
+    let reaches = |w: &nalgebra::SMatrix<f64, 6, 6>| {
+        let lateral = independent_reach(w, 1, &controlled);
+        let others: Vec<f64> = controlled
+            .iter()
+            .map(|&k| {
+                let held: Vec<usize> = controlled.iter().copied().filter(|&i| i != k).collect();
+                independent_reach(w, k, &held)
+            })
+            .collect();
+        (lateral, others)
+    };
+    let wn = normalized(&m, &fitted_map(&m)?.w);
+    let wo = normalized(&m, &fit_map(&m, MAP_SAMPLES, SEED + 1)?.w);
+    let (lat, others) = reaches(&wn);
+    let (lat_o, others_o) = reaches(&wo);
+    let (min_i, min_other) =
+        others
+            .iter()
+            .copied()
+            .enumerate()
+            .fold(
+                (0, f64::INFINITY),
+                |a, (i, r)| if r < a.1 { (i, r) } else { a },
+            );
+    let ratio = lat / min_other;
+    let ratio_o = lat_o / others_o[min_i];
+    // Per wing along the hover stroke (v = 0, body at rest): the lateral share of the force.
+    let period = m.period();
+    let (mut max_share, mut int_y, mut int_f, mut net_y) = (0.0f64, 0.0, 0.0, 0.0f64);
+    let n = 2000;
+    for i in 0..n {
+        let t = period * (i as f64 + 0.5) / n as f64;
+        let w = wing_state(t, period, &WingParams::default());
+        let fr = wing_force(&m, Side::Right, &w, &Vector3::zeros()).force;
+        let fl = wing_force(&m, Side::Left, &w, &Vector3::zeros()).force;
+        if fr.norm() > 0.0 {
+            max_share = max_share.max(fr[1].abs() / fr.norm());
+        }
+        int_y += fr[1].abs();
+        int_f += fr.norm();
+        net_y = net_y.max((fr[1] + fl[1]).abs() / m.f0());
+    }
+    let mut e = Evidence::new(
+        "sec-5.1/lateral-force",
+        "on the fitted map, the lateral force commanded independently of the five other components reaches less than 0.2 of the weakest of them: only it cannot be controlled; each wing's force is not almost perpendicular to y along the stroke, the wings' lateral forces cancel",
+    )
+    .figure("independent reach of f_y (the five others held), f₀", lat);
+    for (k, r) in controlled.iter().zip(&others) {
+        e = e.figure(
+            format!(
+                "independent reach of {} (four others held, f_y free)",
+                names[*k]
+            ),
+            *r,
+        );
+    }
+    Ok(e
+        .figure("f_y reach over the weakest other's", ratio)
+        .figure("the same, map fitted on seed 518", ratio_o)
+        .figure("one wing, hover stroke: max |F_y|/|F|", max_share)
+        .figure("one wing, hover stroke: ∫|F_y| dt / ∫|F| dt", int_y / int_f)
+        .figure_with_floor("both wings, hover stroke: max |F_y,r + F_y,l|/f₀", net_y, 1e-12)
+        .below("the lateral force's independent reach < 0.2 of the weakest controlled component's", "'cannot be controlled' read as negligible at E10's level (0.2) against the five controlled components (§5.1)", ratio, 0.2)
+        .error((ratio - ratio_o).abs(), "the fit's sampling: seed 517 against 518")
+        .above("one wing's force leans > 45° toward y somewhere on the stroke", "the literal reason ('almost perpendicular to the y-axis') must be seen to fail per wing: the span turns 60° from y at the stroke's ends (5.10)", max_share, std::f64::consts::FRAC_1_SQRT_2)
+        .demonstration()
+        .reading("the reason read per wing and per instant fails (force ⊥ span, and the span leaves the y-axis by up to 60°); what holds is that the two wings' lateral forces cancel at v = 0 (mirror) and stay small in the mean: the lateral row of W is up to 0.025 f₀ (E10)")
+        .erratum("E10"))
+}
