@@ -187,6 +187,35 @@ pub fn ex_4_3_3_continuous_checks() -> Result<Vec<Evidence>, Error> {
         )
         .demonstration();
 
+    // Figure 4.7's "the approximation improves as the period decreases": the trend of the
+    // same sweep (positive order), read against the averaged loop; against the reference
+    // itself it does not hold (E16, the tracking-error record below).
+    let trend = fit_power_law(&params, &sup_cont)?;
+    let (t_hi, t_lo) = (
+        params.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        params.iter().copied().fold(f64::INFINITY, f64::min),
+    );
+    let at = |t: f64| {
+        params
+            .iter()
+            .position(|&p| p == t)
+            .map_or(f64::NAN, |i| sup_cont[i])
+    };
+    let shrink = at(t_lo) / at(t_hi);
+    let e_improves = Evidence::new(
+        "ex-4.3.3/approximation-improves",
+        "Figure 4.7: 'the approximation improves as the period decreases': the exact loop's distance from the averaged one shrinks with T over a factor 64 (positive fitted order)",
+    )
+    .figure("fitted order of sup|x−x̄| on [0,3]", trend.order)
+    .figure("95 % half-width of the order", trend.order_half_width())
+    .figure(format!("sup at T = {} over sup at T = {}", round_sig(t_lo, 3, 0.0), round_sig(t_hi, 3, 0.0)), shrink)
+    .above("fitted order > 0: the distance shrinks as T does", "Figure 4.7's text (the direction of the trend, not its rate)", trend.order, 0.0)
+    .error(trend.order_half_width(), "the 95 % half-width of the log–log slope (Student's t × standard error), which contains the scatter of the jumps of φ⁻¹")
+    .below("the smallest period's sup below the largest's", "the same, end to end", shrink, 1.0)
+    .error(2.0 * rerun_change, "twice the sup's largest relative change on a rerun at T/64 chunks, rtol 1e-12")
+    .erratum("E16")
+    .reading("'the approximation' read as the exact loop against the averaged one (both with (4.27)); against the reference r itself the printed law does not converge (E16, ex-4.3.3/tracking-error)");
+
     // The tracking error of the printed law against r itself (E16).
     let w = [2.0 * PI, 4.0 * PI];
     let fine = crate::numerics::integrate::grid(TRACK_FROM, 3.0, 20_000)?;
@@ -331,5 +360,5 @@ pub fn ex_4_3_3_continuous_checks() -> Result<Vec<Evidence>, Error> {
         e
     })
     .diagnostic("plain Dop853 stepping across the jumps: largest relative change of the sup", st_plain);
-    Ok(vec![e, e_track, e_ff, e_st])
+    Ok(vec![e, e_improves, e_track, e_ff, e_st])
 }

@@ -292,6 +292,7 @@ pub const CHECKS: &[Check] = &[
     Check::new(
         &[
             "ex-4.3.3/figure-eight-continuous",
+            "ex-4.3.3/approximation-improves",
             "ex-4.3.3/tracking-error",
             "ex-4.3.3/tracking-feedforward",
             "ex-4.3.3/stabilization-across-folds",
