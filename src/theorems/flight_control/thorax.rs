@@ -511,31 +511,7 @@ pub fn thorax_offset_first_order() -> Result<Evidence, Error> {
     let thorax = Thorax::blowfly();
     // Position scale of ‖x‖: the design's Bryson position maximum (1 cm).
     let scale = s.weights.position;
-    let mut pts: Vec<(String, OffsetPoint)> = Vec::new();
-    pts.push((
-        "design: 150 Hz, ω₀ = 2π·150".into(),
-        offset_point(&s, thorax)?,
-    ));
-    for k in [2.0, 4.0, 8.0] {
-        let th = Thorax {
-            omega0: thorax.omega0 * k,
-            ..thorax
-        };
-        pts.push((format!("stiffer thorax: ω₀ × {k}"), offset_point(&s, th)?));
-    }
-    let mut joint = vec![0usize];
-    for f in [300.0, 600.0] {
-        let sf = HoverScenario::blowfly_at(f)?;
-        let th = Thorax {
-            omega0: 2.0 * std::f64::consts::PI * f,
-            ..thorax
-        };
-        joint.push(pts.len());
-        pts.push((
-            format!("faster insect: {f} Hz, ω₀ = 2πf"),
-            offset_point(&sf, th)?,
-        ));
-    }
+    let (pts, joint) = six_regimes(&s, thorax, offset_point)?;
     let mut e = Evidence::new(
         "lemma-4.4.1/thorax-offset-first-order",
         "Lemma 4.4.1's size law ‖x_T‖ ≤ k(ε + T) on the actuated hover orbit, with k derived (not fitted): the offset is the mean wrench the actuators add (their lag behind the wingbeat ripple of v, and the wing rates' G(t)v̇), through the averaged loop; every regime's offset is within k(ε + T); it scales as ε + T when both shrink; with ε alone shrinking it tends to a T-sized limit of the other sign",
@@ -747,6 +723,40 @@ fn z_point(s: &HoverScenario, thorax: crate::mfi::actuator::Thorax) -> Result<ZP
     })
 }
 
+/// Labelled regime points, and the indices of those where ε and T shrink together.
+type Regimes<P> = (Vec<(String, P)>, Vec<usize>);
+
+/// The six regimes of the thorax size-law records, each `point(scenario, thorax)`: the
+/// design (150 Hz, ω₀ = 2π·150), the thorax 2, 4 and 8 times stiffer, and the insect at
+/// 300 and 600 Hz with ω₀ = 2πf. The second value lists the regimes where ε and T shrink
+/// together (the design, 300 Hz, 600 Hz).
+fn six_regimes<P>(
+    s: &HoverScenario,
+    thorax: crate::mfi::actuator::Thorax,
+    point: impl Fn(&HoverScenario, crate::mfi::actuator::Thorax) -> Result<P, Error>,
+) -> Result<Regimes<P>, Error> {
+    use crate::mfi::actuator::Thorax;
+    let mut pts: Vec<(String, P)> = vec![("design: 150 Hz, ω₀ = 2π·150".into(), point(s, thorax)?)];
+    for k in [2.0, 4.0, 8.0] {
+        let th = Thorax {
+            omega0: thorax.omega0 * k,
+            ..thorax
+        };
+        pts.push((format!("stiffer thorax: ω₀ × {k}"), point(s, th)?));
+    }
+    let mut joint = vec![0usize];
+    for f in [300.0, 600.0] {
+        let sf = HoverScenario::blowfly_at(f)?;
+        let th = Thorax {
+            omega0: 2.0 * std::f64::consts::PI * f,
+            ..thorax
+        };
+        joint.push(pts.len());
+        pts.push((format!("faster insect: {f} Hz, ω₀ = 2πf"), point(&sf, th)?));
+    }
+    Ok((pts, joint))
+}
+
 /// `lemma-4.4.1/thorax-z-offset`: Lemma 4.4.1's `‖z_T − h_T(l(0), t)‖ ≤ k(ε + T)` on the
 /// actuated hover orbit, in the regimes of `lemma-4.4.1/thorax-offset-first-order`. `z` is the
 /// thorax's state (angles, rates over ω₀), `h_T(v, t)` its steady state under the frozen-`v`
@@ -757,28 +767,7 @@ pub fn thorax_z_offset() -> Result<Evidence, Error> {
     use crate::numerics::convergence::fit_power_law;
     let s = HoverScenario::blowfly()?;
     let thorax = Thorax::blowfly();
-    let mut pts: Vec<(String, ZPoint)> =
-        vec![("design: 150 Hz, ω₀ = 2π·150".into(), z_point(&s, thorax)?)];
-    for k in [2.0, 4.0, 8.0] {
-        let th = Thorax {
-            omega0: thorax.omega0 * k,
-            ..thorax
-        };
-        pts.push((format!("stiffer thorax: ω₀ × {k}"), z_point(&s, th)?));
-    }
-    let mut joint = vec![0usize];
-    for f in [300.0, 600.0] {
-        let sf = HoverScenario::blowfly_at(f)?;
-        let th = Thorax {
-            omega0: 2.0 * std::f64::consts::PI * f,
-            ..thorax
-        };
-        joint.push(pts.len());
-        pts.push((
-            format!("faster insect: {f} Hz, ω₀ = 2πf"),
-            z_point(&sf, th)?,
-        ));
-    }
+    let (pts, joint) = six_regimes(&s, thorax, z_point)?;
     let mut e = Evidence::new(
         "lemma-4.4.1/thorax-z-offset",
         "Lemma 4.4.1's ‖z_T − h_T(l(0), t)‖ ≤ k(ε + T) on the actuated hover orbit: the thorax's state stays within k(ε + T) of the nominal hover stroke in six regimes, with k from the first-order prediction (the actuators observing the actuator-free orbit), and the sup shrinks at least as ε + T when ε and T shrink together",

@@ -32,7 +32,7 @@ use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::model::VectorField;
 use crate::model::catalogue::Ex441;
-use crate::numerics::compare::sup_along;
+use crate::numerics::compare::{SupBound, sup_along};
 use crate::numerics::convergence::{Sweep, fit_power_law};
 use crate::numerics::integrate::Schedule;
 use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
@@ -91,9 +91,14 @@ pub fn k_z_uniform() -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// One orbit's upper ends: `(sup|x_T|, its error, sup|z_T − h_T(l(0),t)|, its error)`, the
-/// error being the gap to the sampled maximum plus the fixed point's error.
-fn upper_ends(eps: f64, t: f64, sh: &ShootingOptions) -> Result<[f64; 4], Error> {
+/// Example 4.4.1's orbit at `(ε, T)` and its two sups as bounds between samples (`x'`
+/// = 2z² − 1 and `d/dt (z − h_T(l(0), t)) = ż − cos(t/T − φ)/T` bound the rates), with the
+/// fixed point's error: `(sup|x_T|, sup|z_T − h_T(l(0),t)|, fixed-point error)`.
+pub(super) fn orbit_sups(
+    eps: f64,
+    t: f64,
+    sh: &ShootingOptions,
+) -> Result<(SupBound, SupBound, f64), Error> {
     let f = Ex441::new(eps, t)?;
     let orb = find_periodic_orbit(&f, &Vector2::new(0.0, f.slow_manifold(0.0, 0.0)), sh)?;
     let phi = f.phase_lag();
@@ -115,7 +120,13 @@ fn upper_ends(eps: f64, t: f64, sh: &ShootingOptions) -> Result<[f64; 4], Error>
         |s, x| (f.eval(s, x)[1] - (s / t - phi).cos() / t).abs(),
         &sh.integrator,
     )?;
-    let fp = orb.fixed_point_error(sh.integrator.rtol);
+    Ok((bx, bz, orb.fixed_point_error(sh.integrator.rtol)))
+}
+
+/// One orbit's upper ends: `(sup|x_T|, its error, sup|z_T − h_T(l(0),t)|, its error)`, the
+/// error being the gap to the sampled maximum plus the fixed point's error.
+fn upper_ends(eps: f64, t: f64, sh: &ShootingOptions) -> Result<[f64; 4], Error> {
+    let (bx, bz, fp) = orbit_sups(eps, t, sh)?;
     Ok([
         bx.upper,
         bx.upper - bx.lower + fp,

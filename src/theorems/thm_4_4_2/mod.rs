@@ -29,11 +29,8 @@ use super::registry::{Check, Run};
 use crate::averaging::two_timescale::steady_state;
 use crate::error::Error;
 use crate::evidence::Evidence;
-use crate::model::VectorField;
 use crate::model::catalogue::{Ex441, Offset442};
-use crate::numerics::compare::sup_along;
 use crate::numerics::convergence::{Sweep, fit_power_law};
-use crate::numerics::integrate::Schedule;
 use crate::numerics::periodic_orbit::{
     ShootingOptions, SpectralRadius, find_periodic_orbit, spectral_radius_with_error,
 };
@@ -260,28 +257,8 @@ pub fn orbit_small_t_check() -> Result<Evidence, Error> {
         let (mut xs, mut zs, mut xs_lo, mut zs_lo) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for &t in &params {
-            let f = Ex441::new(eps, t)?;
-            let orb = find_periodic_orbit(&f, &Vector2::new(0.0, f.slow_manifold(0.0, 0.0)), &sh)?;
-            let phi = f.phase_lag();
             // Upper ends between samples: x' = 2z² − 1; d/dt (z − h_T(l(0), t)) = ż − cos(t/T − φ)/T.
-            let bx = sup_along(
-                &f,
-                &Schedule::none(),
-                &orb.times,
-                &orb.samples,
-                |_, x| x[0].abs(),
-                |_, x| (2.0 * x[1] * x[1] - 1.0).abs(),
-                &sh.integrator,
-            )?;
-            let bz = sup_along(
-                &f,
-                &Schedule::none(),
-                &orb.times,
-                &orb.samples,
-                |s, x| (x[1] - f.slow_manifold(0.0, s)).abs(),
-                |s, x| (f.eval(s, x)[1] - (s / t - phi).cos() / t).abs(),
-                &sh.integrator,
-            )?;
+            let (bx, bz, _) = large_t::orbit_sups(eps, t, &sh)?;
             kmax = kmax.max(bx.upper / t);
             kmin = kmin.min(bx.lower / t);
             zk = zk.max(bz.upper / t);
