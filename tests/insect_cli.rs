@@ -279,6 +279,44 @@ fn the_robot_runs_end_to_end_with_a_verdict() {
     assert!(text.contains("verdict: "), "{text}");
 }
 
+/// Another aerodynamic model from the file: the blowfly with Wang et al. 2004's
+/// coefficients hovers, and its report matches `sec-5.5/other-aerodynamic-models`.
+#[test]
+fn an_insect_file_can_choose_another_aerodynamic_model() {
+    let d = scratch("wang");
+    let text = std::fs::read_to_string(example("blowfly.toml"))
+        .unwrap()
+        .replace("coefficients = \"thesis\"", "coefficients = \"wang2004\"");
+    assert!(text.contains("wang2004"));
+    let p = d.join("wang.toml");
+    std::fs::write(&p, text).unwrap();
+    let out = d.join("wang.json");
+    let a = bin()
+        .arg("insect")
+        .arg(&p)
+        .arg("--no-breaking")
+        .arg("--json")
+        .arg(&out)
+        .assert()
+        .code(0);
+    let stdout = String::from_utf8_lossy(&a.get_output().stdout).to_string();
+    assert!(
+        stdout.contains("force coefficients: Wang et al. 2004"),
+        "{stdout}"
+    );
+    let r = report_of(&out);
+    assert!(r.hovers, "{}", r.verdict);
+    let id = "sec-5.5/other-aerodynamic-models";
+    assert_eq!(
+        round_sig(r.balance.wing_area * 1e6, 3, 0.0),
+        golden(
+            "mfi_model.snap",
+            id,
+            "wing area A_w, mm² (Wang et al. 2004)"
+        )
+    );
+}
+
 #[test]
 fn bad_insect_files_are_status_2_and_name_what_is_wrong() {
     let d = scratch("bad");
@@ -314,6 +352,8 @@ fn bad_insect_files_are_status_2_and_name_what_is_wrong() {
             "does not carry the weight",
         ),
         ("this is not toml", "configuration"),
+        ("coefficients = \"xfoil\"\n", "unknown variant `xfoil`"),
+        ("coefficients = 2\n", "configuration"),
     ];
     for (k, (text, needle)) in cases.iter().enumerate() {
         let p = d.join(format!("bad-{k}.toml"));

@@ -40,6 +40,13 @@ impl InsectReport {
             n3(m.wingbeat_frequency),
             n3(m.stroke_plane_tilt)
         ));
+        if !m.coefficients.is_thesis() {
+            // Said only when it is not (3.2), so the thesis's insects' reports are unchanged.
+            line(format!(
+                "  force coefficients: {} (not (3.2); src/mfi/coefficients.rs)",
+                m.coefficients.name()
+            ));
+        }
         line("1. wing area (§5.1: w̄(0) = mg ẑ)".into());
         line(format!(
             "  {} A_w = {} m² (given {}), lift/weight = {}, aspect ratio R²/A_w = {}",

@@ -50,7 +50,11 @@ impl Side {
     }
 }
 
-/// `C_N(α) = 3.4 sin α` (3.2).
+/// `C_N(α) = 3.4 sin α` (3.2): the thesis's model ([`Coefficients::Thesis`]); the force
+/// itself uses the morphology's [`Coefficients`].
+///
+/// [`Coefficients`]: super::coefficients::Coefficients
+/// [`Coefficients::Thesis`]: super::coefficients::Coefficients::Thesis
 pub fn c_n(alpha: f64) -> f64 {
     3.4 * alpha.sin()
 }
@@ -133,6 +137,11 @@ pub fn wing_force_at_rest(
     side: Side,
     w: &WingState,
 ) -> (Vector3<f64>, Vector3<f64>) {
+    if !m.coefficients.is_thesis() {
+        // The closed form below is (3.2)'s; another model takes the general path.
+        let c = force_core(m, side, w, &Vector3::zeros());
+        return (c.force, c.cop);
+    }
     let (sg, k) = (side.sign(), m.stroke_sign);
     let (sp, cp) = libm::sincos(w.stroke);
     let (sr, cr) = libm::sincos(w.rotation);
@@ -192,15 +201,10 @@ fn force_core(m: &Morphology, side: Side, w: &WingState, body_velocity: &Vector3
     let cos_a = chord.dot(&d).clamp(-1.0, 1.0);
     let normal = chord.cross(&e_r);
     let q = 0.5 * m.air_density * m.wing_area;
-    // Trig-free coefficients: sin α = |n·d| (d lies in the chord plane), and for
-    // α' = min(α, π − α), cos 2α' = 2 cos²α − 1 with C_T ≠ 0 iff |cos α| ≥ cos 45°.
+    // Trig-free arguments: sin α = |n·d| (d lies in the chord plane), and for
+    // α' = min(α, π − α), sin α' = sin α, cos α' = |cos α|.
     let sin_a = normal.dot(&d).abs();
-    let cn = 3.4 * sin_a;
-    let ct = if cos_a * cos_a >= 0.5 {
-        0.4 * (2.0 * cos_a * cos_a - 1.0).powi(2)
-    } else {
-        0.0
-    };
+    let (cn, ct) = m.coefficients.normal_tangential(sin_a, cos_a.abs());
     let n_dir = if d.dot(&normal) >= 0.0 {
         -normal
     } else {

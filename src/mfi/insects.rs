@@ -121,6 +121,11 @@ impl Morphology {
             message: e.to_string(),
         })?;
         let mut merged = base;
+        // Not serialized when it is the thesis's (3.2), so not in `base`: a key all the same.
+        merged.insert(
+            "coefficients".to_string(),
+            toml::Value::String("thesis".to_string()),
+        );
         for (k, v) in table {
             if !merged.contains_key(&k) {
                 return Err(Error::Config {

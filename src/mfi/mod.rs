@@ -6,6 +6,7 @@
 //! | [`insects`] | the blowfly, the fruit fly, TOML files: wing area balanced to carry the weight |
 //! | [`kinematics`] | the wing parametrization (5.8)–(5.14) |
 //! | [`aero`] | quasi-steady aerodynamics (3.1)–(3.12) |
+//! | [`coefficients`] | the force coefficients: (3.2), or a published alternative (§5.5 ¶2) |
 //! | [`wrench`] | body-frame wrench (3.15)–(3.17), mean wrench (5.7) |
 //! | [`body`] | rigid-body dynamics (3.13), (3.18), (5.1)–(5.2) |
 //! | [`control`] | hover, cruise (5.19)–(5.26) |
@@ -20,6 +21,7 @@
 pub mod actuator;
 pub mod aero;
 pub mod body;
+pub mod coefficients;
 pub mod control;
 pub mod insects;
 pub mod kinematics;

@@ -22,6 +22,7 @@
 //!   the head, as the positions printed under (3.17) suggest) flips exactly
 //!   those signs; `stroke_sign = +1` selects it (`eq-5.17/W` reports both).
 
+use super::coefficients::Coefficients;
 use crate::error::ModelError;
 use serde::{Deserialize, Serialize};
 
@@ -63,6 +64,11 @@ pub struct Morphology {
     /// under (3.16)–(3.17), `p = r̂₂R(sin φ, ±cos φ, 0)`). See the module docs.
     #[serde(default = "toward_the_tail")]
     pub stroke_sign: f64,
+    /// The translational force coefficients: the thesis's (3.2) (the default, and not
+    /// written when serialized) or a published alternative (`"dickinson1999"`,
+    /// `"wang2004"`; see [`Coefficients`]).
+    #[serde(default, skip_serializing_if = "Coefficients::is_thesis")]
+    pub coefficients: Coefficients,
 }
 
 fn toward_the_tail() -> f64 {
@@ -89,6 +95,7 @@ impl Morphology {
             stroke_plane_origin: [0.0; 3],
             stroke_plane_tilt: 0.0,
             stroke_sign: -1.0,
+            coefficients: Coefficients::Thesis,
         }
     }
 
@@ -112,6 +119,7 @@ impl Morphology {
             stroke_plane_origin: [0.0; 3],
             stroke_plane_tilt: 0.0,
             stroke_sign: -1.0,
+            coefficients: Coefficients::Thesis,
         }
     }
 

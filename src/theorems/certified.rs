@@ -220,7 +220,8 @@ pub fn ex_4_1() -> Result<Evidence, Error> {
             CONSTANTS,
             holds_theorem,
         )
-        .kind(Kind::Proved))
+        .kind(Kind::Proved)
+        .erratum("E59"))
 }
 
 /// Example 4.2.1: `x' = −2x sin²(t/T) + sin(t/T)`, period `2πT`: proved enclosures of
@@ -247,7 +248,8 @@ pub fn ex_4_2_1() -> Result<Evidence, Error> {
             CONSTANTS,
             holds && below,
         )
-        .kind(Kind::Proved))
+        .kind(Kind::Proved)
+        .erratum("E59"))
 }
 
 /// Lemma 4.2.1(iv)'s homogeneous system `x' = −2x sin²(t/T) + x² sin(t/T)`: the orbit

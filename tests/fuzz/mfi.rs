@@ -10,6 +10,7 @@ use flapping_flight::mfi::aero::{
     wing_axes, wing_force, wing_force_at_rest, wing_force_vector,
 };
 use flapping_flight::mfi::body::*;
+use flapping_flight::mfi::coefficients::Coefficients;
 use flapping_flight::mfi::control::*;
 use flapping_flight::mfi::kinematics::{
     WingParams, WingState, basis, inputs, split, wing_accelerations, wing_accelerations_at,
@@ -203,6 +204,9 @@ fn fuzz_mfi() {
             Just("mass = \"heavy\"".to_string()),
             Just("[mass]\nvalue = 1".to_string()),
             Just("stroke_sign = 0.5".to_string()),
+            Just("coefficients = \"bogus\"".to_string()),
+            Just("coefficients = 3".to_string()),
+            Just("coefficients = \"wang2004\"\nbalance_wing_area = true".to_string()),
             Just("mass = 1e-4\nwing_area = 1e-300\nbalance_wing_area = true".to_string()),
             Just("wingbeat_frequency = 1e-300\nbalance_wing_area = true".to_string()),
             Just("gravity = 1e300\nbalance_wing_area = true".to_string()),
@@ -344,9 +348,13 @@ fn fuzz_mfi() {
             v6(mostly(4, -5.0f64..5.0)),
             any::<bool>(),
             mostly(4, -1.0f64..1.0),
+            0usize..3,
         ),
-        |(alpha, s, left, vb)| {
-            let m = blowfly();
+        |(alpha, s, left, vb, model)| {
+            let m = &Morphology {
+                coefficients: Coefficients::ALL[model],
+                ..*blowfly()
+            };
             let side = if left { Side::Left } else { Side::Right };
             let w = WingState {
                 stroke: s[0],
@@ -371,6 +379,14 @@ fn fuzz_mfi() {
                 return Ok(Out::Survived);
             }
             all_finite("coefficients", [cn, ct, cl, cd])?;
+            let a = alpha.rem_euclid(PI);
+            let (mn, mt) = m
+                .coefficients
+                .normal_tangential(a.sin().abs(), a.cos().abs());
+            all_finite("the model's coefficients", [mn, mt])?;
+            check((0.0..=3.5).contains(&mn) && mt.abs() <= 0.45, || {
+                format!("{:?}: C_N = {mn}, C_T = {mt}", m.coefficients)
+            })?;
             check((0.0..=0.4).contains(&ct), || format!("C_T = {ct}"))?;
             all_finite(
                 "force",

@@ -11,7 +11,8 @@
 //! | [`aerodynamics`] | `eq-3.11/lift-drag`, `eq-3.17/torque`, `sec-3.3.1/force-orientation`, `sec-3.3.1/coefficients` |
 //! | [`rigid_body`] | `eq-5.2/…`, `eq-3.18/newton-euler`, `eq-3.17/body-transform` |
 //! | [`mean_wrench`] | `eq-5.7/convergence`, `sec-1.2/accelerations`, `sec-5.1/magnitudes` |
-//! | [`wrench_map`] | `eq-5.16/fit`, `eq-5.17/…`, `eq-5.18/five-dof`, `sec-5.1/lateral-force` |
+//! | [`wrench_map`] | `eq-5.16/fit`, `eq-5.17/…`, `eq-5.18/five-dof`, `sec-5.1/lateral-force`, `sec-5.4.2/comparable-reach` |
+//! | [`other_models`] | `sec-5.5/other-aerodynamic-models` |
 //! | [`open_loop`] | `open-loop/hover`, `sec-5/no-hover-input`, `eq-5.4/integrator-plateau` |
 //! | [`parameter_roles`] | `sec-5.1/parameter-roles`, `sec-5.1/base-kinematics` |
 //! | [`conventions`] | `sec-5.4/stroke-convention-maps` |
@@ -22,6 +23,7 @@ pub mod aerodynamics;
 pub mod conventions;
 pub mod mean_wrench;
 pub mod open_loop;
+pub mod other_models;
 pub mod parameter_roles;
 pub mod rigid_body;
 pub mod second_pass;
@@ -69,7 +71,15 @@ pub const CHECKS: &[Check] = &[
         &["sec-5.1/lateral-force"],
         Run::One(wrench_map::lateral_force),
     ),
+    Check::new(
+        &["sec-5.4.2/comparable-reach"],
+        Run::One(wrench_map::comparable_reach),
+    ),
     Check::new(&["eq-5.17/sensitivity"], Run::One(wrench_map::sensitivity)),
+    Check::new(
+        &["sec-5.5/other-aerodynamic-models"],
+        Run::One(other_models::other_models),
+    ),
     Check::new(
         &["eq-5.17/sensitivity-cmax"],
         Run::One(wrench_map::sensitivity_cmax),

@@ -462,6 +462,129 @@ fn independent_reach(w: &nalgebra::SMatrix<f64, 6, 6>, k: usize, held: &[usize])
     }
 }
 
+/// The five controlled rows of `W`: f_x, f_z, τ_x, τ_y, τ_z.
+const CONTROLLED: [usize; 5] = [0, 2, 3, 4, 5];
+
+/// The independent reaches of a map over `‖v‖∞ ≤ 1` ([`independent_reach`]): the lateral
+/// force's with the five controlled components held at zero, and each controlled
+/// component's with the other four held (the lateral force free), in the order of
+/// [`CONTROLLED`].
+fn axis_reaches(w: &nalgebra::SMatrix<f64, 6, 6>) -> (f64, Vec<f64>) {
+    let lateral = independent_reach(w, 1, &CONTROLLED);
+    let others = CONTROLLED
+        .iter()
+        .map(|&k| {
+            let held: Vec<usize> = CONTROLLED.iter().copied().filter(|&i| i != k).collect();
+            independent_reach(w, k, &held)
+        })
+        .collect();
+    (lateral, others)
+}
+
+/// §5.4.2: large yaw torque or forward thrust "could be obtained easily by changing the
+/// angle of attack, as shown in map (5.17) where it is possible to generate comparable
+/// torques or forces along any axis, except along the y-axis". On the printed (5.17) and
+/// on the fitted map, units `f₀`, `mgR`: each component's independent reach over
+/// `‖v‖∞ ≤ 1` ([`axis_reaches`]); "comparable" read as within a factor 10 of each other
+/// (the same order of magnitude), "except y" as the lateral reach below 0.2 of the
+/// weakest (E10's "negligible", as `sec-5.1/lateral-force`), "by changing the angle of
+/// attack" as the rotation-timing columns `β` (§5.1: `g_β` sets the timing of rotation,
+/// so the angle of attack on each half-stroke) carrying most of the `f_x` and `τ_z` rows.
+pub fn comparable_reach() -> Result<Evidence, Error> {
+    let m = Morphology::blowfly()?;
+    let names = ["f_x", "f_y", "f_z", "τ_x", "τ_y", "τ_z"];
+    let wn = normalized(&m, &fitted_map(&m)?.w);
+    let wo = normalized(&m, &fit_map(&m, MAP_SAMPLES, SEED + 1)?.w);
+    let spread = |r: &[f64]| {
+        let (lo, hi) = r
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+        hi / lo
+    };
+    let beta_share = |w: &nalgebra::SMatrix<f64, 6, 6>, row: usize| {
+        let all: f64 = (0..6).map(|j| w[(row, j)].abs()).sum();
+        (w[(row, 2)].abs() + w[(row, 3)].abs()) / all
+    };
+    let mut e = Evidence::new(
+        "sec-5.4.2/comparable-reach",
+        "§5.4.2: with the 2-DOF wing, map (5.17) generates comparable torques and forces along every axis but y (each component's independent reach within a factor 10 of the others', the lateral one below 0.2 of the weakest), forward thrust and yaw torque by the angle of attack (the β columns carry most of the f_x and τ_z rows)",
+    )
+    .reading("reach of a component = max of that component of W v over ‖v‖∞ ≤ 1 with the other controlled components held at zero (an exact linear programme on the map, as sec-5.1/lateral-force); the printed (5.17) (its f_y row is zero) and the map fitted on 200 samples (seed 517); 'comparable' = within a factor 10 (one order of magnitude), a reading: the thesis gives no level; 'changing the angle of attack' = the β columns (g_β, the timing of rotation, §5.1)");
+    let mut worst_spread = 0.0f64;
+    let mut worst_lateral = 0.0f64;
+    let mut least_beta = f64::INFINITY;
+    let mut spread_err = 0.0f64;
+    let (_, others_o) = axis_reaches(&wo);
+    for (label, w) in [("printed (5.17)", printed_w()), ("fitted", wn)] {
+        let (lat, others) = axis_reaches(&w);
+        for (k, r) in CONTROLLED.iter().zip(&others) {
+            e = e.figure(format!("reach of {} ({label})", names[*k]), *r);
+        }
+        let lo = others.iter().copied().fold(f64::INFINITY, f64::min);
+        let sp = spread(&others);
+        let betas = [beta_share(&w, 0), beta_share(&w, 5)];
+        e = e
+            .figure_with_floor(format!("reach of f_y ({label})"), lat, 1e-12)
+            .figure(
+                format!("largest reach over the smallest, five controlled ({label})"),
+                sp,
+            )
+            .figure_with_floor(
+                format!("f_y reach over the weakest other's ({label})"),
+                lat / lo,
+                1e-12,
+            )
+            .figure(
+                format!("share of the f_x row in the β columns ({label})"),
+                betas[0],
+            )
+            .figure(
+                format!("share of the τ_z row in the β columns ({label})"),
+                betas[1],
+            );
+        worst_spread = worst_spread.max(sp);
+        worst_lateral = worst_lateral.max(lat / lo);
+        least_beta = least_beta.min(betas[0].min(betas[1]));
+        if label == "fitted" {
+            spread_err = (sp - spread(&others_o)).abs();
+        }
+    }
+    let beta_err = (beta_share(&wn, 0) - beta_share(&wo, 0))
+        .abs()
+        .max((beta_share(&wn, 5) - beta_share(&wo, 5)).abs());
+    let (lat_o, _) = axis_reaches(&wo);
+    let lat_err = (lat_o / others_o.iter().copied().fold(f64::INFINITY, f64::min)
+        - axis_reaches(&wn).0
+            / axis_reaches(&wn)
+                .1
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min))
+    .abs();
+    Ok(e
+        .at_most(
+            "comparable along every controlled axis: the largest independent reach ≤ 10 × the smallest, printed and fitted",
+            "§5.4.2 'comparable torques or forces along any axis', read as one order of magnitude",
+            worst_spread,
+            10.0,
+        )
+        .error(spread_err, "the fit's sampling: seed 517 against 518 (the printed map has none)")
+        .below(
+            "except y: the lateral force's independent reach < 0.2 of the weakest controlled component's, printed and fitted",
+            "§5.4.2 'except along the y-axis'; 0.2 as sec-5.1/lateral-force (E10's 'negligible')",
+            worst_lateral,
+            0.2,
+        )
+        .error(lat_err, "the fit's sampling: seed 517 against 518")
+        .above(
+            "the β (rotation-timing) columns carry more than half of the f_x and τ_z rows, printed and fitted",
+            "§5.4.2 'large yaw torque or forward thrust could be obtained easily by changing the angle of attack'",
+            least_beta,
+            0.5,
+        )
+        .error(beta_err, "the fit's sampling: seed 517 against 518"))
+}
+
 /// §5.1: "Only the lateral component of the wrench cannot be controlled, as one would
 /// expect since aerodynamic forces are almost perpendicular to the y-axis of the body
 /// frame." Read on the fitted map (5.16), units `f₀`, `mgR`: the lateral force's reach when
@@ -474,19 +597,9 @@ pub fn lateral_force() -> Result<Evidence, Error> {
     use crate::mfi::kinematics::{WingParams, wing_state};
     use nalgebra::Vector3;
     let m = Morphology::blowfly()?;
-    let controlled = [0usize, 2, 3, 4, 5];
+    let controlled = CONTROLLED;
     let names = ["f_x", "f_y", "f_z", "τ_x", "τ_y", "τ_z"];
-    let reaches = |w: &nalgebra::SMatrix<f64, 6, 6>| {
-        let lateral = independent_reach(w, 1, &controlled);
-        let others: Vec<f64> = controlled
-            .iter()
-            .map(|&k| {
-                let held: Vec<usize> = controlled.iter().copied().filter(|&i| i != k).collect();
-                independent_reach(w, k, &held)
-            })
-            .collect();
-        (lateral, others)
-    };
+    let reaches = axis_reaches;
     let wn = normalized(&m, &fitted_map(&m)?.w);
     let wo = normalized(&m, &fit_map(&m, MAP_SAMPLES, SEED + 1)?.w);
     let (lat, others) = reaches(&wn);
