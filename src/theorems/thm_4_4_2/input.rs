@@ -43,7 +43,17 @@ fn input_amplitude(eps: f64, t: f64) -> Result<(f64, f64, f64), Error> {
         speed,
         &sh.integrator,
     )?;
-    let sup_x = orb.samples.iter().map(|s| s[0].abs()).fold(0.0, f64::max);
+    // sup|x_T| as an upper end too: |x'| = |2z² − 1| bounds its slope.
+    let sup_x = sup_along(
+        &f,
+        &Schedule::none(),
+        &orb.times,
+        &orb.samples,
+        |_, x| x[0].abs(),
+        |_, x| (2.0 * x[1] * x[1] - 1.0).abs(),
+        &sh.integrator,
+    )?
+    .upper;
     Ok((b.lower, b.upper, sup_x))
 }
 

@@ -35,7 +35,7 @@ use crate::model::catalogue::Ex441;
 use crate::numerics::compare::{SupBound, sup_along};
 use crate::numerics::convergence::{Sweep, fit_power_law};
 use crate::numerics::integrate::Schedule;
-use crate::numerics::periodic_orbit::{ShootingOptions, find_periodic_orbit};
+use crate::numerics::periodic_orbit::{PeriodicOrbit, ShootingOptions, find_periodic_orbit};
 use nalgebra::Vector2;
 use std::f64::consts::PI;
 
@@ -99,6 +99,16 @@ pub(super) fn orbit_sups(
     t: f64,
     sh: &ShootingOptions,
 ) -> Result<(SupBound, SupBound, f64), Error> {
+    let (_, bx, bz, fp) = orbit_with_sups(eps, t, sh)?;
+    Ok((bx, bz, fp))
+}
+
+/// [`orbit_sups`] with the orbit itself (for its Floquet multipliers).
+pub(super) fn orbit_with_sups(
+    eps: f64,
+    t: f64,
+    sh: &ShootingOptions,
+) -> Result<(PeriodicOrbit<2>, SupBound, SupBound, f64), Error> {
     let f = Ex441::new(eps, t)?;
     let orb = find_periodic_orbit(&f, &Vector2::new(0.0, f.slow_manifold(0.0, 0.0)), sh)?;
     let phi = f.phase_lag();
@@ -120,7 +130,8 @@ pub(super) fn orbit_sups(
         |s, x| (f.eval(s, x)[1] - (s / t - phi).cos() / t).abs(),
         &sh.integrator,
     )?;
-    Ok((bx, bz, orb.fixed_point_error(sh.integrator.rtol)))
+    let fp = orb.fixed_point_error(sh.integrator.rtol);
+    Ok((orb, bx, bz, fp))
 }
 
 /// One orbit's upper ends: `(sup|x_T|, its error, sup|z_T − h_T(l(0),t)|, its error)`, the

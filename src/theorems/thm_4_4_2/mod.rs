@@ -143,14 +143,9 @@ pub fn orbit_check() -> Result<Evidence, Error> {
         let mut zs = Vec::new();
         for &t in &params {
             let f = Ex441::new(eps, t)?;
-            let orb = find_periodic_orbit(&f, &Vector2::new(0.0, f.slow_manifold(0.0, 0.0)), &sh)?;
-            let sup_x = orb.samples.iter().map(|s| s[0].abs()).fold(0.0, f64::max);
-            let sup_z = orb
-                .times
-                .iter()
-                .zip(&orb.samples)
-                .map(|(s, x)| (x[1] - f.slow_manifold(0.0, *s)).abs())
-                .fold(0.0, f64::max);
+            // Upper ends between samples, not the sampled maxima.
+            let (orb, bx, bz, _) = large_t::orbit_with_sups(eps, t, &sh)?;
+            let (sup_x, sup_z) = (bx.upper, bz.upper);
             amps.push(sup_x);
             zs.push(sup_z);
             radii.push(spectral_radius_with_error(&f, &orb, &sh, 100.0)?);
@@ -235,7 +230,7 @@ pub fn orbit_check() -> Result<Evidence, Error> {
             rho_err,
             "monodromy at rtol and rtol/100 (periodic_orbit::spectral_radius_with_error)",
         )
-        .reading("period 2πT"))
+        .reading("period 2πT; every sup an upper end between samples: the sampled maximum plus a slope allowance (numerics::compare::sup_along)"))
 }
 
 /// Lemma 4.4.1's `kT` bounds on (4.42) where `T ≪ ε` (`T = ε/512 … ε/8` at each
@@ -313,6 +308,25 @@ pub fn orbit_small_t_check() -> Result<Evidence, Error> {
     .regression())
 }
 
+/// `sup|x_T|` of an orbit of [`Offset442`] as an upper end between samples (the rate
+/// `|ẋ| = |−x + z|` bounds the slope; numerics::compare::sup_along).
+fn offset_sup(
+    f: &Offset442,
+    orb: &crate::numerics::periodic_orbit::PeriodicOrbit<2>,
+    sh: &ShootingOptions,
+) -> Result<crate::numerics::compare::SupBound, Error> {
+    use crate::model::VectorField;
+    Ok(crate::numerics::compare::sup_along(
+        f,
+        &crate::numerics::integrate::Schedule::none(),
+        &orb.times,
+        &orb.samples,
+        |_, x| x[0].abs(),
+        |s, x| f.eval(s, x)[0].abs(),
+        &sh.integrator,
+    )?)
+}
+
 /// Theorem 4.4.2 with `p̄(0, 0) ≠ 0`: the orbit's centre moves by `O(ε)`.
 pub fn offset_check() -> Result<Evidence, Error> {
     let sh = ShootingOptions::default();
@@ -320,7 +334,7 @@ pub fn offset_check() -> Result<Evidence, Error> {
         "thm-4.4.2/offset/pbar-nonzero",
         "x' = −x + z, εz' = −z + (1 − x) sin(t/T): p̄(0,0) = a²/2 ≠ 0, so the orbit's mean sits at the averaged equilibrium x* = εa²/(2 + εa²) = O(ε), and sup|x_T| ≤ k(ε + T)",
     )
-    .reading("constructed for this bullet (not in the thesis); a = T/√(T²+ε²)");
+    .reading("constructed for this bullet (not in the thesis); a = T/√(T²+ε²); sup|x_T| an upper end between samples (numerics::compare::sup_along)");
     let (mut worst_mean, mut worst_k, mut min_shift) = (0.0f64, 0.0f64, f64::MAX);
     for t in [0.01, 0.04] {
         // ε ≤ T/2 keeps a² ≥ 0.8; for ε ≫ T the fast system filters the forcing
@@ -331,7 +345,7 @@ pub fn offset_check() -> Result<Evidence, Error> {
             let a2 = f.gain().powi(2);
             let xstar = eps * a2 / (2.0 + eps * a2);
             let mean = orb.mean()[0];
-            let sup_x = orb.samples.iter().map(|s| s[0].abs()).fold(0.0, f64::max);
+            let sup_x = offset_sup(&f, &orb, &sh)?.upper;
             worst_mean = worst_mean.max((mean - xstar).abs() / (t * t));
             worst_k = worst_k.max(sup_x / (eps + t));
             min_shift = min_shift.min(xstar / eps);
@@ -383,7 +397,7 @@ pub fn uniform_k_check() -> Result<Evidence, Error> {
         "thm-4.4.2/uniform-constants/offset",
         "Theorem 4.4.2's statement with ε*, T* and k independent of each other: on x' = −x + z, εz' = −z + (1 − x) sin(t/T) the orbit exists, is stable, and sup|x_T| ≤ k(ε + T) with one k (1 + T, derived) from T = ε/64 (T ≪ ε) to T = 64ε (T ≫ ε), although the proof's T*(ε) would need T small against ε",
     )
-    .reading("constructed system of thm-4.4.2/offset/pbar-nonzero (not in the thesis); ε, T ∈ {0.00125, 0.005, 0.02, 0.08}; orbits by shooting (default options)");
+    .reading("constructed system of thm-4.4.2/offset/pbar-nonzero (not in the thesis); ε, T ∈ {0.00125, 0.005, 0.02, 0.08}; orbits by shooting (default options); sup|x_T| an upper end between samples (numerics::compare::sup_along), its gap to the sampled maximum in the error");
     let (mut k_fast, mut k_slow, mut k_mid) = (0.0f64, 0.0f64, 0.0f64);
     let (mut kmin, mut err) = (f64::INFINITY, 0.0f64);
     let mut radii = Vec::new();
@@ -391,9 +405,12 @@ pub fn uniform_k_check() -> Result<Evidence, Error> {
         for &t in &grid {
             let f = Offset442::new(eps, t)?;
             let orb = find_periodic_orbit(&f, &Vector2::zeros(), &sh)?;
-            let sup_x = orb.samples.iter().map(|s| s[0].abs()).fold(0.0, f64::max);
-            let k = sup_x / ((eps + t) * (1.0 + t));
-            err = err.max(orb.fixed_point_error(sh.integrator.rtol) / (eps + t));
+            let b = offset_sup(&f, &orb, &sh)?;
+            let k = b.upper / ((eps + t) * (1.0 + t));
+            err = err.max(
+                (orb.fixed_point_error(sh.integrator.rtol) + b.upper - b.lower)
+                    / ((eps + t) * (1.0 + t)),
+            );
             radii.push(spectral_radius_with_error(&f, &orb, &sh, 100.0)?);
             kmin = kmin.min(k);
             let ratio = t / eps;
