@@ -16,7 +16,9 @@
 //! | [`thorax`] | `lemma-4.4.1/thorax-…` |
 //! | [`cruise`] | `eq-5.24/cruise-trim`, `eq-5.24/linearization`, `eq-5.26/cruise`, `eq-5.26/cruise-body-velocity`, `eq-5.26/cruise-map-at-trim` |
 //! | [`feedforward`] | `eq-5.30/steady-state-reason` |
+//! | [`averaging`] | `eq-5.26/cruise-averaging-bound` |
 
+pub mod averaging;
 pub mod breaking_ratio;
 pub mod cruise;
 pub mod feedforward;
@@ -112,6 +114,10 @@ pub const CHECKS: &[Check] = &[
     Check::new(
         &["eq-5.26/cruise-residual-order"],
         Run::One(steering::cruise_residual_order),
+    ),
+    Check::new(
+        &["eq-5.26/cruise-averaging-bound"],
+        Run::One(averaging::cruise_averaging_bound),
     ),
 ];
 

@@ -1,0 +1,483 @@
+//! The first-order averaging prediction of a periodic orbit's mean (Theorem 4.3.1, and
+//! Theorem 4.4.2 / Lemma 4.4.1 with ε = 0: no actuator), for the heading-frame loops of
+//! §5.2 (cruise and the banked turn, [`crate::mfi::turn::TurnLoop`]).
+//!
+//! **Derivation.** Let `ż = F(t, z)` be `T`-periodic with average `F̄(z) = ⟨F(t, z)⟩` and
+//! an exponentially stable equilibrium `z̄` (`F̄(z̄) = 0`, `J̄ = ∂F̄/∂z(z̄)` Hurwitz). The
+//! near-identity change `z = y + u(t, y)`, `∂u/∂t = F(t, y) − F̄(y)`, `⟨u⟩ = 0`, gives
+//! `ẏ = F̄(y) + ⟨F_z(t, y) u(t, y)⟩ + O(T²)` (the `−u_y F̄` term vanishes at `z̄`), so the
+//! periodic orbit's mean `⟨z⟩ = y*` sits at
+//!
+//! `⟨z⟩ − z̄ = δ₁ + O(T²)`, `δ₁ = −J̄⁻¹ ⟨A(t) η(t)⟩`,
+//!
+//! with `A(t) = F_z(t, z̄)` and `η(t) = u(t, z̄)`, the zero-mean antiderivative of
+//! `F(t, z̄)` (the ripple of the state frozen at `z̄`; `η = O(T)`, so `δ₁ = O(T)`). This
+//! is the mean-wrench defect of the ripple (the body's velocity and attitude ripple
+//! rectified by the wing forces' dependence on them, (3.10), and by the command
+//! `v = v_trim − K(z − z*)` that ripples with them) through the closed averaged loop's
+//! inverse, as `lemma-4.4.1/thorax-offset-first-order` does for the actuators.
+//!
+//! **Second order (the remainder's estimate).** Expanding `0 = ⟨F(t, ⟨z⟩ + r(t))⟩`
+//! (`r` the orbit's ripple) to `O(T²)`: `0 = J̄d + ⟨A r⟩ + ½⟨F_zz[r, r]⟩ + ⟨F_zz[d, r]⟩ +
+//! ½F̄_zz[d, d] + O(T³)`, `d = ⟨z⟩ − z̄`. Each term is computed a priori, from the field
+//! at `z̄` (never from the exact orbit):
+//! - the linear periodic problem `ξ̇ = A(t)ξ + F(t, z̄)` solved exactly (its mean `ξ̄_L`
+//!   holds `δ₁` and every higher order of the linear part, the ripple's second-order
+//!   correction included);
+//! - the quadratic rectification `Q = ⟨(F(t, z̄ + η) + F(t, z̄ − η))/2 − F(t, z̄)⟩`;
+//! - the cross term `X = ⟨(F(t, z̄ + δ₁ + η) − F(t, z̄ + δ₁ − η))/2⟩ − ⟨A η⟩` (the
+//!   ripple's rectification at the shifted mean);
+//! - the curvature `C = F̄(z̄ + δ₁) − J̄δ₁`;
+//!
+//! `δ₂ = (ξ̄_L − δ₁) − J̄⁻¹(Q + X + C)`. `|δ₂|` is the estimate of the first order's
+//! remainder; it is not a bound (the `O(T³)` terms are not bounded).
+//!
+//! Averages by the midpoint rule on `n` cells per wingbeat (`n` a multiple of 4, so no
+//! cell straddles the quarter-period switches); the kinks of (3.10) move with the body
+//! velocity, so the rule's error is `O(n⁻²)`, estimated by `n` against `n/2`.
+
+use crate::error::{Error, NumericsError};
+use crate::numerics::field::PeriodicField;
+use nalgebra::{SMatrix, SVector};
+
+/// Cells per wingbeat of every average in [`predict`].
+pub const CELLS: usize = 2048;
+
+/// What [`predict`] derives for one loop (heading-frame states, the loop's units).
+#[derive(Debug, Clone, Copy)]
+pub struct Prediction {
+    /// `z̄`: the equilibrium of the exact averaged field `F̄` (the mean of the exact wing
+    /// forces with (3.10), not the affine map the loop is designed on).
+    pub equilibrium: SVector<f64, 9>,
+    /// `δ₁ = −J̄⁻¹⟨A η⟩`: the first-order mean offset of the periodic orbit from `z̄`.
+    pub first_order: SVector<f64, 9>,
+    /// `δ₂`: the second-order terms (module docs), the remainder's estimate.
+    pub second_order: SVector<f64, 9>,
+    /// `|δ₁(n) − δ₁(n/2)|∞ + |z̄(n) − z̄(n/2)|∞`: the quadrature's error on the prediction.
+    pub quadrature_error: f64,
+}
+
+/// Midpoint times of `n` cells over one period.
+fn cells(period: f64, n: usize) -> impl Iterator<Item = f64> {
+    (0..n).map(move |i| period * (i as f64 + 0.5) / n as f64)
+}
+
+/// `F̄(z)` by the midpoint rule on `n` cells.
+fn mean_field<F: PeriodicField<9>>(f: &F, z: &SVector<f64, 9>, n: usize) -> SVector<f64, 9> {
+    cells(f.period(), n)
+        .map(|t| f.eval(t, z))
+        .sum::<SVector<f64, 9>>()
+        / n as f64
+}
+
+/// The equilibrium of `F̄` by Newton from `start` (central differences, step 1e-5,
+/// above the rule's jitter as the kinks cross the cells), and `J̄` there.
+fn averaged_equilibrium<F: PeriodicField<9>>(
+    f: &F,
+    start: &SVector<f64, 9>,
+    n: usize,
+) -> Result<(SVector<f64, 9>, SMatrix<f64, 9, 9>), Error> {
+    let field = |z: &SVector<f64, 9>| mean_field(f, z, n);
+    let mut z = *start;
+    for _ in 0..30 {
+        let r = field(&z);
+        let j = crate::numerics::differences::central_jacobian_of(field, &z, 1e-5);
+        if r.amax() < 1e-10 {
+            return Ok((z, j));
+        }
+        let dz = j.lu().solve(&(-r)).ok_or(NumericsError::Singular {
+            context: "averaged loop with (3.10): Newton's Jacobian",
+            rank: 8,
+            need: 9,
+        })?;
+        z += dz;
+    }
+    Err(NumericsError::InvalidArgument {
+        name: "averaged loop with (3.10)",
+        value: field(&z).amax(),
+        reason: "Newton did not reach |F̄| < 1e-10 in 30 steps",
+    }
+    .into())
+}
+
+/// `η` at the midpoints: the zero-mean antiderivative of `F(t, z̄)` (the cell integral
+/// to each midpoint, then the mean removed).
+fn ripple<F: PeriodicField<9>>(f: &F, z: &SVector<f64, 9>, n: usize) -> Vec<SVector<f64, 9>> {
+    let h = f.period() / n as f64;
+    let mut acc = SVector::<f64, 9>::zeros();
+    let mut eta: Vec<SVector<f64, 9>> = cells(f.period(), n)
+        .map(|t| {
+            let b = f.eval(t, z);
+            let here = acc + b * (0.5 * h);
+            acc += b * h;
+            here
+        })
+        .collect();
+    let mean = eta.iter().sum::<SVector<f64, 9>>() / n as f64;
+    for e in &mut eta {
+        *e -= mean;
+    }
+    eta
+}
+
+/// `⟨(F(t, c + η) − F(t, c − η))/2⟩`: the odd part of the ripple's rectification at `c`.
+fn odd_rectification<F: PeriodicField<9>>(
+    f: &F,
+    c: &SVector<f64, 9>,
+    eta: &[SVector<f64, 9>],
+) -> SVector<f64, 9> {
+    let n = eta.len();
+    cells(f.period(), n)
+        .zip(eta)
+        .map(|(t, e)| (f.eval(t, &(c + e)) - f.eval(t, &(c - e))) * 0.5)
+        .sum::<SVector<f64, 9>>()
+        / n as f64
+}
+
+/// The mean over a period of the periodic solution of `ξ̇ = A(t)ξ + F(t, z̄)`, `A(t) =
+/// F_z(t, z̄)` by central differences (step 1e-6 on unit directions): RK4 on `n` steps
+/// carrying the particular solution from 0 and the fundamental matrix, then
+/// `ξ(0) = (I − Φ(T))⁻¹ξ_p(T)`; means by the trapezoid rule on the steps.
+fn linear_periodic_mean<F: PeriodicField<9>>(
+    f: &F,
+    z: &SVector<f64, 9>,
+    n: usize,
+) -> Result<SVector<f64, 9>, Error> {
+    const H: f64 = 1e-6;
+    let tp = f.period();
+    let dir = |t: f64, c: &SVector<f64, 9>| -> SVector<f64, 9> {
+        let s = c.norm();
+        if s == 0.0 {
+            return SVector::zeros();
+        }
+        let u = c / s;
+        (f.eval(t, &(z + u * H)) - f.eval(t, &(z - u * H))) * (s / (2.0 * H))
+    };
+    // Columns 0..9: Φ; column 9: ξ_p.
+    let rhs = |t: f64, y: &SMatrix<f64, 9, 10>| -> SMatrix<f64, 9, 10> {
+        let mut out = SMatrix::<f64, 9, 10>::zeros();
+        for j in 0..10 {
+            let c: SVector<f64, 9> = y.column(j).into_owned();
+            let mut d = dir(t, &c);
+            if j == 9 {
+                d += f.eval(t, z);
+            }
+            out.set_column(j, &d);
+        }
+        out
+    };
+    let h = tp / n as f64;
+    let mut y = SMatrix::<f64, 9, 10>::zeros();
+    y.fixed_view_mut::<9, 9>(0, 0)
+        .copy_from(&SMatrix::<f64, 9, 9>::identity());
+    let mut mean = y * 0.5;
+    for k in 0..n {
+        let t = k as f64 * h;
+        let k1 = rhs(t, &y);
+        let k2 = rhs(t + 0.5 * h, &(y + k1 * (0.5 * h)));
+        let k3 = rhs(t + 0.5 * h, &(y + k2 * (0.5 * h)));
+        let k4 = rhs(t + h, &(y + k3 * h));
+        y += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+        mean += if k + 1 == n { y * 0.5 } else { y };
+    }
+    mean /= n as f64;
+    let phi = y.fixed_view::<9, 9>(0, 0).into_owned();
+    let xp: SVector<f64, 9> = y.column(9).into_owned();
+    let x0 = (SMatrix::<f64, 9, 9>::identity() - phi)
+        .lu()
+        .solve(&xp)
+        .ok_or(NumericsError::Singular {
+            context: "linear periodic problem: I − Φ(T)",
+            rank: 8,
+            need: 9,
+        })?;
+    let mean_phi = mean.fixed_view::<9, 9>(0, 0).into_owned();
+    let mean_p: SVector<f64, 9> = mean.column(9).into_owned();
+    Ok(mean_p + mean_phi * x0)
+}
+
+/// `(z̄, δ₁)` on `n` cells, and `J̄`, `η`.
+#[allow(clippy::type_complexity)]
+fn first_order<F: PeriodicField<9>>(
+    f: &F,
+    start: &SVector<f64, 9>,
+    n: usize,
+) -> Result<
+    (
+        SVector<f64, 9>,
+        SVector<f64, 9>,
+        SMatrix<f64, 9, 9>,
+        Vec<SVector<f64, 9>>,
+    ),
+    Error,
+> {
+    let (z, j) = averaged_equilibrium(f, start, n)?;
+    let eta = ripple(f, &z, n);
+    let d1 = odd_rectification(f, &z, &eta);
+    let delta = j.lu().solve(&(-d1)).ok_or(NumericsError::Singular {
+        context: "averaged loop's Jacobian J̄",
+        rank: 8,
+        need: 9,
+    })?;
+    Ok((z, delta, j, eta))
+}
+
+/// The first-order prediction of the periodic orbit's mean of `f` and its second-order
+/// estimate (module docs), Newton for `z̄` started at `start` (the design's trim).
+pub fn predict<F: PeriodicField<9>>(f: &F, start: &SVector<f64, 9>) -> Result<Prediction, Error> {
+    let (z, d1, j, eta) = first_order(f, start, CELLS)?;
+    let (zc, d1c, _, _) = first_order(f, start, CELLS / 2)?;
+    let lin = linear_periodic_mean(f, &z, CELLS)?;
+    let n = eta.len();
+    let q = cells(f.period(), n)
+        .zip(&eta)
+        .map(|(t, e)| (f.eval(t, &(z + e)) + f.eval(t, &(z - e))) * 0.5 - f.eval(t, &z))
+        .sum::<SVector<f64, 9>>()
+        / n as f64;
+    let x = odd_rectification(f, &(z + d1), &eta) - odd_rectification(f, &z, &eta);
+    let c = mean_field(f, &(z + d1), n) - j * d1;
+    let pushed = j.lu().solve(&(q + x + c)).ok_or(NumericsError::Singular {
+        context: "averaged loop's Jacobian J̄",
+        rank: 8,
+        need: 9,
+    })?;
+    Ok(Prediction {
+        equilibrium: z,
+        first_order: d1,
+        second_order: (lin - d1) - pushed,
+        quadrature_error: (d1 - d1c).amax() + (z - zc).amax(),
+    })
+}
+
+/// A loop's exact orbit held to [`predict`]: velocities (heading frame, m/s) only, the
+/// quantity of "a straight trajectory with constant velocity" and of the turn's radius.
+#[derive(Debug, Clone, Copy)]
+pub struct Judged {
+    /// The commanded velocity `v*` (the design's trim, heading frame).
+    pub commanded: nalgebra::Vector3<f64>,
+    /// The exact orbit's mean velocity.
+    pub measured: nalgebra::Vector3<f64>,
+    /// `z̄ − z*` (velocity part): the design model's own defect at the trim (the affine
+    /// map's fit and its lateral force), not an averaging effect.
+    pub design_defect: nalgebra::Vector3<f64>,
+    /// `δ₁` (velocity part).
+    pub first: nalgebra::Vector3<f64>,
+    /// `δ₂` (velocity part).
+    pub second: nalgebra::Vector3<f64>,
+    /// Error of `measured`: the fixed point's error plus the mean's change when the orbit
+    /// is shot at tolerances ten times tighter (m/s).
+    pub measured_error: f64,
+    /// The prediction's quadrature error (m/s).
+    pub predicted_error: f64,
+    /// Sampled max of `|v(t) − v̄|₂` over the orbit (the velocity ripple; samples only).
+    pub ripple: f64,
+}
+
+impl Judged {
+    /// `|v̄ − z̄|₂`: the measured offset from the exact averaged equilibrium.
+    pub fn offset(&self) -> f64 {
+        (self.measured - self.commanded - self.design_defect).norm()
+    }
+    /// `|v̄ − v*|₂`.
+    pub fn miss(&self) -> f64 {
+        (self.measured - self.commanded).norm()
+    }
+    /// `|δ₁|₂ + |δ₂|₂`: the derived size of the averaging offset at this `T`.
+    pub fn derived(&self) -> f64 {
+        self.first.norm() + self.second.norm()
+    }
+    /// `|v̄ − z̄ − δ₁ − δ₂|₂`: what the second-order prediction leaves.
+    pub fn beyond_second(&self) -> f64 {
+        (self.measured - self.commanded - self.design_defect - self.first - self.second).norm()
+    }
+}
+
+/// [`predict`] for `lp` and its exact orbit, the orbit re-shot ten times tighter.
+pub fn judge(
+    lp: &crate::mfi::turn::TurnLoop,
+    orbit: &crate::numerics::periodic_orbit::PeriodicOrbit<9>,
+) -> Result<Judged, Error> {
+    use crate::mfi::body::flapping_shooting;
+    use crate::numerics::periodic_orbit::find_periodic_orbit;
+    let v3 = |z: &SVector<f64, 9>| nalgebra::Vector3::new(z[0], z[1], z[2]);
+    let zs = lp.trim.state();
+    let p = predict(lp, &zs)?;
+    let sh = flapping_shooting();
+    let tight = find_periodic_orbit(lp, &orbit.x0, &sh.tighter(10.0))?;
+    let mean = orbit.mean();
+    let ripple = orbit
+        .samples
+        .iter()
+        .map(|z| (v3(z) - v3(&mean)).norm())
+        .fold(0.0, f64::max);
+    Ok(Judged {
+        commanded: v3(&zs),
+        measured: v3(&mean),
+        design_defect: v3(&(p.equilibrium - zs)),
+        first: v3(&p.first_order),
+        second: v3(&p.second_order),
+        measured_error: orbit.fixed_point_error(sh.integrator.rtol)
+            + (v3(&tight.mean()) - v3(&mean)).amax(),
+        predicted_error: p.quadrature_error,
+        ripple,
+    })
+}
+
+/// One regime of [`cruise_averaging_bound`].
+struct Regime {
+    tag: String,
+    period: f64,
+    judged: Judged,
+    /// The commanded radius `V/Ω` (m), `None` for cruise.
+    radius: Option<f64>,
+    rate: f64,
+}
+
+/// `eq-5.26/cruise-averaging-bound`: cruise (5.26) and the banked turn, each redesigned on
+/// the map at its (3.10) trim (`eq-5.26/cruise-map-at-trim`, `sec-5.2/banked-turn-map-at-trim`),
+/// held to the averaging theorem's `kT` with `k` derived ([`predict`]), at 150, 300 and
+/// 600 Hz ([`crate::mfi::scenario::HoverScenario::blowfly_at`]). Velocities m/s in the
+/// heading frame, `T` in s.
+pub fn cruise_averaging_bound() -> Result<crate::evidence::Evidence, Error> {
+    use super::steering::{turn_loop_map_at_trim, turn_trim_with_3_10};
+    use crate::evidence::Evidence;
+    use crate::mfi::map::SEED;
+    use crate::mfi::scenario::HoverScenario;
+    use crate::mfi::turn::turn_trim;
+    use crate::numerics::convergence::fit_power_law;
+    let freqs = [150.0, 300.0, 600.0];
+    let loops = [(1.0, 0.0), (0.5, 0.0), (0.5, 2.0), (0.5, 1.0)];
+    let mut e = Evidence::new(
+        "eq-5.26/cruise-averaging-bound",
+        "(5.26) 'stabilizes the insect motion to a straight trajectory with constant velocity' (and the banked turn to its circle V/Ω), judged by the averaging theorem with a derived k: the exact orbit's mean velocity lies within kT of the exact averaged loop's equilibrium, k derived from the first-order averaging offset and its second-order estimate (no measured offset enters k); the offset is that first-order term, to its second order; so each loop flies v* to within the design model's own defect at the trim plus kT, at 150, 300 and 600 Hz",
+    )
+    .reading("the loops of eq-5.26/cruise-residual-order (cruise 1 and 0.5 m/s, the level turn V = 0.5 m/s at Ω = 2 and 1 rad/s, each redesigned on the map at its (3.10) trim, flown from straight flight), the blowfly at 150, 300 and 600 Hz (HoverScenario::blowfly_at); Theorem 4.3.1's ‖x_T − x̄‖ ≤ kT (Theorem 4.4.2 / Lemma 4.4.1 with ε = 0: the wing kinematics are the input, no actuator) read on the orbit's mean velocity (heading frame, |·|₂, m/s; the ripple about the mean is reported); x̄ = z̄, the equilibrium of the exact averaged loop (the mean of the exact wing forces with (3.10), 2048 cells per wingbeat), not the affine map's trim z* = v*; first order δ₁ = −J̄⁻¹⟨A(t)η(t)⟩ (η the zero-mean ripple of the state frozen at z̄, A = F_z(t, z̄)), second order δ₂ from the linear periodic problem about z̄ solved exactly, the ripple's quadratic rectification, the cross term at z̄ + δ₁ and F̄'s curvature (flight_control::averaging); k = max over the twelve regimes of (|δ₁| + |δ₂|)/T in (m/s)/s; the second order's check at 150 Hz only, where |δ₂| (3.4–3.8e-4 m/s) is ten times the orbit's error (at most 3.3e-5 m/s); at 300 and 600 Hz |δ₂| (1.9–2.3e-5, 1.8–2.9e-6 m/s) is at or below it (up to 5.4e-5), so the second order is not resolved there");
+    let mut regimes: Vec<Regime> = Vec::new();
+    for f in freqs {
+        let s = HoverScenario::blowfly_at(f)?;
+        let (m, fit) = (s.morphology, &s.fit);
+        for (speed, rate) in loops {
+            let t0 = turn_trim(&m, &fit.w0, &fit.w, speed, rate)?;
+            let t3 = turn_trim_with_3_10(&m, &t0)?;
+            let (lp, orbit, _) = turn_loop_map_at_trim(&m, &t3, SEED, false)?;
+            let tag = if rate == 0.0 {
+                format!("cruise {speed} m/s, {f} Hz")
+            } else {
+                format!("turn V = {speed} m/s, Ω = {rate} rad/s, {f} Hz")
+            };
+            regimes.push(Regime {
+                tag,
+                period: m.period(),
+                judged: judge(&lp, &orbit)?,
+                radius: (rate != 0.0).then(|| t0.radius()),
+                rate,
+            });
+        }
+    }
+    let k = regimes
+        .iter()
+        .map(|r| r.judged.derived() / r.period)
+        .fold(0.0, f64::max);
+    let (mut law, mut law_err, mut claim, mut claim_err) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut second, mut second_err) = (0.0f64, 0.0f64);
+    for r in &regimes {
+        let j = &r.judged;
+        let err = j.measured_error + j.predicted_error;
+        let kt = k * r.period;
+        if j.offset() / kt > law {
+            (law, law_err) = (j.offset() / kt, err / kt);
+        }
+        let bound = j.design_defect.norm() + kt;
+        if j.miss() / bound > claim {
+            (claim, claim_err) = (j.miss() / bound, err / bound);
+        }
+        if r.period > 1.0 / 200.0 && j.beyond_second() / j.second.norm() > second {
+            (second, second_err) = (j.beyond_second() / j.second.norm(), err / j.second.norm());
+        }
+        let tag = &r.tag;
+        let speed = j.commanded.norm();
+        e = e
+            .figure(format!("|v̄ − v*|/|v*| ({tag})"), j.miss() / speed)
+            .figure(format!("|v̄ − z̄|, measured offset ({tag}), m/s"), j.offset())
+            .figure(
+                format!("|z̄ − v*|, design model's defect ({tag}), m/s"),
+                j.design_defect.norm(),
+            )
+            .figure(format!("|δ₁| ({tag}), m/s"), j.first.norm())
+            .figure(format!("|δ₂| ({tag}), m/s"), j.second.norm())
+            .figure(
+                format!("|v̄ − z̄ − δ₁|/|v̄ − z̄| ({tag})"),
+                (j.measured - j.commanded - j.design_defect - j.first).norm() / j.offset(),
+            )
+            .diagnostic(format!("|v̄ − z̄ − δ₁ − δ₂|, m/s ({tag})"), j.beyond_second())
+            .figure(
+                format!("(|z̄ − v*| + kT)/|v*| ({tag})"),
+                (j.design_defect.norm() + k * r.period) / speed,
+            )
+            .figure(
+                format!("velocity ripple, sampled max |v − v̄| ({tag}), m/s"),
+                j.ripple,
+            )
+            .diagnostic(format!("error of v̄ ({tag}), m/s"), j.measured_error)
+            .diagnostic(
+                format!("quadrature error of the prediction ({tag})"),
+                j.predicted_error,
+            );
+        if let Some(rc) = r.radius {
+            let flown = j.measured[0].hypot(j.measured[1]) / r.rate;
+            e = e
+                .figure(format!("radius flown ({tag}), m"), flown)
+                .figure(format!("(V/Ω − r)/(V/Ω) ({tag})"), (rc - flown) / rc);
+        }
+    }
+    // The first-order term's order over the three periods, beside the measured offset's.
+    let mut orders = Vec::new();
+    for (i, (speed, rate)) in loops.iter().enumerate() {
+        let pick = |g: &dyn Fn(&Judged) -> f64| -> Vec<f64> {
+            (0..freqs.len())
+                .map(|fi| g(&regimes[fi * loops.len() + i].judged))
+                .collect()
+        };
+        let ts: Vec<f64> = freqs.iter().map(|f| 1.0 / f).collect();
+        let fm = fit_power_law(&ts, &pick(&|j| j.offset()))?;
+        let fp = fit_power_law(&ts, &pick(&|j| j.first.norm()))?;
+        orders.push((format!("V = {speed}, Ω = {rate}"), fm, fp));
+    }
+    for (tag, fm, fp) in &orders {
+        e = e
+            .figure(format!("order in T of |v̄ − z̄| ({tag})"), fm.order)
+            .figure(format!("order in T of |δ₁| ({tag})"), fp.order)
+            .figure(
+                format!("its standard error, |δ₁| ({tag})"),
+                fp.order_std_error,
+            );
+    }
+    Ok(e
+        .figure("k derived: max over the regimes of (|δ₁| + |δ₂|)/T, (m/s)/s", k)
+        .figure("kT at 150 Hz, m/s", k / 150.0)
+        .figure("largest |v̄ − z̄ − δ₁ − δ₂|/|δ₂| (150 Hz)", second)
+        .figure("largest |v̄ − z̄|/(kT)", law)
+        .figure("largest |v̄ − v*|/(|z̄ − v*| + kT)", claim)
+        .at_most(
+            "the offset is the first-order averaging term to its second order: what δ₁ + δ₂ leaves of |v̄ − z̄| is below |δ₂|, in every regime at 150 Hz (largest ratio; at 300 and 600 Hz |δ₂| is below the orbit's error)",
+            "the derivation (flight_control::averaging): v̄ − z̄ = δ₁ + δ₂ + O(T³), so a right δ₂ leaves less than itself",
+            second,
+            1.0,
+        )
+        .error(second_err, "the orbit's fixed-point error, the mean's change when shot ten times tighter, and the prediction's quadrature error (2048 against 1024 cells), over |δ₂|")
+        .at_most(
+            "Theorem 4.3.1's size law with k derived: |v̄ − z̄| ≤ kT in every regime (largest ratio)",
+            "Theorem 4.3.1 (Theorem 4.4.2 / Lemma 4.4.1 with ε = 0); k from the first order plus its second-order estimate, the largest over the twelve regimes, no measured offset in it",
+            law,
+            1.0,
+        )
+        .error(law_err, "the orbit's fixed-point error, the mean's change when shot ten times tighter, and the prediction's quadrature error, over kT")
+        .at_most(
+            "(5.26) flies v* (the turn its circle) to the averaging distance: |v̄ − v*| ≤ |z̄ − v*| + kT in every regime (largest ratio)",
+            "§5.2: 'stabilizes the insect motion to a straight trajectory with constant velocity', designed at v*; Theorem 4.3.1's kT with k derived, plus z̄ − v*, the design model's own defect at the trim (computed, not an averaging effect); the thesis states no tolerance",
+            claim,
+            1.0,
+        )
+        .error(claim_err, "as above, over the bound")
+        .erratum("E35"))
+}
