@@ -267,7 +267,8 @@ pub struct Judged {
     /// Error of `measured`: the fixed point's error plus the mean's change when the orbit
     /// is shot at tolerances ten times tighter (m/s).
     pub measured_error: f64,
-    /// The prediction's quadrature error (m/s).
+    /// The prediction's quadrature error ([`Prediction::quadrature_error`]: its largest
+    /// state component, taken as m/s; conservative for the velocity part).
     pub predicted_error: f64,
     /// Sampled max of `|v(t) − v̄|₂` over the orbit (the velocity ripple; samples only).
     pub ripple: f64,
