@@ -10,13 +10,13 @@
 //! |---|---|
 //! | [`hover`] | `eq-5.20/blocks`, `eq-5.21/controllability`, `eq-5.21/a-matrix`, `eq-5.23/…`, `fig-5.5/…` |
 //! | [`linear_stability`] | `eq-5.21/unstable-but-controllable`, `eq-5.24/unstable-but-controllable` |
-//! | [`steering`] | `sec-5.2/yaw-on-the-spot`, `sec-5.2/banked-turn`, `sec-5.2/banked-turn-body-velocity`, `sec-5.2/banked-turn-map-at-trim`, `eq-5.26/cruise-residual-order` |
+//! | [`steering`] | `sec-5.2/yaw-on-the-spot`, `sec-5.2/banked-turn`, `sec-5.2/banked-turn-body-velocity`, `sec-5.2/banked-turn-map-at-trim`, `eq-5.26/cruise-residual-order`, `eq-5.26/cruise-averaging-bound` |
 //! | [`breaking_ratio`] | `sec-4.5/breaking-ratio` |
 //! | [`separation`] | `sec-4.5/separation-ratio/mfi` |
 //! | [`thorax`] | `lemma-4.4.1/thorax-…` |
 //! | [`cruise`] | `eq-5.24/cruise-trim`, `eq-5.24/linearization`, `eq-5.26/cruise`, `eq-5.26/cruise-body-velocity`, `eq-5.26/cruise-map-at-trim` |
 //! | [`feedforward`] | `eq-5.30/steady-state-reason` |
-//! | [`averaging`] | `eq-5.26/cruise-averaging-bound` |
+//! | [`averaging`] | (the first-order averaging prediction the cruise and turn records use) |
 
 pub mod averaging;
 pub mod breaking_ratio;
@@ -117,7 +117,7 @@ pub const CHECKS: &[Check] = &[
     ),
     Check::new(
         &["eq-5.26/cruise-averaging-bound"],
-        Run::One(averaging::cruise_averaging_bound),
+        Run::One(steering::cruise_averaging_bound),
     ),
 ];
 

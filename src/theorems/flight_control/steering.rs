@@ -262,7 +262,7 @@ pub fn banked_turn_body_velocity() -> Result<Evidence, Error> {
 /// minimum-norm steps in `(v, θ, φ)` from the hover map's trim ([`crate::mfi::turn::turn_trim`]),
 /// central differences of step 1e-4; forces in `f₀`, torques in `τ₀`; each mean wrench by
 /// [`super::cruise::TRIM_MIDPOINTS`] midpoints, as `eq-5.26/cruise-map-at-trim`'s trim.
-pub(super) fn turn_trim_with_3_10(
+fn turn_trim_with_3_10(
     m: &crate::mfi::morphology::Morphology,
     start: &crate::mfi::turn::TurnTrim,
 ) -> Result<crate::mfi::turn::TurnTrim, Error> {
@@ -344,7 +344,7 @@ fn fly_turn_map_at_trim(
 }
 
 /// [`fly_turn_map_at_trim`]'s loop, its periodic orbit and `‖v_trim‖∞` on the map.
-pub(super) fn turn_loop_map_at_trim(
+fn turn_loop_map_at_trim(
     m: &crate::mfi::morphology::Morphology,
     t3: &crate::mfi::turn::TurnTrim,
     seed: u64,
@@ -658,5 +658,162 @@ pub fn cruise_residual_order() -> Result<Evidence, Error> {
             0.0,
         )
         .error(gap_err, "both fits' standard errors plus the orbits' fixed-point errors' effect on the slope")
+        .erratum("E35"))
+}
+
+/// One regime of [`cruise_averaging_bound`].
+struct Regime {
+    tag: String,
+    period: f64,
+    judged: super::averaging::Judged,
+    /// The commanded radius `V/Ω` (m), `None` for cruise.
+    radius: Option<f64>,
+    rate: f64,
+}
+
+/// `eq-5.26/cruise-averaging-bound`: cruise (5.26) and the banked turn, each redesigned on
+/// the map at its (3.10) trim (`eq-5.26/cruise-map-at-trim`, `sec-5.2/banked-turn-map-at-trim`),
+/// held to the averaging theorem's `kT` with `k` derived ([`super::averaging::predict`]), at 150, 300 and
+/// 600 Hz ([`crate::mfi::scenario::HoverScenario::blowfly_at`]). Velocities m/s in the
+/// heading frame, `T` in s.
+pub fn cruise_averaging_bound() -> Result<Evidence, Error> {
+    use crate::mfi::map::SEED;
+    use crate::mfi::scenario::HoverScenario;
+    use crate::mfi::turn::turn_trim;
+    use crate::numerics::convergence::fit_power_law;
+    let freqs = [150.0, 300.0, 600.0];
+    let loops = [(1.0, 0.0), (0.5, 0.0), (0.5, 2.0), (0.5, 1.0)];
+    let mut e = Evidence::new(
+        "eq-5.26/cruise-averaging-bound",
+        "(5.26) 'stabilizes the insect motion to a straight trajectory with constant velocity' (and the banked turn to its circle V/Ω), judged by the averaging theorem with a derived k: the exact orbit's mean velocity lies within kT of the exact averaged loop's equilibrium, k derived from the first-order averaging offset and its second-order estimate (no measured offset enters k); the offset is that first-order term, to its second order; so each loop flies v* to within the design model's own defect at the trim plus kT, at 150, 300 and 600 Hz",
+    )
+    .reading("the loops of eq-5.26/cruise-residual-order (cruise 1 and 0.5 m/s, the level turn V = 0.5 m/s at Ω = 2 and 1 rad/s, each redesigned on the map at its (3.10) trim, flown from straight flight), the blowfly at 150, 300 and 600 Hz (HoverScenario::blowfly_at); Theorem 4.3.1's ‖x_T − x̄‖ ≤ kT (Theorem 4.4.2 / Lemma 4.4.1 with ε = 0: the wing kinematics are the input, no actuator) read on the orbit's mean velocity (heading frame, |·|₂, m/s; the ripple about the mean is reported); x̄ = z̄, the equilibrium of the exact averaged loop (the mean of the exact wing forces with (3.10), 2048 cells per wingbeat), not the affine map's trim z* = v*; first order δ₁ = −J̄⁻¹⟨A(t)η(t)⟩ (η the zero-mean ripple of the state frozen at z̄, A = F_z(t, z̄)), second order δ₂ from the linear periodic problem about z̄ solved exactly, the ripple's quadratic rectification, the cross term at z̄ + δ₁ and F̄'s curvature (flight_control::averaging); k = max over the twelve regimes of (|δ₁| + |δ₂|)/T in (m/s)/s; the second order's check at 150 Hz only, where |δ₂| (3.4–3.8e-4 m/s) is ten times the orbit's error (at most 3.3e-5 m/s); at 300 and 600 Hz |δ₂| (1.9–2.3e-5, 1.8–2.9e-6 m/s) is at or below it (up to 5.4e-5), so the second order is not resolved there");
+    let mut regimes: Vec<Regime> = Vec::new();
+    for f in freqs {
+        let s = HoverScenario::blowfly_at(f)?;
+        let (m, fit) = (s.morphology, &s.fit);
+        for (speed, rate) in loops {
+            let t0 = turn_trim(&m, &fit.w0, &fit.w, speed, rate)?;
+            let t3 = turn_trim_with_3_10(&m, &t0)?;
+            let (lp, orbit, _) = turn_loop_map_at_trim(&m, &t3, SEED, false)?;
+            let tag = if rate == 0.0 {
+                format!("cruise {speed} m/s, {f} Hz")
+            } else {
+                format!("turn V = {speed} m/s, Ω = {rate} rad/s, {f} Hz")
+            };
+            regimes.push(Regime {
+                tag,
+                period: m.period(),
+                judged: super::averaging::judge(&lp, &orbit)?,
+                radius: (rate != 0.0).then(|| t0.radius()),
+                rate,
+            });
+        }
+    }
+    let k = regimes
+        .iter()
+        .map(|r| r.judged.derived() / r.period)
+        .fold(0.0, f64::max);
+    let (mut law, mut law_err, mut claim, mut claim_err) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut second, mut second_err) = (0.0f64, 0.0f64);
+    for r in &regimes {
+        let j = &r.judged;
+        let err = j.measured_error + j.predicted_error;
+        let kt = k * r.period;
+        if j.offset() / kt > law {
+            (law, law_err) = (j.offset() / kt, err / kt);
+        }
+        let bound = j.design_defect.norm() + kt;
+        if j.miss() / bound > claim {
+            (claim, claim_err) = (j.miss() / bound, err / bound);
+        }
+        if r.period > 1.0 / 200.0 && j.beyond_second() / j.second.norm() > second {
+            (second, second_err) = (j.beyond_second() / j.second.norm(), err / j.second.norm());
+        }
+        let tag = &r.tag;
+        let speed = j.commanded.norm();
+        e = e
+            .figure(format!("|v̄ − v*|/|v*| ({tag})"), j.miss() / speed)
+            .figure(format!("|v̄ − z̄|, measured offset ({tag}), m/s"), j.offset())
+            .figure(
+                format!("|z̄ − v*|, design model's defect ({tag}), m/s"),
+                j.design_defect.norm(),
+            )
+            .figure(format!("|δ₁| ({tag}), m/s"), j.first.norm())
+            .figure(format!("|δ₂| ({tag}), m/s"), j.second.norm())
+            .figure(
+                format!("|v̄ − z̄ − δ₁|/|v̄ − z̄| ({tag})"),
+                (j.measured - j.commanded - j.design_defect - j.first).norm() / j.offset(),
+            )
+            .diagnostic(format!("|v̄ − z̄ − δ₁ − δ₂|, m/s ({tag})"), j.beyond_second())
+            .figure(
+                format!("(|z̄ − v*| + kT)/|v*| ({tag})"),
+                (j.design_defect.norm() + k * r.period) / speed,
+            )
+            .figure(
+                format!("velocity ripple, sampled max |v − v̄| ({tag}), m/s"),
+                j.ripple,
+            )
+            .diagnostic(format!("error of v̄ ({tag}), m/s"), j.measured_error)
+            .diagnostic(
+                format!("quadrature error of the prediction ({tag})"),
+                j.predicted_error,
+            );
+        if let Some(rc) = r.radius {
+            let flown = j.measured[0].hypot(j.measured[1]) / r.rate;
+            e = e
+                .figure(format!("radius flown ({tag}), m"), flown)
+                .figure(format!("(V/Ω − r)/(V/Ω) ({tag})"), (rc - flown) / rc);
+        }
+    }
+    // The first-order term's order over the three periods, beside the measured offset's.
+    let mut orders = Vec::new();
+    for (i, (speed, rate)) in loops.iter().enumerate() {
+        let pick = |g: &dyn Fn(&super::averaging::Judged) -> f64| -> Vec<f64> {
+            (0..freqs.len())
+                .map(|fi| g(&regimes[fi * loops.len() + i].judged))
+                .collect()
+        };
+        let ts: Vec<f64> = freqs.iter().map(|f| 1.0 / f).collect();
+        let fm = fit_power_law(&ts, &pick(&|j| j.offset()))?;
+        let fp = fit_power_law(&ts, &pick(&|j| j.first.norm()))?;
+        orders.push((format!("V = {speed}, Ω = {rate}"), fm, fp));
+    }
+    for (tag, fm, fp) in &orders {
+        e = e
+            .figure(format!("order in T of |v̄ − z̄| ({tag})"), fm.order)
+            .figure(format!("order in T of |δ₁| ({tag})"), fp.order)
+            .figure(
+                format!("its standard error, |δ₁| ({tag})"),
+                fp.order_std_error,
+            );
+    }
+    Ok(e
+        .figure("k derived: max over the regimes of (|δ₁| + |δ₂|)/T, (m/s)/s", k)
+        .figure("kT at 150 Hz, m/s", k / 150.0)
+        .figure("largest |v̄ − z̄ − δ₁ − δ₂|/|δ₂| (150 Hz)", second)
+        .figure("largest |v̄ − z̄|/(kT)", law)
+        .figure("largest |v̄ − v*|/(|z̄ − v*| + kT)", claim)
+        .at_most(
+            "the offset is the first-order averaging term to its second order: what δ₁ + δ₂ leaves of |v̄ − z̄| is below |δ₂|, in every regime at 150 Hz (largest ratio; at 300 and 600 Hz |δ₂| is below the orbit's error)",
+            "the derivation (flight_control::averaging): v̄ − z̄ = δ₁ + δ₂ + O(T³), so a right δ₂ leaves less than itself",
+            second,
+            1.0,
+        )
+        .error(second_err, "the orbit's fixed-point error, the mean's change when shot ten times tighter, and the prediction's quadrature error (2048 against 1024 cells), over |δ₂|")
+        .at_most(
+            "Theorem 4.3.1's size law with k derived: |v̄ − z̄| ≤ kT in every regime (largest ratio)",
+            "Theorem 4.3.1 (Theorem 4.4.2 / Lemma 4.4.1 with ε = 0); k from the first order plus its second-order estimate, the largest over the twelve regimes, no measured offset in it",
+            law,
+            1.0,
+        )
+        .error(law_err, "the orbit's fixed-point error, the mean's change when shot ten times tighter, and the prediction's quadrature error, over kT")
+        .at_most(
+            "(5.26) flies v* (the turn its circle) to the averaging distance: |v̄ − v*| ≤ |z̄ − v*| + kT in every regime (largest ratio)",
+            "§5.2: 'stabilizes the insect motion to a straight trajectory with constant velocity', designed at v*; Theorem 4.3.1's kT with k derived, plus z̄ − v*, the design model's own defect at the trim (computed, not an averaging effect); the thesis states no tolerance",
+            claim,
+            1.0,
+        )
+        .error(claim_err, "as above, over the bound")
         .erratum("E35"))
 }
