@@ -13,6 +13,7 @@
 //! | [`steering`] | `sec-5.2/yaw-on-the-spot`, `sec-5.2/banked-turn`, `sec-5.2/banked-turn-body-velocity`, `sec-5.2/banked-turn-map-at-trim`, `eq-5.26/cruise-residual-order` |
 //! | [`breaking_ratio`] | `sec-4.5/breaking-ratio` |
 //! | [`separation`] | `sec-4.5/separation-ratio/mfi` |
+//! | [`forcing_ratio`] | `sec-4.5/forcing-ratio/mfi` |
 //! | [`thorax`] | `lemma-4.4.1/thorax-…` |
 //! | [`cruise`] | `eq-5.24/cruise-trim`, `eq-5.24/linearization`, `eq-5.26/cruise`, `eq-5.26/cruise-body-velocity`, `eq-5.26/cruise-map-at-trim` |
 //! | [`feedforward`] | `eq-5.30/steady-state-reason` |
@@ -20,6 +21,7 @@
 pub mod breaking_ratio;
 pub mod cruise;
 pub mod feedforward;
+pub mod forcing_ratio;
 pub mod hover;
 pub mod linear_stability;
 pub mod separation;
@@ -72,6 +74,10 @@ pub const CHECKS: &[Check] = &[
     Check::new(
         &["sec-4.5/separation-ratio/mfi"],
         Run::One(separation::separation_ratio_mfi),
+    ),
+    Check::new(
+        &["sec-4.5/forcing-ratio/mfi"],
+        Run::One(forcing_ratio::forcing_ratio_mfi),
     ),
     Check::new(
         &["lemma-4.4.1/thorax-held-v"],

@@ -638,6 +638,126 @@ fn z_deviation(
         .fold(0.0, f64::max)
 }
 
+/// L1 norms of the thorax's impulse response `k(t) = e^{−σt} sin(ω_d t)/ω_d` (one angle of
+/// (5.27) per unit `ü`-forcing: `ë + (ω₀/Q)ė + ω₀²e = δ`), σ = ω₀/2Q, ω_d = ω₀√(1 − 1/4Q²),
+/// for `Q > 1/2`: `(‖k‖₁, ‖k′‖₁, a bound on ‖k″‖₁)` in s², s, 1.
+/// - `‖k‖₁ = coth(πσ/2ω_d)/ω₀²`: over each half period `π/ω_d` the integral of `e^{−σt}|sin ω_d t|`
+///   is `ω_d(1 + a)/ω₀²` times `aⁿ`, `a = e^{−πσ/ω_d}`; summed, `(1 + a)/(1 − a) = coth(πσ/2ω_d)`.
+/// - `‖k′‖₁` is `k`'s total variation: from `k(0) = 0` through its extrema at `t_n = t₀ + nπ/ω_d`,
+///   `t₀ = atan(ω_d/σ)/ω_d`, where `|k(t_n)| = e^{−σt_n}/ω₀`, back to 0: `2e^{−σt₀}/(ω₀(1 − a))`.
+/// - `k″ = −(ω₀/Q)k′ − ω₀²k` for `t > 0`, so `‖k″‖₁ ≤ (ω₀/Q)‖k′‖₁ + ω₀²‖k‖₁`.
+fn impulse_l1(thorax: &crate::mfi::actuator::Thorax) -> (f64, f64, f64) {
+    let (w0, q) = (thorax.omega0, thorax.q);
+    let sigma = w0 / (2.0 * q);
+    let wd = w0 * (1.0 - 1.0 / (4.0 * q * q)).sqrt();
+    let a = (-std::f64::consts::PI * sigma / wd).exp();
+    let k1 = 1.0 / (std::f64::consts::PI * sigma / (2.0 * wd)).tanh() / (w0 * w0);
+    let t0 = (wd / sigma).atan() / wd;
+    let kp1 = 2.0 * (-sigma * t0).exp() / (w0 * (1.0 - a));
+    (k1, kp1, w0 / q * kp1 + w0 * w0 * k1)
+}
+
+/// The z-part's bound on an orbit of the actuated hover, entry by entry. With `v = −K x̃`
+/// (inside the unit box), `h(t) = g(v(t), t)` the commanded angles and `e = u − h` the
+/// actuators' tracking error, the feedforward (5.31) takes `∂g/∂t` at frozen `v`, so for
+/// each angle `ë + (ω₀/Q)ė + ω₀²e = −(ẏ + w)`, `y = G(t)v̇ = ḣ − ∂g/∂t`, `w = Ġ(t)v̇ + (ω₀/Q)y`
+/// (`g` is affine in `v`, (5.14)). On a periodic orbit `e` is the periodic response, and
+/// integrating `k * ẏ` by parts (`k(0) = 0`, `k′(0) = 1`): `e = −(k′ * y + k * w)` and
+/// `ė + y = −(k″ * y + k′ * w)`. So, with Lemma 4.4.1's `z − h_T(l(0), t) = (h_T(v, t) −
+/// h_T(0, t)) + (z − h_T(v, t))`, the angle entry is at most `sup|Gv| + ‖k′‖₁ sup|y| +
+/// ‖k‖₁ sup|w|` and the rate entry (over ω₀) `sup|Ġv|/ω₀ + (‖k″‖₁ sup|y| + ‖k′‖₁ sup|w|)/ω₀`.
+/// The sups are upper ends between samples ([`sup_along`]). Returns the bound (the largest
+/// of the eight entries, rad) and the sum of the sup intervals' widths it used (its error).
+fn z_bound(
+    act: &crate::mfi::actuator::ActuatedHover,
+    orbit: &crate::numerics::periodic_orbit::PeriodicOrbit<20>,
+) -> Result<(f64, f64), Error> {
+    use crate::mfi::kinematics::{WingState, split, wing_state};
+    use crate::model::VectorField;
+    let m = act.hover.morphology;
+    let th = act.thorax;
+    let (k1, kp1, kpp1) = impulse_l1(&th);
+    let (w0, c) = (th.omega0, th.omega0 / th.q);
+    let period = m.period();
+    let o = flapping_integrator();
+    let sched = Schedule::of(act)?;
+    // G(t)p and Ġ(t)p for the four angles (φ_r, φ_l, ϕ_r, ϕ_l): the kinematics of p minus
+    // the nominal ones (affine in p).
+    let g_of = |t: f64, p: &SVector<f64, 6>| -> ([f64; 4], [f64; 4]) {
+        let (pr, pl) = split(p);
+        let zero = crate::mfi::kinematics::WingParams {
+            gamma: 0.0,
+            beta: 0.0,
+            rho: 0.0,
+        };
+        let n: WingState = wing_state(t, period, &zero);
+        let (r, l) = (wing_state(t, period, &pr), wing_state(t, period, &pl));
+        (
+            [
+                r.stroke - n.stroke,
+                l.stroke - n.stroke,
+                r.rotation - n.rotation,
+                l.rotation - n.rotation,
+            ],
+            [
+                r.stroke_rate - n.stroke_rate,
+                l.stroke_rate - n.stroke_rate,
+                r.rotation_rate - n.rotation_rate,
+                l.rotation_rate - n.rotation_rate,
+            ],
+        )
+    };
+    // (v, v̇) on a state: v = −K x̃ unclipped (the orbit stays in the box: checked by the
+    // caller), v̇ = −K ẋ.
+    let vs = |t: f64, st: &SVector<f64, 20>| {
+        let x = SVector::<f64, 12>::from_fn(|i, _| st[i]);
+        let dx = SVector::<f64, 12>::from_fn(|i, _| act.eval(t, st)[i]);
+        (act.hover.unclipped_command(&x), -(act.hover.k * dx))
+    };
+    // The four scalar functions of entry `i`, selected by `which`: 0 |Gv|, 1 |Ġv|, 2 |y|, 3 |w|.
+    let scalar = |which: usize, i: usize, t: f64, st: &SVector<f64, 20>| -> f64 {
+        let (v, vd) = vs(t, st);
+        let (gv, gdv) = g_of(t, &v);
+        let (y, gdy) = g_of(t, &vd);
+        match which {
+            0 => gv[i].abs(),
+            1 => gdv[i].abs(),
+            2 => y[i].abs(),
+            _ => (gdy[i] + c * y[i]).abs(),
+        }
+    };
+    let delta = period * 1e-4;
+    let mut bound = 0.0f64;
+    let mut width = 0.0f64;
+    for i in 0..4 {
+        let mut sups = [0.0f64; 4];
+        let mut widths = [0.0f64; 4];
+        for which in 0..4 {
+            let g = |t: f64, st: &SVector<f64, 20>| scalar(which, i, t, st);
+            let r = |t: f64, st: &SVector<f64, 20>| {
+                let st2 = st + act.eval(t, st) * delta;
+                (g(t + delta, &st2) - g(t, st)).abs() / delta
+            };
+            let b = sup_along(act, &sched, &orbit.times, &orbit.samples, g, r, &o)?;
+            sups[which] = b.upper;
+            widths[which] = b.upper - b.lower;
+        }
+        let angle = sups[0] + kp1 * sups[2] + k1 * sups[3];
+        let rate = (sups[1] + kpp1 * sups[2] + kp1 * sups[3]) / w0;
+        let (wa, wr) = (
+            widths[0] + kp1 * widths[2] + k1 * widths[3],
+            (widths[1] + kpp1 * widths[2] + kp1 * widths[3]) / w0,
+        );
+        if angle > bound {
+            (bound, width) = (angle, wa);
+        }
+        if rate > bound {
+            (bound, width) = (rate, wr);
+        }
+    }
+    Ok((bound, width))
+}
+
 /// One regime of [`thorax_z_offset`].
 struct ZPoint {
     eps: f64,
@@ -651,6 +771,11 @@ struct ZPoint {
     /// First order: the same sup with the actuators observing the actuator-free orbit
     /// (driven by its (5.31) feedforward, not flying the body): (sampled max, upper end).
     predicted: (f64, f64),
+    /// The derived bound on the sup ([`z_bound`]), rad, and its error (the widths of the sup
+    /// intervals it used).
+    bound: (f64, f64),
+    /// The orbit's unclipped command, sup ‖v‖∞ (sampled max, upper end): the bound needs it < 1.
+    command: (f64, f64),
 }
 
 /// The z-part of Lemma 4.4.1 on the actuated hover of `s` with `thorax` ([`ZPoint`]).
@@ -675,6 +800,25 @@ fn z_point(s: &HoverScenario, thorax: crate::mfi::actuator::Thorax) -> Result<ZP
     };
     let sched = Schedule::of(&act)?;
     let sup = sup_along(&act, &sched, &orbit.times, &orbit.samples, g20, r20, &o)?;
+    let bound = z_bound(&act, &orbit)?;
+    // The command's sup along the body's samples: the rate from the actuated field.
+    let cmd = sup_along(
+        &act,
+        &sched,
+        &orbit.times,
+        &orbit.samples,
+        |_, st| {
+            hover
+                .unclipped_command(&SVector::<f64, 12>::from_fn(|i, _| st[i]))
+                .amax()
+        },
+        |t, st| {
+            let dx = SVector::<f64, 12>::from_fn(|i, _| act.eval(t, st)[i]);
+            (hover.k * dx).amax()
+        },
+        &o,
+    )?;
+    let command = (cmd.lower, cmd.upper);
     let (mut commanded, mut tracking) = (0.0f64, 0.0f64);
     for (t, st) in orbit.times.iter().zip(&orbit.samples) {
         let x = SVector::<f64, 12>::from_fn(|i, _| st[i]);
@@ -720,6 +864,8 @@ fn z_point(s: &HoverScenario, thorax: crate::mfi::actuator::Thorax) -> Result<ZP
         commanded,
         tracking,
         predicted: (pred.lower, pred.upper),
+        bound,
+        command,
     })
 }
 
@@ -761,7 +907,8 @@ fn six_regimes<P>(
 /// actuated hover orbit, in the regimes of `lemma-4.4.1/thorax-offset-first-order`. `z` is the
 /// thorax's state (angles, rates over ω₀), `h_T(v, t)` its steady state under the frozen-`v`
 /// feedforward (5.30)–(5.31), `l(x) = −K_h x`, so `h_T(l(0), t)` is the nominal hover stroke
-/// `g₀(t)`. The sup is an upper end between samples ([`sup_along`]).
+/// `g₀(t)`. The sup is an upper end between samples ([`sup_along`]), held in every regime to
+/// the bound [`z_bound`] derives from the thorax ODE and the orbit's `v`, `v̇`.
 pub fn thorax_z_offset() -> Result<Evidence, Error> {
     use crate::mfi::actuator::Thorax;
     use crate::numerics::convergence::fit_power_law;
@@ -770,7 +917,7 @@ pub fn thorax_z_offset() -> Result<Evidence, Error> {
     let (pts, joint) = six_regimes(&s, thorax, z_point)?;
     let mut e = Evidence::new(
         "lemma-4.4.1/thorax-z-offset",
-        "Lemma 4.4.1's ‖z_T − h_T(l(0), t)‖ ≤ k(ε + T) on the actuated hover orbit: the thorax's state stays within k(ε + T) of the nominal hover stroke in six regimes, with k from the first-order prediction (the actuators observing the actuator-free orbit), and the sup shrinks at least as ε + T when ε and T shrink together",
+        "Lemma 4.4.1's ‖z_T − h_T(l(0), t)‖ ≤ k(ε + T) on the actuated hover orbit: in six regimes the thorax's state stays within a bound derived from the thorax ODE (the commanded part sup|Gv|, the tracking error through the impulse response's L1 norms from sup|Gv̇| and sup|Ġv̇ + (ω₀/Q)Gv̇| on the orbit), and the sup shrinks at least as ε + T when ε and T shrink together",
     )
     .reading("z = the thorax's state (φ_r, φ_l, ϕ_r, ϕ_l in rad, their rates over ω₀), the norm the largest of the eight entries; h_T(v, t) = (g(v, t), ∂g/∂t(v, t)/ω₀), the steady state of the frozen-v feedforward (5.30)–(5.31); l(x) = −K_h x, so l(0) = 0 and h_T(l(0), t) is the nominal stroke g₀(t); ε = bandwidth/(ω₀/2Q), T = bandwidth/(2πf) as lemma-4.4.1/thorax-offset-first-order; sup over the orbit as an upper end between samples (compare::sup_along, the rate by a forward difference over T/10⁴)");
     let mut k_derived = 0.0f64;
@@ -797,6 +944,19 @@ pub fn thorax_z_offset() -> Result<Evidence, Error> {
                 q.predicted.1,
             )
             .figure(format!("sup/(ε + T) ({tag})"), q.measured.1 / (q.eps + q.t))
+            .figure(format!("derived bound on the sup, rad ({tag})"), q.bound.0)
+            .figure(
+                format!("sup/derived bound ({tag})"),
+                q.measured.1 / q.bound.0,
+            )
+            .figure(
+                format!("derived bound/(ε + T), rad ({tag})"),
+                q.bound.0 / (q.eps + q.t),
+            )
+            .figure(
+                format!("sup ‖v‖∞ of the unclipped command, upper end ({tag})"),
+                q.command.1,
+            )
             .diagnostic(format!("sampled max on the orbit ({tag})"), q.measured.0);
     }
     let (mut ratio, mut ratio_err) = (0.0f64, 0.0f64);
@@ -805,6 +965,21 @@ pub fn thorax_z_offset() -> Result<Evidence, Error> {
         if r > ratio {
             ratio = r;
             ratio_err = (q.measured.1 - q.measured.0) / (k_derived * (q.eps + q.t));
+        }
+    }
+    // The derived bound: the largest sup/bound, its error (the measured sup's interval plus
+    // the bound's own sup intervals, over the bound), the command's largest sup.
+    let (mut b_ratio, mut b_err, mut k_bound) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut cmd, mut cmd_err) = (0.0f64, 0.0f64);
+    for (_, q) in &pts {
+        let r = q.measured.1 / q.bound.0;
+        if r > b_ratio {
+            b_ratio = r;
+            b_err = (q.measured.1 - q.measured.0 + q.bound.1) / q.bound.0;
+        }
+        k_bound = k_bound.max(q.bound.0 / (q.eps + q.t));
+        if q.command.1 > cmd {
+            (cmd, cmd_err) = (q.command.1, q.command.1 - q.command.0);
         }
     }
     let (xs, ys): (Vec<f64>, Vec<f64>) = joint
@@ -817,14 +992,31 @@ pub fn thorax_z_offset() -> Result<Evidence, Error> {
         .figure("largest sup/(k(ε + T)) over the regimes", ratio)
         .figure("order of the sup in ε + T (150, 300, 600 Hz)", fit.order)
         .figure("its standard error", fit.order_std_error)
+        .figure("k from the derived bound: max over the regimes of bound/(ε + T), rad", k_bound)
+        .figure("largest sup/derived bound over the regimes", b_ratio)
+        .figure("largest sup ‖v‖∞ of the unclipped command over the regimes", cmd)
         .at_most(
-            "every regime's sup ‖z_T − h_T(l(0), t)‖ within k(ε + T), k from the first order (largest ratio)",
+            "every regime's orbit keeps its unclipped command in the unit box (the bound's v = −K x̃ is unclipped; largest sup ‖v‖∞, upper end)",
+            "the derivation's hypothesis",
+            cmd,
+            1.0,
+        )
+        .error(cmd_err, "the sup's interval (upper end minus the refined sampled maximum)")
+        .at_most(
+            "every regime's sup ‖z_T − h_T(l(0), t)‖ within its derived bound sup|Gv| + ‖k′‖₁ sup|y| + ‖k‖₁ sup|w| (angles), sup|Ġv|/ω₀ + (‖k″‖₁ sup|y| + ‖k′‖₁ sup|w|)/ω₀ (rates) (largest ratio)",
+            "Lemma 4.4.1's z-part through the thorax ODE: the tracking error is the actuators' periodic response to the feedforward's frozen-v defect ẏ + w, bounded by the impulse response's L1 norms (impulse_l1); the commanded part is h_T(v, t) − h_T(0, t) = (Gv, Ġv/ω₀)",
+            b_ratio,
+            1.0,
+        )
+        .error(b_err, "the measured sup's interval plus the bound's own sup intervals (upper end minus refined maximum), over the bound")
+        .at_most(
+            "every regime's sup within k(ε + T), k from the first order (largest ratio; a consistency figure, the derived bound above is the lemma's test)",
             "Lemma 4.4.1; k the largest first-order prediction over (ε + T)",
             ratio,
             1.0,
         )
         .error(ratio_err, "the sup's interval (upper end minus sampled max), over k(ε + T)")
-        .not_established("k comes from the first-order prediction alone (the actuators observing the actuator-free orbit); its second-order remainder is not bounded: taking the defect along the actuated orbit, as the x-part does, gives back the measurement itself")
+        .regression()
         .at_least(
             "the sup shrinks at least as fast as (ε + T) when ε and T shrink together: fitted order ≥ 1",
             "Lemma 4.4.1 (‖z_T − h_T(l(0), t)‖ ≤ k(ε + T))",
@@ -832,4 +1024,46 @@ pub fn thorax_z_offset() -> Result<Evidence, Error> {
             1.0,
         )
         .error(fit.order_std_error, "the fit's standard error (3 points)"))
+}
+
+#[cfg(test)]
+mod impulse_tests {
+    /// The closed forms of [`super::impulse_l1`] against a trapezoid sum of `|k|`, `|k′|`,
+    /// `|k″|` over 60 decay times (e^{−60} left out), at Q = 2, 3, 4.
+    #[test]
+    fn l1_norms_match_quadrature() {
+        for q in [2.0, 3.0, 4.0] {
+            let th = crate::mfi::actuator::Thorax {
+                q,
+                ..crate::mfi::actuator::Thorax::blowfly()
+            };
+            let (k1, kp1, kpp1) = super::impulse_l1(&th);
+            let (w0, sigma) = (th.omega0, th.omega0 / (2.0 * q));
+            let wd = w0 * (1.0 - 1.0 / (4.0 * q * q)).sqrt();
+            let n = 2_000_000;
+            let dt = 60.0 / sigma / n as f64;
+            let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
+            for i in 0..=n {
+                let t = i as f64 * dt;
+                let wt = if i == 0 || i == n { 0.5 } else { 1.0 } * dt;
+                let e = (-sigma * t).exp();
+                let (s, co) = (wd * t).sin_cos();
+                let k = e * s / wd;
+                let kp = e * (co - sigma / wd * s);
+                let kpp = -w0 / q * kp - w0 * w0 * k;
+                a += k.abs() * wt;
+                b += kp.abs() * wt;
+                c += kpp.abs() * wt;
+            }
+            assert!((a - k1).abs() < 1e-6 * k1, "‖k‖₁ at Q = {q}: {a} vs {k1}");
+            assert!(
+                (b - kp1).abs() < 1e-6 * kp1,
+                "‖k′‖₁ at Q = {q}: {b} vs {kp1}"
+            );
+            assert!(
+                c <= kpp1 * (1.0 + 1e-9),
+                "‖k″‖₁ at Q = {q}: {c} above the bound {kpp1}"
+            );
+        }
+    }
 }
