@@ -138,6 +138,26 @@ impl HoverScenario {
         HoverLoop::new(self.morphology, self.design.k)
     }
 
+    /// The exact loop's periodic orbit, shot from hover (the origin) with
+    /// [`flapping_shooting`](super::body::flapping_shooting), and its largest Floquet
+    /// multiplier with its error (monodromy at rtol and rtol/100, as fig-5.5/hover-orbit).
+    pub fn hover_orbit(
+        &self,
+    ) -> Result<
+        (
+            crate::numerics::periodic_orbit::PeriodicOrbit<12>,
+            crate::numerics::periodic_orbit::SpectralRadius,
+        ),
+        Error,
+    > {
+        use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
+        let lp = self.hover_loop();
+        let sh = super::body::flapping_shooting();
+        let orbit = find_periodic_orbit(&lp, &SVector::<f64, 12>::zeros(), &sh)?;
+        let rho = spectral_radius_with_error(&lp, &orbit, &sh, 100.0)?;
+        Ok((orbit, rho))
+    }
+
     /// Wingbeat `2πf` over the closed-loop bandwidth `max|λ|` (§4.5's separation).
     pub fn wingbeat_over_bandwidth(&self) -> f64 {
         2.0 * std::f64::consts::PI * self.morphology.wingbeat_frequency / self.design.bandwidth()

@@ -15,6 +15,7 @@
 //! E53/E56 read it: the exact loop's slowest Floquet rate `−ln ρ/T` within 10 % of the
 //! averaged loop's slowest rate `min −Re λ(∂F)`.
 
+use super::hover::hover_jacobian;
 use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::mfi::body::{flapping_integrator, flapping_shooting};
@@ -45,32 +46,14 @@ pub struct AveragedRates {
     pub bandwidth_error: f64,
 }
 
-/// Central-difference Jacobian of `F` at `x0`, steps `c·h_j` with `h_j` a thousandth of the
-/// Bryson scales (1 cm, 0.1 m/s, 20°, 10 rad/s, the default weights' maxima, whatever the
-/// loop's own weights).
+/// [`hover_jacobian`] with the default weights' scales (1 cm, 0.1 m/s, 20°, 10 rad/s),
+/// whatever the loop's own weights.
 fn jacobian(
     f: &AveragedHoverLoop,
     x0: &SVector<f64, 12>,
     c: f64,
 ) -> Result<SMatrix<f64, 12, 12>, Error> {
-    let w = HoverWeights::default();
-    let h = |j: usize| c * 1e-4 * [w.position, w.velocity, w.angle, w.rate][j / 3];
-    let mut jac = SMatrix::<f64, 12, 12>::zeros();
-    for j in 0..12 {
-        let mut e = SVector::<f64, 12>::zeros();
-        e[j] = h(j);
-        let col = (f.eval(0.0, &(x0 + e)) - f.eval(0.0, &(x0 - e))) / (2.0 * h(j));
-        if !col.iter().all(|c| c.is_finite()) {
-            return Err(crate::error::NumericsError::InvalidArgument {
-                name: "averaged hover field",
-                value: f64::NAN,
-                reason: "not finite near its equilibrium",
-            }
-            .into());
-        }
-        jac.set_column(j, &col);
-    }
-    Ok(jac)
+    hover_jacobian(f, x0, &HoverWeights::default(), c)
 }
 
 /// Jacobian at `x0` of the exact loop's own average `F(x) = (1/T)∫₀ᵀ f(t, x) dt`, `f` the

@@ -6,7 +6,7 @@ use crate::error::Error;
 use crate::evidence::Evidence;
 use crate::mfi::body::{flapping_integrator, flapping_shooting};
 use crate::mfi::control::{
-    AveragedHoverLoop, controllability_gap, controllability_rank, hover_linearization,
+    AveragedHoverLoop, HoverWeights, controllability_gap, controllability_rank, hover_linearization,
 };
 use crate::mfi::morphology::Morphology;
 use crate::mfi::scenario::{HoverScenario, perturbed_starts};
@@ -574,4 +574,33 @@ pub fn blocks_5_20() -> Result<Evidence, Error> {
             0.0,
         )
         .demonstration())
+}
+
+/// Central-difference Jacobian of a hover loop's field `f` at `x0` (at `t = 0`: the
+/// averaged loops are autonomous), steps `c·h_j` with `h_j` = 1e-4 of `w`'s Bryson scales
+/// (position, velocity, angle, rate), so each state is nudged in proportion to its size. A
+/// non-finite column is an error.
+pub(super) fn hover_jacobian<F: crate::model::VectorField<12>>(
+    f: &F,
+    x0: &SVector<f64, 12>,
+    w: &HoverWeights,
+    c: f64,
+) -> Result<nalgebra::SMatrix<f64, 12, 12>, Error> {
+    let h = |j: usize| c * 1e-4 * [w.position, w.velocity, w.angle, w.rate][j / 3];
+    let mut jac = nalgebra::SMatrix::<f64, 12, 12>::zeros();
+    for j in 0..12 {
+        let mut e = SVector::<f64, 12>::zeros();
+        e[j] = h(j);
+        let col = (f.eval(0.0, &(x0 + e)) - f.eval(0.0, &(x0 - e))) / (2.0 * h(j));
+        if !col.iter().all(|c| c.is_finite()) {
+            return Err(crate::error::NumericsError::InvalidArgument {
+                name: "averaged hover field",
+                value: f64::NAN,
+                reason: "not finite near its equilibrium",
+            }
+            .into());
+        }
+        jac.set_column(j, &col);
+    }
+    Ok(jac)
 }

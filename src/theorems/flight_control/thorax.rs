@@ -352,24 +352,8 @@ fn averaged_jacobians(
         morphology: m,
         k: s.design.k,
     };
-    // Steps a thousandth of the Bryson scales (1 cm, 0.1 m/s, 20°, 10 rad/s).
-    let w = &s.weights;
-    let h = |j: usize| 1e-4 * [w.position, w.velocity, w.angle, w.rate][j / 3];
-    let mut jac = nalgebra::SMatrix::<f64, 12, 12>::zeros();
-    for j in 0..12 {
-        let mut e = SVector::<f64, 12>::zeros();
-        e[j] = h(j);
-        let col = (avg.eval(0.0, &e) - avg.eval(0.0, &-e)) / (2.0 * h(j));
-        if !col.iter().all(|c| c.is_finite()) {
-            return Err(crate::error::NumericsError::InvalidArgument {
-                name: "averaged hover field",
-                value: f64::NAN,
-                reason: "not finite near hover",
-            }
-            .into());
-        }
-        jac.set_column(j, &col);
-    }
+    // Steps 1e-4 of the loop's Bryson scales.
+    let jac = super::hover::hover_jacobian(&avg, &SVector::zeros(), &s.weights, 1.0)?;
     let w0 = crate::mfi::wrench::mean_wrench(&m, &SVector::zeros())?.wrench;
     let mut bw = nalgebra::SMatrix::<f64, 12, 6>::zeros();
     let at = |dw: &SVector<f64, 6>| {

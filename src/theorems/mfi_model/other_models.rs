@@ -7,14 +7,12 @@
 
 use crate::error::Error;
 use crate::evidence::Evidence;
-use crate::mfi::body::flapping_shooting;
 use crate::mfi::coefficients::Coefficients;
 use crate::mfi::control::{HoverWeights, design_hover};
 use crate::mfi::map::{MapFit, SEED, fit_pairs, normalized, unit_box_samples};
 use crate::mfi::morphology::Morphology;
 use crate::mfi::scenario::{HoverScenario, MAP_SAMPLES};
 use crate::mfi::wrench::mean_wrench;
-use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
 use nalgebra::{SMatrix, SVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -122,10 +120,7 @@ pub fn other_models() -> Result<Evidence, Error> {
             e = e.figure(format!("{label} ({name})"), w[(r, c)]);
             least_signed = least_signed.min(w_ref[(r, c)].signum() * w[(r, c)]);
         }
-        let lp = s.hover_loop();
-        let sh = flapping_shooting();
-        let orbit = find_periodic_orbit(&lp, &SVector::<f64, 12>::zeros(), &sh)?;
-        let rho = spectral_radius_with_error(&lp, &orbit, &sh, 100.0)?;
+        let (orbit, rho) = s.hover_orbit()?;
         worst_rho = worst_rho.max(rho.value);
         worst_rho_err = worst_rho_err.max(rho.error);
         let mean = orbit.mean();

@@ -301,10 +301,8 @@ pub fn cmax_variants(base: &Morphology) -> [(&'static str, Morphology); 6] {
 /// against the unstated maximum chord `c_max` (the rotational force (3.8) scales with
 /// `ĉ·c_max`). Entries in `f₀ = mg`, `τ₀ = mgR`; rates in 1/s; multipliers per wingbeat.
 pub fn sensitivity_cmax() -> Result<Evidence, Error> {
-    use crate::mfi::body::flapping_shooting;
     use crate::mfi::control::HoverWeights;
     use crate::mfi::scenario::HoverScenario;
-    use crate::numerics::periodic_orbit::{find_periodic_orbit, spectral_radius_with_error};
     let base = Morphology::blowfly()?;
     let mut e = Evidence::new(
         "eq-5.17/sensitivity-cmax",
@@ -344,10 +342,7 @@ pub fn sensitivity_cmax() -> Result<Evidence, Error> {
         let any = (w - w_ref).amax();
         largest_dominant = largest_dominant.max(dominant);
         largest_any = largest_any.max(any);
-        let lp = s.hover_loop();
-        let sh = flapping_shooting();
-        let orbit = find_periodic_orbit(&lp, &nalgebra::SVector::<f64, 12>::zeros(), &sh)?;
-        let rho = spectral_radius_with_error(&lp, &orbit, &sh, 100.0)?;
+        let (orbit, rho) = s.hover_orbit()?;
         worst_rho = worst_rho.max(rho.value);
         worst_rho_err = worst_rho_err.max(rho.error);
         let mean = orbit.mean();
