@@ -298,13 +298,24 @@ pub fn judge(
     lp: &crate::mfi::turn::TurnLoop,
     orbit: &crate::numerics::periodic_orbit::PeriodicOrbit<9>,
 ) -> Result<Judged, Error> {
+    judge_field(lp, &lp.trim.state(), orbit)
+}
+
+/// [`judge`] for any heading-frame loop `f` (e.g. [`crate::mfi::turn::TurnLoopWithout310`],
+/// the same loop on the wing forces of (3.9)) designed about the trim state `zs` (`v*` in
+/// its first three components, m/s): `z̄`, `δ₁`, `δ₂` are those of `f`'s own average.
+pub fn judge_field<F: PeriodicField<9>>(
+    f: &F,
+    zs: &SVector<f64, 9>,
+    orbit: &crate::numerics::periodic_orbit::PeriodicOrbit<9>,
+) -> Result<Judged, Error> {
     use crate::mfi::body::flapping_shooting;
     use crate::numerics::periodic_orbit::find_periodic_orbit;
     let v3 = |z: &SVector<f64, 9>| nalgebra::Vector3::new(z[0], z[1], z[2]);
-    let zs = lp.trim.state();
-    let p = predict(lp, &zs)?;
+    let zs = *zs;
+    let p = predict(f, &zs)?;
     let sh = flapping_shooting();
-    let tight = find_periodic_orbit(lp, &orbit.x0, &sh.tighter(10.0))?;
+    let tight = find_periodic_orbit(f, &orbit.x0, &sh.tighter(10.0))?;
     let mean = orbit.mean();
     let ripple = orbit
         .samples

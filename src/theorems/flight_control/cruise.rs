@@ -80,15 +80,18 @@ pub fn linearization() -> Result<Evidence, Error> {
     )
 }
 
-/// The exact insect under the cruise LQR, from hover, at 1 m/s level and climbing.
+/// The exact insect under the cruise LQR, from hover, at 1 m/s level and climbing, held
+/// to Theorem 4.3.1's conclusion about the exact system's average (E35).
 pub fn cruise_loop() -> Result<Evidence, Error> {
     let s = HoverScenario::blowfly()?;
     let (m, fit) = (s.morphology, &s.fit);
     let mut e = Evidence::new(
         "eq-5.26/cruise",
-        "under u = g₀(t) + G(t)(v_trim − K_c x) the exact insect, started at hover, converges to a periodic orbit flying straight at constant mean velocity (1 m/s forward; 1 m/s with a 0.3 m/s climb)",
+        "under u = g₀(t) + G(t)(v_trim − K_c x) the exact insect, started at hover, converges to a stable periodic orbit flying straight at constant mean velocity (1 m/s forward; 1 m/s with a 0.3 m/s climb); as Theorem 4.3.1 concludes, its mean velocity lies within the averaging offset kT of the equilibrium z̄ of the exact system's average; with (3.10) in the exact model that equilibrium is not the design's v* (E35): §5.2's 'following the same reasoning' holds where the design model is the exact system's average (without (3.10): eq-5.26/cruise-body-velocity; with the map at the (3.10) trim: eq-5.26/cruise-map-at-trim), not for the map fitted at hover flown with (3.10), which flies z̄ ≈ 0.8 v*",
     )
-    .reading("v clipped to the unit box; the map is fitted at hover, without the body-velocity term (3.10) the exact model has");
+    .reading("v clipped to the unit box; the map is fitted at hover, without the body-velocity term (3.10) the exact model has; Theorem 4.3.1's ‖x_T − x̄‖ ≤ kT read on the orbit's mean velocity (heading frame, |·|₂, m/s) with x̄ = z̄, the equilibrium of this loop's exact average (the mean of the exact wing forces with (3.10), 2048 cells per wingbeat), and kT at this T derived per loop as |δ₁| + |δ₂|, the first-order averaging offset and its second-order estimate (flight_control::averaging; from the field at z̄, no measured orbit in it), as eq-5.26/cruise-map-at-trim; 'not the design's target' read as |z̄ − v*| > 0.1 |v*|, a chosen level more than six times the largest kT/|v*| of these loops");
+    let (mut worst, mut worst_err) = (0.0f64, 0.0f64);
+    let mut least_defect = f64::INFINITY;
     for (vx, vz) in [(1.0, 0.0), (1.0, 0.3)] {
         let (trim, design) =
             cruise_design_at(&m, &fit.w0, &fit.w, vx, vz, &HoverWeights::default())?;
@@ -96,7 +99,13 @@ pub fn cruise_loop() -> Result<Evidence, Error> {
         let (z, peak) = lp.settle(&SVector::zeros(), 300, &flapping_integrator())?;
         let orbit = find_periodic_orbit(&lp, &z, &flapping_shooting())?;
         let rho = spectral_radius_with_error(&lp, &orbit, &flapping_shooting(), 100.0)?;
-        let state_err = orbit.fixed_point_error(flapping_shooting().integrator.rtol);
+        let j = super::averaging::judge(&lp, &orbit)?;
+        let ratio = j.offset() / j.derived();
+        if ratio > worst {
+            (worst, worst_err) = (ratio, (j.measured_error + j.predicted_error) / j.derived());
+        }
+        let defect = j.design_defect.norm() / j.commanded.norm();
+        least_defect = least_defect.min(defect);
         let mean = orbit.mean();
         let tag = format!("v*=({vx}, {vz})");
         e = e
@@ -107,26 +116,75 @@ pub fn cruise_loop() -> Result<Evidence, Error> {
             .figure(format!("trim pitch ({tag}), deg"), trim.pitch.to_degrees())
             .figure(format!("max |μ| ({tag})"), orbit.spectral_radius())
             .figure(format!("peak unclipped ‖v‖∞ ({tag})"), peak)
+            .figure(
+                format!("z̄ v_x, exact average's equilibrium ({tag}), m/s"),
+                j.commanded[0] + j.design_defect[0],
+            )
+            .figure(
+                format!("z̄ v_z, exact average's equilibrium ({tag}), m/s"),
+                j.commanded[2] + j.design_defect[2],
+            )
+            .figure(format!("|z̄ − v*|/|v*| ({tag})"), defect)
+            .figure(format!("|v̄ − z̄|, measured offset ({tag}), m/s"), j.offset())
+            .figure(format!("|δ₁| ({tag}), m/s"), j.first.norm())
+            .figure(format!("|δ₂| ({tag}), m/s"), j.second.norm())
+            .figure(format!("|v̄ − z̄|/(|δ₁| + |δ₂|) ({tag})"), ratio)
+            .figure(
+                format!("velocity ripple, sampled max |v − v̄| ({tag}), m/s"),
+                j.ripple,
+            )
             .diagnostic(format!("error of max |μ| ({tag})"), rho.error)
-            .below(format!("|μ| < 1 ({tag})"), "Theorem 4.3.1 about a trim", rho.value, 1.0)
+            .diagnostic(format!("error of v̄ ({tag}), m/s"), j.measured_error)
+            .diagnostic(
+                format!("quadrature error of z̄, δ₁ ({tag})"),
+                j.predicted_error,
+            )
+            .below(
+                format!("|μ| < 1 ({tag})"),
+                "Theorem 4.3.1 about a trim",
+                rho.value,
+                1.0,
+            )
             .error(rho.error, RHO_ERROR)
-            .above(format!("mean forward speed > v*/2 ({tag})"), "tolerance chosen below the 0.8 v* measured", mean[0], 0.5 * vx)
+            .above(
+                format!("mean forward speed > v*/2 ({tag})"),
+                "tolerance chosen below the 0.8 v* measured",
+                mean[0],
+                0.5 * vx,
+            )
             .regression()
-            .below(format!("lateral speed < 5 % of v* ({tag})"), "tolerance chosen", mean[1].abs(), 0.05 * vx)
-            .regression()
-            .within(format!("climb within 0.1 m/s ({tag})"), "tolerance chosen", mean[2], vz, 0.1)
+            .below(
+                format!("lateral speed < 5 % of v* ({tag})"),
+                "tolerance chosen",
+                mean[1].abs(),
+                0.05 * vx,
+            )
             .regression()
             .within(
-                format!("flies at the commanded velocity: mean v_x = v* to the orbit's error ({tag})"),
-                "§5.2: (5.26) stabilizes straight flight at v*",
-                mean[0],
-                vx,
-                state_err,
+                format!("climb within 0.1 m/s ({tag})"),
+                "tolerance chosen",
+                mean[2],
+                vz,
+                0.1,
             )
-            .error(state_err, "the fixed point's error (periodic_orbit::fixed_point_error)")
-            .not_established("the exact loop flies ≈ 20 % slow because the design model (the map fitted at hover) lacks the body-velocity term (3.10) of the simulated one: with (3.10) switched off the same loop flies v* (eq-5.26/cruise-body-velocity, E35); whether §5.2 claims v* on the model with (3.10) or on its design model is a reading the thesis does not settle");
+            .regression();
     }
-    Ok(e)
+    Ok(e
+        .at_most(
+            "Theorem 4.3.1's conclusion: the orbit's mean velocity lies within the derived averaging offset of the exact average's equilibrium, |v̄ − z̄| ≤ |δ₁| + |δ₂|, at both v* (largest ratio)",
+            "Theorem 4.3.1 (Theorem 4.4.2 / Lemma 4.4.1 with ε = 0, no actuator): the exact orbit within kT of the equilibrium of the exact system's average; kT at this T derived as δ₁ = −J̄⁻¹⟨A η⟩ plus its second-order estimate δ₂ (flight_control::averaging)",
+            worst,
+            1.0,
+        )
+        .error(worst_err, "the orbit's fixed-point error, the mean's change when shot ten times tighter, and the prediction's quadrature error (2048 against 1024 cells), over |δ₁| + |δ₂|")
+        .above(
+            "E35 shown: the exact average's equilibrium is not the design's target, |z̄ − v*| > 0.1 |v*| at both v* (the smaller): Theorem 4.3.1's hypothesis that the design model is the exact system's average fails with (3.10)",
+            "(5.6) without (3.10) is the design model; with (3.10) the exact system's average is another field (E35); 0.1 a chosen level, above the largest kT/|v*| of the hover-map loops (0.011 cruise, 0.015 turn) by more than six times",
+            least_defect,
+            0.1,
+        )
+        .demonstration()
+        .erratum("E35"))
 }
 
 /// The mean wrench (N, N·m, body frame) of kinematic parameters `v` with the body moving at
@@ -187,6 +245,70 @@ fn averaged_cruise_with_3_10(lp: &CruiseLoop, n: usize) -> Result<SVector<f64, 9
     .into())
 }
 
+/// The largest ratios of the hover-map loops flown without (3.10) to Theorem 4.3.1's
+/// derived bound ([`super::averaging::judge_field`]), and their errors.
+#[derive(Debug, Default, Clone, Copy)]
+pub(super) struct HeldWithout {
+    /// Largest `|v̄ − z̄|/(|δ₁| + |δ₂|)` and its error.
+    law: (f64, f64),
+    /// Largest `|v̄ − v*|/(|z̄ − v*| + |δ₁| + |δ₂|)` and its error.
+    claim: (f64, f64),
+}
+
+/// Folds one judged loop into `h`.
+pub(super) fn fold_without(h: &mut HeldWithout, j: &super::averaging::Judged) {
+    let err = j.measured_error + j.predicted_error;
+    let law = j.offset() / j.derived();
+    if law > h.law.0 {
+        h.law = (law, err / j.derived());
+    }
+    let bound = j.design_defect.norm() + j.derived();
+    if j.miss() / bound > h.claim.0 {
+        h.claim = (j.miss() / bound, err / bound);
+    }
+}
+
+/// The figures of one loop flown without (3.10), held to the averaging bound.
+pub(super) fn without_figures(e: Evidence, tag: &str, j: &super::averaging::Judged) -> Evidence {
+    e.figure(format!("without (3.10): |v̄ − v*| ({tag}), m/s"), j.miss())
+        .figure(
+            format!("without (3.10): |z̄ − v*|, the map's defect ({tag}), m/s"),
+            j.design_defect.norm(),
+        )
+        .figure(
+            format!("without (3.10): |v̄ − z̄|, measured offset ({tag}), m/s"),
+            j.offset(),
+        )
+        .figure(format!("without (3.10): |δ₁| ({tag}), m/s"), j.first.norm())
+        .figure(
+            format!("without (3.10): |δ₂| ({tag}), m/s"),
+            j.second.norm(),
+        )
+}
+
+impl HeldWithout {
+    /// The two requirements: Theorem 4.3.1's size law, and the claim it gives (`what`
+    /// names the target: "v*" or "the circle").
+    pub(super) fn requirements(&self, e: Evidence, what: &str) -> Evidence {
+        e.figure("without (3.10): largest |v̄ − z̄|/(|δ₁| + |δ₂|)", self.law.0)
+            .figure("without (3.10): largest |v̄ − v*|/(|z̄ − v*| + |δ₁| + |δ₂|)", self.claim.0)
+            .at_most(
+                "without (3.10), Theorem 4.3.1's conclusion: |v̄ − z̄| ≤ |δ₁| + |δ₂| with z̄ the equilibrium of that exact system's average, in every regime (largest ratio)",
+                "Theorem 4.3.1 (Theorem 4.4.2 / Lemma 4.4.1 with ε = 0); kT at this T derived as δ₁ plus its second-order estimate δ₂ (flight_control::averaging, judge_field on the loop with the wing forces of (3.9))",
+                self.law.0,
+                1.0,
+            )
+            .error(self.law.1, "the orbit's fixed-point error, the mean's change when shot ten times tighter, and the prediction's quadrature error, over |δ₁| + |δ₂|")
+            .at_most(
+                format!("without (3.10) the hover-map design flies {what}: |v̄ − v*| ≤ |z̄ − v*| + |δ₁| + |δ₂| in every regime (largest ratio)"),
+                "§5.2 'following the same reasoning': the design model is then the exact system's average up to the affine map's fit (z̄ − v*, computed); Theorem 4.3.1's kT derived as above",
+                self.claim.0,
+                1.0,
+            )
+            .error(self.claim.1, "as above, over the bound")
+    }
+}
+
 /// `eq-5.26/cruise-body-velocity` (erratum E35): how much of the cruise loop's shortfall the
 /// body-velocity term (3.10) explains, by the averaged model (5.6) with and without it and by
 /// the exact loop with and without it, at three commanded velocities. Velocities m/s.
@@ -195,12 +317,13 @@ pub fn cruise_body_velocity() -> Result<Evidence, Error> {
     let (m, fit) = (s.morphology, &s.fit);
     let mut e = Evidence::new(
         "eq-5.26/cruise-body-velocity",
-        "(5.6)'s x̄' = s(x̄) + S(x̄)w̄(v) 'for any input parametrization' leaves out the body's velocity, which the model used for simulation has in its wing forces (3.10): with it the mean wrench depends on v^b, and the averaged model with (3.10) predicts the exact cruise loop's shortfall, which switching (3.10) off in the exact model removes",
+        "(5.6)'s x̄' = s(x̄) + S(x̄)w̄(v) 'for any input parametrization' leaves out the body's velocity, which the model used for simulation has in its wing forces (3.10): with it the mean wrench depends on v^b, and the averaged model with (3.10) predicts the exact cruise loop's shortfall, which switching (3.10) off in the exact model removes; without (3.10) the loop is held to Theorem 4.3.1 with kT derived: its mean velocity lies within kT of its exact average's equilibrium z̄ and it flies v* to |z̄ − v*| (the hover map's fit defect) plus kT, at every v*",
     )
     .reading("the cruise loops of eq-5.26/cruise (LQR on the map fitted at hover, v clipped to the unit box); 'without (3.10)' is the exact model with the wings' airspeed of (3.9) (mfi::body::flapping_rhs_without_body_velocity); the averaged model with (3.10) by Newton on its steady state, the mean wrench by 8192 midpoints per wingbeat (4096 for the error); a share is (v* − v)/(v* − v_exact) of the forward-speed shortfall");
     let (mut least_share_exact, mut least_share_avg, mut largest_dfx) =
         (f64::INFINITY, f64::INFINITY, 0.0f64);
     let (mut err_exact, mut err_avg) = (0.0f64, 0.0f64);
+    let mut held = HeldWithout::default();
     for (vx, vz) in [(1.0, 0.0), (0.5, 0.0), (1.0, 0.3)] {
         let (trim, design) =
             cruise_design_at(&m, &fit.w0, &fit.w, vx, vz, &HoverWeights::default())?;
@@ -226,6 +349,10 @@ pub fn cruise_body_velocity() -> Result<Evidence, Error> {
         let (z2, _) = off.settle(&SVector::zeros(), 300, &flapping_integrator())?;
         let without = find_periodic_orbit(&off, &z2, &sh)?;
         let (v_with, v_without) = (with.mean()[0], without.mean()[0]);
+        // Without (3.10): Theorem 4.3.1 on the exact system whose average the design
+        // model is (up to the map's fit).
+        let j = super::averaging::judge_field(&off, &lp.trim.state(), &without)?;
+        fold_without(&mut held, &j);
         let fp_err = with.fixed_point_error(sh.integrator.rtol)
             + without.fixed_point_error(sh.integrator.rtol);
         // Averaged with (3.10).
@@ -269,8 +396,10 @@ pub fn cruise_body_velocity() -> Result<Evidence, Error> {
                 format!("Δ mean f_x (world) from (3.10) at the trim ({tag}), f₀"),
                 dfx,
             );
+        e = without_figures(e, &tag, &j);
     }
-    Ok(e
+    Ok(held
+        .requirements(e, "v*")
         .above(
             "(5.6) as printed misses the mean wrench of the simulated model in cruise: (3.10) changes the mean forward force at the trim by > 0.01 f₀; an erratum must be seen",
             "(3.10): the wings' airspeed includes v^b, so w̄ depends on x̄; 0.01 f₀ a chosen level, ten times the midpoint rule's error",

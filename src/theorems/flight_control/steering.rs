@@ -85,9 +85,13 @@ pub fn banked_turn() -> Result<Evidence, Error> {
     // On a periodic orbit of the heading frame ψ̃ is periodic: the mean yaw rate is Ω exactly,
     // and the path is a circle of radius (mean horizontal speed)/Ω.
     let radius = mean_speed / rate;
+    let j = super::averaging::judge(&lp, &orbit)?;
+    let zbar = j.commanded + j.design_defect;
+    let zbar_radius = zbar[0].hypot(zbar[1]) / rate;
+    let zbar_miss = (zbar_radius - trim.radius()).abs() / trim.radius();
     Ok(Evidence::new(
         "sec-5.2/banked-turn",
-        "steering by banking while translating: the LQR designed about a coordinated-turn trim of the averaged model (heading frame) flies the exact insect, entering from straight flight, onto a stable periodic orbit that turns at the commanded rate on a circle",
+        "steering by banking while translating: the LQR designed about a coordinated-turn trim of the averaged model (heading frame) flies the exact insect, entering from straight flight, onto a stable periodic orbit that turns at the commanded rate on a circle; as Theorem 4.3.1 concludes, its mean velocity lies within the averaging offset kT of the equilibrium z̄ of the exact system's average; with (3.10) in the exact model z̄'s circle is not V/Ω (E35): the commanded circle is flown where the design model is the exact system's average (without (3.10): sec-5.2/banked-turn-body-velocity; with the map at the (3.10) trim: sec-5.2/banked-turn-map-at-trim), not by the map fitted at hover flown with (3.10), which flies ≈ 0.8 V/Ω",
     )
     .figure("commanded speed, m/s", speed)
     .figure("commanded turn rate, rad/s", rate)
@@ -139,16 +143,32 @@ pub fn banked_turn() -> Result<Evidence, Error> {
     .regression()
     .below("heading lag < 10°", "tolerance chosen", mean[5].abs().to_degrees(), 10.0)
     .regression()
-    .within(
-        "flies the commanded circle: radius = V/Ω to the orbit's error",
-        "§5.2, steering by banking while translating",
-        radius,
-        trim.radius(),
-        state_err / rate,
+    .figure("z̄: radius of the exact average's equilibrium, m", zbar_radius)
+    .figure("|r(z̄) − V/Ω|/(V/Ω)", zbar_miss)
+    .figure("|z̄ − v*|/|v*|", j.design_defect.norm() / j.commanded.norm())
+    .figure("|v̄ − z̄|, measured offset, m/s", j.offset())
+    .figure("|δ₁|, m/s", j.first.norm())
+    .figure("|δ₂|, m/s", j.second.norm())
+    .figure("|v̄ − z̄|/(|δ₁| + |δ₂|)", j.offset() / j.derived())
+    .figure("velocity ripple, sampled max |v − v̄|, m/s", j.ripple)
+    .diagnostic("error of v̄, m/s", j.measured_error)
+    .diagnostic("quadrature error of z̄, δ₁", j.predicted_error)
+    .at_most(
+        "Theorem 4.3.1's conclusion: the orbit's mean velocity (heading frame) lies within the derived averaging offset of the exact average's equilibrium, |v̄ − z̄| ≤ |δ₁| + |δ₂| (so |r − r(z̄)| ≤ that over Ω)",
+        "Theorem 4.3.1 (Theorem 4.4.2 / Lemma 4.4.1 with ε = 0, no actuator) about the turn trim, T-periodic in the heading frame; kT at this T derived as δ₁ plus its second-order estimate δ₂ (flight_control::averaging), as eq-5.26/cruise",
+        j.offset() / j.derived(),
+        1.0,
     )
-    .error(state_err / rate, "the fixed point's error in speed, over Ω")
-    .not_established("the orbit's radius is 21 % short of V/Ω, like cruise's 20 % shortfall; the cause is measured: the body-velocity term (3.10), which the design model (the map fitted at hover) lacks; with (3.10) switched off the same loop flies 0.2505 m for 0.250 m (sec-5.2/banked-turn-body-velocity, E35); whether §5.2 claims the circle on the model with (3.10) or on its design model is a reading the thesis does not settle")
-    .reading("errors in the frame turning at Ω (yaw symmetry makes the loop T-periodic there); v clipped to the unit box; Bryson weights of the cruise design"))
+    .error((j.measured_error + j.predicted_error) / j.derived(), "the orbit's fixed-point error, the mean's change when shot ten times tighter, and the prediction's quadrature error (2048 against 1024 cells), over |δ₁| + |δ₂|")
+    .above(
+        "E35 shown: the exact average's equilibrium is not the commanded circle, its radius |r(z̄) − V/Ω| > 0.1 V/Ω: Theorem 4.3.1's hypothesis that the design model is the exact system's average fails with (3.10)",
+        "(5.6) without (3.10) is the design model; with (3.10) the exact system's average is another field (E35); 0.1 a chosen level, as eq-5.26/cruise (kT/|v*| is 0.015 here)",
+        zbar_miss,
+        0.1,
+    )
+    .demonstration()
+    .erratum("E35")
+    .reading("errors in the frame turning at Ω (yaw symmetry makes the loop T-periodic there); v clipped to the unit box; Bryson weights of the cruise design; Theorem 4.3.1 read as in eq-5.26/cruise: x̄ = z̄, the equilibrium of this loop's exact average (with (3.10), 2048 cells per wingbeat), kT = |δ₁| + |δ₂| derived at this T; r(z̄) = |z̄'s horizontal velocity|/Ω"))
 }
 
 /// The loop of `sec-5.2/banked-turn` at `(V, Ω)`: the turn's trim on the map fitted at
@@ -189,16 +209,19 @@ pub fn banked_turn_body_velocity() -> Result<Evidence, Error> {
     let s = HoverScenario::blowfly()?;
     let mut e = Evidence::new(
         "sec-5.2/banked-turn-body-velocity",
-        "the banked turn's radius shortfall is the body-velocity term (3.10), which the design model lacks: switching (3.10) off in the exact model removes more than half of the shortfall of the flown radius against V/Ω, at every turn tested",
+        "the banked turn's radius shortfall is the body-velocity term (3.10), which the design model lacks: switching (3.10) off in the exact model removes more than half of the shortfall of the flown radius against V/Ω, at every turn tested; without (3.10) the loop is held to Theorem 4.3.1 with kT derived: its mean velocity (heading frame) lies within kT of its exact average's equilibrium z̄ and it flies the circle V/Ω to (|z̄ − v*| + kT)/Ω",
     )
     .reading("the loop of sec-5.2/banked-turn, entered from straight flight at the same speed; 'without (3.10)' is the exact model with the wings' airspeed of (3.9) (mfi::body::flapping_rhs_without_body_velocity); radius = mean horizontal speed / Ω on the heading frame's periodic orbit; a share is (r_without − r_with)/(V/Ω − r_with); 'more than half' is what attributing a cause means here, as in eq-5.26/cruise-body-velocity");
     let (mut least_share, mut err) = (f64::INFINITY, 0.0f64);
+    let mut held = super::cruise::HeldWithout::default();
     for (speed, rate) in [(0.5, 2.0), (0.5, 1.0)] {
         let (trim, lp, z0, with) = hover_map_turn(&s, speed, rate)?;
         let sh = flapping_shooting();
         let off = TurnLoopWithout310(lp);
         let (z2, _) = off.settle(&z0, 300, &flapping_integrator())?;
         let without = find_periodic_orbit(&off, &z2, &sh)?;
+        let j = super::averaging::judge_field(&off, &lp.trim.state(), &without)?;
+        super::cruise::fold_without(&mut held, &j);
         let radius = |mean: SVector<f64, 9>| mean[0].hypot(mean[1]) / rate;
         let (r_with, r_without) = (radius(with.mean()), radius(without.mean()));
         let r_cmd = trim.radius();
@@ -242,8 +265,10 @@ pub fn banked_turn_body_velocity() -> Result<Evidence, Error> {
                 without.mean()[3].to_degrees(),
             )
             .figure(format!("trim bank ({tag}), deg"), trim.bank.to_degrees());
+        e = super::cruise::without_figures(e, &tag, &j);
     }
-    Ok(e
+    Ok(held
+        .requirements(e, "the circle (heading frame, so |r − V/Ω| ≤ that over Ω)")
         .above(
             "the attribution: switching (3.10) off in the exact loop removes more than half of the radius shortfall, at every turn",
             "sec-5.2/banked-turn attributes its 21 % shortfall to (3.10); 'more than half' is what attributing a cause means here",
