@@ -272,6 +272,8 @@ pub struct Judged {
     pub predicted_error: f64,
     /// Sampled max of `|v(t) − v̄|₂` over the orbit (the velocity ripple; samples only).
     pub ripple: f64,
+    /// `z̄`, the whole state (heading-frame velocity m/s, Euler angles rad, rates rad/s).
+    pub equilibrium: SVector<f64, 9>,
 }
 
 impl Judged {
@@ -332,5 +334,6 @@ pub fn judge_field<F: PeriodicField<9>>(
             + (v3(&tight.mean()) - v3(&mean)).amax(),
         predicted_error: p.quadrature_error,
         ripple,
+        equilibrium: p.equilibrium,
     })
 }

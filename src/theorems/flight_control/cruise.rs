@@ -89,7 +89,7 @@ pub fn cruise_loop() -> Result<Evidence, Error> {
         "eq-5.26/cruise",
         "under u = g₀(t) + G(t)(v_trim − K_c x) the exact insect, started at hover, converges to a stable periodic orbit flying straight at constant mean velocity (1 m/s forward; 1 m/s with a 0.3 m/s climb); as Theorem 4.3.1 concludes, its mean velocity lies within the averaging offset kT of the equilibrium z̄ of the exact system's average; with (3.10) in the exact model that equilibrium is not the design's v* (E35): §5.2's 'following the same reasoning' holds where the design model is the exact system's average (without (3.10): eq-5.26/cruise-body-velocity; with the map at the (3.10) trim: eq-5.26/cruise-map-at-trim), not for the map fitted at hover flown with (3.10), which flies z̄ ≈ 0.8 v*",
     )
-    .reading("v clipped to the unit box; the map is fitted at hover, without the body-velocity term (3.10) the exact model has; Theorem 4.3.1's ‖x_T − x̄‖ ≤ kT read on the orbit's mean velocity (heading frame, |·|₂, m/s) with x̄ = z̄, the equilibrium of this loop's exact average (the mean of the exact wing forces with (3.10), 2048 cells per wingbeat), and kT at this T derived per loop as |δ₁| + |δ₂|, the first-order averaging offset and its second-order estimate (flight_control::averaging; from the field at z̄, no measured orbit in it), as eq-5.26/cruise-map-at-trim; 'not the design's target' read as |z̄ − v*| > 0.1 |v*|, a chosen level more than six times the largest kT/|v*| of these loops");
+    .reading("v clipped to the unit box; the map is fitted at hover, without the body-velocity term (3.10) the exact model has; Theorem 4.3.1's ‖x_T − x̄‖ ≤ kT read on the orbit's mean velocity (heading frame, |·|₂, m/s) with x̄ = z̄, the equilibrium of this loop's exact average (the mean of the exact wing forces with (3.10), 2048 cells per wingbeat), and kT at this T derived per loop as |δ₁| + |δ₂|, the first-order averaging offset and its second-order estimate (flight_control::averaging; from the field at z̄, no measured orbit in it), as eq-5.26/cruise-map-at-trim (δ₂ is the remainder's estimate, not a bound: the O(T³) terms are not bounded); 'not the design's target' read as |z̄ − v*| > 0.1 |v*|, a chosen level more than six times the largest kT/|v*| of these loops");
     let (mut worst, mut worst_err) = (0.0f64, 0.0f64);
     let mut least_defect = f64::INFINITY;
     for (vx, vz) in [(1.0, 0.0), (1.0, 0.3)] {
@@ -125,6 +125,10 @@ pub fn cruise_loop() -> Result<Evidence, Error> {
                 j.commanded[2] + j.design_defect[2],
             )
             .figure(format!("|z̄ − v*|/|v*| ({tag})"), defect)
+            .figure(
+                format!("unclipped ‖v‖∞ commanded at z̄ ({tag})"),
+                lp.unclipped_command(&j.equilibrium).amax(),
+            )
             .figure(format!("|v̄ − z̄|, measured offset ({tag}), m/s"), j.offset())
             .figure(format!("|δ₁| ({tag}), m/s"), j.first.norm())
             .figure(format!("|δ₂| ({tag}), m/s"), j.second.norm())

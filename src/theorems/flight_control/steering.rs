@@ -146,6 +146,7 @@ pub fn banked_turn() -> Result<Evidence, Error> {
     .figure("z̄: radius of the exact average's equilibrium, m", zbar_radius)
     .figure("|r(z̄) − V/Ω|/(V/Ω)", zbar_miss)
     .figure("|z̄ − v*|/|v*|", j.design_defect.norm() / j.commanded.norm())
+    .figure("unclipped ‖v‖∞ commanded at z̄", lp.unclipped_command(&j.equilibrium).amax())
     .figure("|v̄ − z̄|, measured offset, m/s", j.offset())
     .figure("|δ₁|, m/s", j.first.norm())
     .figure("|δ₂|, m/s", j.second.norm())
@@ -168,7 +169,7 @@ pub fn banked_turn() -> Result<Evidence, Error> {
     )
     .demonstration()
     .erratum("E35")
-    .reading("errors in the frame turning at Ω (yaw symmetry makes the loop T-periodic there); v clipped to the unit box; Bryson weights of the cruise design; Theorem 4.3.1 read as in eq-5.26/cruise: x̄ = z̄, the equilibrium of this loop's exact average (with (3.10), 2048 cells per wingbeat), kT = |δ₁| + |δ₂| derived at this T; r(z̄) = |z̄'s horizontal velocity|/Ω"))
+    .reading("errors in the frame turning at Ω (yaw symmetry makes the loop T-periodic there); v clipped to the unit box; Bryson weights of the cruise design; Theorem 4.3.1 read as in eq-5.26/cruise: x̄ = z̄, the equilibrium of this loop's exact average (with (3.10), 2048 cells per wingbeat), kT = |δ₁| + |δ₂| derived at this T (δ₂ an estimate, not a bound); r(z̄) = |z̄'s horizontal velocity|/Ω"))
 }
 
 /// The loop of `sec-5.2/banked-turn` at `(V, Ω)`: the turn's trim on the map fitted at
