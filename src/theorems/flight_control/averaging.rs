@@ -285,6 +285,41 @@ impl Judged {
     pub fn miss(&self) -> f64 {
         (self.measured - self.commanded).norm()
     }
+    /// The figures of a loop judged on the map at its (3.10) trim, with `other` the same
+    /// loop designed on another sampling of the map: `|v̄ − v*|`, `|z̄ − v*|`, `|δ₁|`, `|δ₂|`
+    /// (m/s) and `|v̄ − v*|` over its derived bound for both samplings. `tag` names the loop.
+    pub fn map_at_trim_figures(
+        &self,
+        other: &Judged,
+        e: crate::evidence::Evidence,
+        tag: &str,
+    ) -> crate::evidence::Evidence {
+        e.figure(
+            format!("|v̄ − v*| with the map at the trim ({tag}), m/s"),
+            self.miss(),
+        )
+        .figure(
+            format!("|z̄ − v*|, the exact averaged equilibrium's defect ({tag}), m/s"),
+            self.design_defect.norm(),
+        )
+        .figure(
+            format!("|δ₁|, first-order averaging offset ({tag}), m/s"),
+            self.first.norm(),
+        )
+        .figure(
+            format!("|δ₂|, its second-order estimate ({tag}), m/s"),
+            self.second.norm(),
+        )
+        .figure(
+            format!("|v̄ − v*| over its derived bound |z̄ − v*| + |δ₁| + |δ₂| ({tag})"),
+            self.miss() / (self.design_defect.norm() + self.derived()),
+        )
+        .figure(
+            format!("the same, other samples ({tag})"),
+            other.miss() / (other.design_defect.norm() + other.derived()),
+        )
+    }
+
     /// `|δ₁|₂ + |δ₂|₂`: the derived size of the averaging offset at this `T`.
     pub fn derived(&self) -> f64 {
         self.first.norm() + self.second.norm()

@@ -520,31 +520,9 @@ pub fn banked_turn_map_at_trim() -> Result<Evidence, Error> {
                 format!("radius flown holding the (3.10) trim's own kinematics ({tag}), m"),
                 r_x,
             )
-            .figure(format!("max |μ| with the map at the trim ({tag})"), mu)
-            .figure(
-                format!("|v̄ − v*| with the map at the trim ({tag}), m/s"),
-                j1.miss(),
-            )
-            .figure(
-                format!("|z̄ − v*|, the exact averaged equilibrium's defect ({tag}), m/s"),
-                j1.design_defect.norm(),
-            )
-            .figure(
-                format!("|δ₁|, first-order averaging offset ({tag}), m/s"),
-                j1.first.norm(),
-            )
-            .figure(
-                format!("|δ₂|, its second-order estimate ({tag}), m/s"),
-                j1.second.norm(),
-            )
-            .figure(
-                format!("|v̄ − v*| over its derived bound |z̄ − v*| + |δ₁| + |δ₂| ({tag})"),
-                j1.miss() / (j1.design_defect.norm() + j1.derived()),
-            )
-            .figure(
-                format!("the same, other samples ({tag})"),
-                j2.miss() / (j2.design_defect.norm() + j2.derived()),
-            )
+            .figure(format!("max |μ| with the map at the trim ({tag})"), mu);
+        e = j1.map_at_trim_figures(&j2, e, &tag);
+        e = e
             .figure(
                 format!("derived bound on |r − V/Ω|/(V/Ω) ({tag})"),
                 (j1.design_defect.norm() + j1.derived()) / rate / r_cmd,
