@@ -312,11 +312,21 @@ impl Judged {
         )
         .figure(
             format!("|v̄ − v*| over its derived bound |z̄ − v*| + |δ₁| + |δ₂| ({tag})"),
-            self.miss() / (self.design_defect.norm() + self.derived()),
+            self.against_map_bound().0,
         )
         .figure(
             format!("the same, other samples ({tag})"),
-            other.miss() / (other.design_defect.norm() + other.derived()),
+            other.against_map_bound().0,
+        )
+    }
+
+    /// `|v̄ − v*|` over its derived bound `|z̄ − v*| + |δ₁| + |δ₂|`, and that ratio's error
+    /// (the measured mean's and the prediction's errors over the bound).
+    pub fn against_map_bound(&self) -> (f64, f64) {
+        let bound = self.design_defect.norm() + self.derived();
+        (
+            self.miss() / bound,
+            (self.measured_error + self.predicted_error) / bound,
         )
     }
 

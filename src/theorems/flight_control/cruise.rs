@@ -626,11 +626,10 @@ pub fn cruise_map_at_trim() -> Result<Evidence, Error> {
         let (v_new2, fp_new2, _, _, j2) =
             fly_map_at_trim(&m, &trim_old.velocity, pitch, &v_trim, SEED + 1)?;
         for j in [&j1, &j2] {
-            let bound = j.design_defect.norm() + j.derived();
-            let r = j.miss() / bound;
+            let (r, r_err) = j.against_map_bound();
             if r > worst_ratio {
                 worst_ratio = r;
-                err_ratio = (j.measured_error + j.predicted_error) / bound;
+                err_ratio = r_err;
             }
         }
         let sampling = (v_new - v_new2).abs();

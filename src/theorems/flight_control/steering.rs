@@ -456,11 +456,10 @@ pub fn banked_turn_map_at_trim() -> Result<Evidence, Error> {
             super::averaging::judge(&lp2, &o2)?,
         );
         for j in [&j1, &j2] {
-            let bound = j.design_defect.norm() + j.derived();
-            let r = j.miss() / bound;
+            let (r, r_err) = j.against_map_bound();
             if r > worst_ratio {
                 worst_ratio = r;
-                err_ratio = (j.measured_error + j.predicted_error) / bound;
+                err_ratio = r_err;
             }
         }
         // The trim's own kinematics instead of the refitted map's: is the miss the fit's?
