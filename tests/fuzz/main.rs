@@ -87,7 +87,8 @@
 //! from_toml_file}` (hostile TOML text and files); `kinematics::{split, basis,
 //! wing_state, wing_state_at, inputs, wing_accelerations, wing_accelerations_at}`;
 //! `aero::{Side::sign, c_n, c_t, lift_drag_coefficients, wing_axes, wing_force_vector,
-//! wing_force_at_rest, wing_force, normal_tangential, lift_3_3, lift_3_12_printed}`;
+//! wing_force_at_rest, wing_force, normal_tangential, lift_3_3, lift_3_12_printed}` (each
+//! coefficient model); `coefficients::Coefficients::{normal_tangential, lift_drag}`;
 //! `wrench::{stroke_plane_rotation, wrench_at, wrench_from_states, kinks, kinks_of,
 //! mean_wrench, mean_wrench_with, torque_3_17}`; `body::{EulerTrig::{new, rotation,
 //! body_rate, body_rate_dot, euler_rate}, rotation, euler_to_body_rate,
@@ -114,7 +115,7 @@
 //! wrench, normalize}, fit_pwm_map, jacobian_at_v0, printed_map, PwmHover::{unclipped_command,
 //! command, start, wingbeat}}` and the `PwmBody` field; `scenario::{fitted_map,
 //! HoverScenario::{new, blowfly, fruit_fly, blowfly_at, insect_at, with_weights, with_bandwidth, hover_loop,
-//! wingbeat_over_bandwidth}, PwmHoverScenario::{blowfly, hover_loop}, faster_weights,
+//! hover_orbit, wingbeat_over_bandwidth}, PwmHoverScenario::{blowfly, hover_loop}, faster_weights,
 //! perturbed_starts}`.
 //!
 //! **`certified`** ([`certified`]): `trig::{sin, cos}` (hostile intervals, multiples of

@@ -383,7 +383,8 @@ fn fuzz_mfi() {
             let (mn, mt) = m
                 .coefficients
                 .normal_tangential(a.sin().abs(), a.cos().abs());
-            all_finite("the model's coefficients", [mn, mt])?;
+            let (ml, md) = m.coefficients.lift_drag(a);
+            all_finite("the model's coefficients", [mn, mt, ml, md])?;
             check((0.0..=3.5).contains(&mn) && mt.abs() <= 0.45, || {
                 format!("{:?}: C_N = {mn}, C_T = {mt}", m.coefficients)
             })?;
@@ -1566,6 +1567,14 @@ fn fuzz_mfi() {
             }
             hurwitz_design(&a.design)?;
             hurwitz_design(&p.design)?;
+            let (orbit, rho) = a.hover_orbit().map_err(|e| Bad::Post(e.to_string()))?;
+            check(rho.value < 1.0 && rho.error.is_finite(), || {
+                format!(
+                    "the blowfly's hover orbit: max|μ| {} ± {}",
+                    rho.value, rho.error
+                )
+            })?;
+            all_finite("the hover orbit's mean", orbit.mean().iter().copied())?;
             check(perturbed_starts().len() == 3, || {
                 "three perturbed starts".into()
             })?;

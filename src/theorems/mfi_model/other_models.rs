@@ -29,9 +29,9 @@ pub const MEASUREMENT_NOISE: f64 = 0.05;
 /// wrenches carry independent Gaussian noise of [`MEASUREMENT_NOISE`] `f₀`/`τ₀` per
 /// component (Box–Muller on a ChaCha8 stream seeded `seed + 1000`): "computed using
 /// experimental data".
-pub fn measured_map(m: &Morphology, seed: u64) -> Result<MapFit, Error> {
+fn measured_map(m: &Morphology, seed: u64) -> Result<MapFit, Error> {
     let vs = unit_box_samples(MAP_SAMPLES, seed)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed + 1000);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_add(1000));
     let mut gauss = move || {
         // u1 ∈ (0, 1]: the logarithm stays finite.
         let u1: f64 = 1.0 - rng.random::<f64>();
