@@ -59,15 +59,16 @@ fn jacobian(
 /// Jacobian at `x0` of the exact loop's own average `F(x) = (1/T)∫₀ᵀ f(t, x) dt`, `f` the
 /// [`crate::mfi::control::HoverLoop`] field (5.4) with the body's velocity in the wing forces
 /// (3.10): the wingbeat average of central-difference Jacobians of `f` (steps as
-/// [`jacobian`]), by Gauss–Legendre on the pieces between the kinks of the commanded
-/// kinematics at `x0` and phase 0, `nodes` per period shared by length (at least 8 a piece).
+/// [`jacobian`]), by the crate's [`PeriodicRule`](crate::numerics::quadrature::PeriodicRule):
+/// Gauss–Legendre on the pieces between the kinks of the commanded kinematics at `x0` and
+/// phase 0, about `nodes` per period (`max(4, nodes/pieces)` a piece).
 fn loop_average_jacobian(
     s: &HoverScenario,
     x0: &SVector<f64, 12>,
     nodes: usize,
 ) -> Result<SMatrix<f64, 12, 12>, Error> {
     use crate::mfi::kinematics::split;
-    use crate::numerics::quadrature::GaussLegendre;
+    use crate::numerics::quadrature::PeriodicRule;
     let lp = s.hover_loop();
     let m = s.morphology;
     let period = m.period();
@@ -77,29 +78,19 @@ fn loop_average_jacobian(
         .map(|c| c.rem_euclid(1.0))
         .filter(|c| *c > 1e-13 && *c < 1.0 - 1e-13)
         .collect();
-    cuts.push(0.0);
-    cuts.push(1.0);
     cuts.sort_by(f64::total_cmp);
     cuts.dedup_by(|a, b| (*a - *b).abs() < 1e-13);
+    // The crate's kink-aware rule (Gauss–Legendre on each smooth piece); a Jacobian that
+    // fails at a node comes out non-finite and is refused below.
+    let rule = PeriodicRule::new(&cuts, nodes)?;
     let w = HoverWeights::default();
-    let h = |j: usize| 1e-4 * [w.position, w.velocity, w.angle, w.rate][j / 3];
-    let mut jac = SMatrix::<f64, 12, 12>::zeros();
-    for piece in cuts.windows(2) {
-        let (a, b) = (piece[0], piece[1]);
-        let n = ((nodes as f64 * (b - a)).ceil() as usize).max(8);
-        let gl = GaussLegendre::cached(n)?;
-        for (x, wt) in gl.nodes.iter().zip(&gl.weights) {
-            let t = (a + (b - a) * x) * period;
-            for j in 0..12 {
-                let mut e = SVector::<f64, 12>::zeros();
-                e[j] = h(j);
-                let col =
-                    (lp.eval(t, &(x0 + e)) - lp.eval(t, &(x0 - e))) * ((b - a) * wt / (2.0 * h(j)));
-                let mut c = jac.column_mut(j);
-                c += col;
-            }
+    let flat = rule.mean::<144>(period, 0.0, |t| {
+        match super::hover::hover_jacobian_at(&lp, t, x0, &w, 1.0) {
+            Ok(j) => SVector::<f64, 144>::from_column_slice(j.as_slice()),
+            Err(_) => SVector::<f64, 144>::repeat(f64::NAN),
         }
-    }
+    });
+    let jac = SMatrix::<f64, 12, 12>::from_column_slice(flat.as_slice());
     if !jac.iter().all(|c| c.is_finite()) {
         return Err(crate::error::NumericsError::InvalidArgument {
             name: "exact hover field's average",

@@ -586,12 +586,23 @@ pub(super) fn hover_jacobian<F: crate::model::VectorField<12>>(
     w: &HoverWeights,
     c: f64,
 ) -> Result<nalgebra::SMatrix<f64, 12, 12>, Error> {
+    hover_jacobian_at(f, 0.0, x0, w, c)
+}
+
+/// [`hover_jacobian`] at time `t` (for a periodic field's Jacobian along the wingbeat).
+pub(super) fn hover_jacobian_at<F: crate::model::VectorField<12>>(
+    f: &F,
+    t: f64,
+    x0: &SVector<f64, 12>,
+    w: &HoverWeights,
+    c: f64,
+) -> Result<nalgebra::SMatrix<f64, 12, 12>, Error> {
     let h = |j: usize| c * 1e-4 * [w.position, w.velocity, w.angle, w.rate][j / 3];
     let mut jac = nalgebra::SMatrix::<f64, 12, 12>::zeros();
     for j in 0..12 {
         let mut e = SVector::<f64, 12>::zeros();
         e[j] = h(j);
-        let col = (f.eval(0.0, &(x0 + e)) - f.eval(0.0, &(x0 - e))) / (2.0 * h(j));
+        let col = (f.eval(t, &(x0 + e)) - f.eval(t, &(x0 - e))) / (2.0 * h(j));
         if !col.iter().all(|c| c.is_finite()) {
             return Err(crate::error::NumericsError::InvalidArgument {
                 name: "averaged hover field",
